@@ -1,0 +1,21 @@
+# Thin wrapper over CMake presets. `make run` runs the main job, `make test` the suite.
+JOBS ?= $(shell nproc)
+.PHONY: all build run test test-asan bench clean bootstrap
+all: build
+bootstrap:
+	@scripts/bootstrap
+build: bootstrap
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS)
+run: build
+	build/bin/breccia run
+test: build
+	ctest --preset release -j $(JOBS)
+test-asan: bootstrap
+	@cmake --preset asan-ubsan >/dev/null
+	@cmake --build --preset asan-ubsan -j $(JOBS)
+	ctest --preset asan-ubsan -j $(JOBS)
+bench: build
+	@for b in build/bin/bench_*; do echo "== $$b"; $$b --benchmark_min_time=0.2; done
+clean:
+	rm -rf build build-debug build-asan build-clang

@@ -1,0 +1,83 @@
+#include "geom/polygon.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace breccia {
+
+double signed_area(std::span<const Vec2> v) {
+  double a = 0.0;
+  const std::size_t n = v.size();
+  for (std::size_t k = 0; k < n; ++k) a += cross(v[k], v[(k + 1) % n]);
+  return 0.5 * a;
+}
+
+std::string validate_polygon(std::span<const Vec2> v) {
+  const int n = static_cast<int>(v.size());
+  if (n < kMinVertices || n > kMaxVertices)
+    return "polygon has " + std::to_string(n) + " vertices; allowed 3 to 16";
+  for (int k = 0; k < n; ++k)
+    if (!std::isfinite(v[k].x) || !std::isfinite(v[k].y))
+      return "vertex " + std::to_string(k) + " is not finite";
+  double scale = 0.0;
+  for (int k = 0; k < n; ++k) scale = std::fmax(scale, length(v[k] - v[0]));
+  if (!(scale > 0.0)) return "polygon has zero extent";
+  // Repeats first: a repeated vertex would otherwise be reported as collinear
+  // by the turn test of the edge before it.
+  for (int k = 0; k < n; ++k)
+    if (length(v[(k + 1) % n] - v[k]) <= 1e-12 * scale)
+      return "vertices " + std::to_string(k) + " and " + std::to_string((k + 1) % n) + " repeat";
+  for (int k = 0; k < n; ++k) {
+    const Vec2 a = v[k], b = v[(k + 1) % n], c = v[(k + 2) % n];
+    const double turn = cross(b - a, c - b);
+    // Relative test so that the answer does not depend on the polygon's size.
+    const double tol = 1e-12 * length(b - a) * length(c - b);
+    if (std::fabs(turn) <= tol)
+      return "vertex " + std::to_string((k + 1) % n) + " is collinear with its neighbours";
+    if (turn < 0.0 && signed_area(v) < 0.0)
+      return "polygon is clockwise; vertices must run counter-clockwise";
+    if (turn < 0.0)
+      return "polygon is not convex and counter-clockwise at vertex " + std::to_string((k + 1) % n);
+  }
+  // Every turn positive is not enough: a star polygon winds more than once.
+  double winding = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Vec2 a = v[(k + 1) % n] - v[k], b = v[(k + 2) % n] - v[(k + 1) % n];
+    winding += std::atan2(cross(a, b), dot(a, b));
+  }
+  if (winding > 2.0 * std::numbers::pi * 1.5) return "polygon winds more than once (self-intersecting)";
+  if (!(signed_area(v) > 0.0)) return "polygon area is not positive";
+  return {};
+}
+
+MassProps mass_properties(std::span<const Vec2> v) {
+  // Shift to the first vertex for accuracy far from the origin.
+  const std::size_t n = v.size();
+  const Vec2 o = v[0];
+  double a2 = 0.0, cx = 0.0, cy = 0.0, jo = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 p = v[k] - o, q = v[(k + 1) % n] - o;
+    const double w = cross(p, q);
+    a2 += w;
+    cx += (p.x + q.x) * w;
+    cy += (p.y + q.y) * w;
+    jo += (dot(p, p) + dot(p, q) + dot(q, q)) * w;
+  }
+  MassProps m;
+  m.area = 0.5 * a2;
+  const Vec2 c{cx / (3.0 * a2), cy / (3.0 * a2)};
+  m.centroid = c + o;
+  // jo/12 is J about o; the parallel-axis theorem moves it to the centroid.
+  m.polar_moment = jo / 12.0 - m.area * dot(c, c);
+  return m;
+}
+
+double bounding_radius(std::span<const Vec2> v, Vec2 centre) {
+  double r2 = 0.0;
+  for (const Vec2 p : v) r2 = std::fmax(r2, dot(p - centre, p - centre));
+  return std::sqrt(r2);
+}
+
+double equivalent_diameter(double area) { return 2.0 * std::sqrt(area / std::numbers::pi); }
+
+}  // namespace breccia

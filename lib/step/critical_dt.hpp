@@ -1,0 +1,24 @@
+// The critical time step of the current model (docs/model.md section 4).
+#pragma once
+#include <string>
+
+#include "step/world.hpp"
+
+namespace breccia {
+
+struct TimeStepCheck {
+  double dt_critical = 0.0;  ///< s
+  double ratio = 0.0;        ///< dt / dt_critical
+  std::int32_t body = -1;    ///< the limiting body
+  bool rotational = false;   ///< limited by rotation rather than translation
+  bool unsafe = false;       ///< ratio > 1: the step is unstable, refuse
+  bool warn = false;         ///< ratio > config.dt_safety
+  std::string message;       ///< empty when neither
+};
+
+/// Each body is treated as held by its bonds and by two contacts, against a
+/// neighbour of equal mass: omega^2 = 2 k / m, and for rotation
+/// 2 (2 kn r^2 + sum of kr + kn |a|^2 over bonds) / I; dt_crit = 2 / omega_max.
+TimeStepCheck check_time_step(const World& w);
+
+}  // namespace breccia

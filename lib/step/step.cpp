@@ -1,0 +1,421 @@
+// The time step as an explicit list of stages (docs/architecture.md). Each stage
+// reads and writes whole arrays; every per-body sum runs in a fixed order, so the
+// result is the same for any thread count (docs/determinism.md).
+#include <algorithm>
+#include <cmath>
+
+#include "collide/broadphase.hpp"
+#include "collide/narrowphase.hpp"
+#include "force/bond_law.hpp"
+#include "force/contact_law.hpp"
+#include "geom/polygon.hpp"
+#include "step/walls.hpp"
+#include "step/world.hpp"
+
+namespace breccia {
+namespace {
+
+using i64 = std::int64_t;
+
+// ---- stage: bonded-pair exclusion set ---------------------------------------
+void refresh_bonded_keys(World& w) {
+  auto& s = w.scratch;
+  const auto broken = static_cast<std::int64_t>(w.breaks.size());
+  if (s.bonds_seen == w.bonds.size() && s.broken_seen == broken) return;
+  s.bonded_keys.clear();
+  for (std::size_t b = 0; b < w.bonds.size(); ++b)
+    if (w.bonds.intact(b)) s.bonded_keys.push_back(pair_key(w.bonds.i[b], w.bonds.j[b]));
+  std::sort(s.bonded_keys.begin(), s.bonded_keys.end());
+  // Per-body bond lists (all bonds, broken ones are skipped when gathered).
+  const auto n = static_cast<i64>(w.bodies.size());
+  s.bond_start.assign(n + 1, 0);
+  for (std::size_t b = 0; b < w.bonds.size(); ++b) {
+    ++s.bond_start[w.bonds.i[b] + 1];
+    ++s.bond_start[w.bonds.j[b] + 1];
+  }
+  for (i64 i = 0; i < n; ++i) s.bond_start[i + 1] += s.bond_start[i];
+  s.bond_items.assign(s.bond_start[n], 0);
+  std::vector<std::int32_t> fill(s.bond_start.begin(), s.bond_start.end() - 1);
+  for (std::size_t b = 0; b < w.bonds.size(); ++b) {
+    s.bond_items[fill[w.bonds.i[b]]++] = static_cast<std::int32_t>(2 * b);
+    s.bond_items[fill[w.bonds.j[b]]++] = static_cast<std::int32_t>(2 * b + 1);
+  }
+  s.bonds_seen = w.bonds.size();
+  s.broken_seen = broken;
+}
+
+// ---- stage: contact merge -----------------------------------------------------
+// New contact list = the overlapping candidates, in key order, with the shear
+// history of the pairs that were already in contact.
+void merge_contacts(World& w) {
+  const NarrowOutput& g = w.scratch.narrow;
+  const auto& pairs = w.broad.pairs;
+  Contacts& old = w.contacts;
+  Contacts nc;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) count += g.hit[k];
+  nc.resize(count);
+  std::size_t m = 0, o = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!g.hit[k]) continue;
+    const std::uint64_t key = pairs[k];
+    while (o < old.size() && old.key[o] < key) ++o;
+    nc.key[m] = key;
+    nc.i[m] = static_cast<std::int32_t>(key >> 32);
+    nc.j[m] = static_cast<std::int32_t>(key & 0xffffffffu);
+    nc.ft[m] = (o < old.size() && old.key[o] == key) ? old.ft[o] : 0.0;
+    nc.area[m] = g.area[k];
+    nc.px[m] = g.px[k];
+    nc.py[m] = g.py[k];
+    nc.nx[m] = g.nx[k];
+    nc.ny[m] = g.ny[k];
+    nc.depth[m] = g.depth[k];
+    ++m;
+  }
+  w.contacts = std::move(nc);
+}
+
+// ---- stage: contact forces ----------------------------------------------------
+void contact_forces(World& w) {
+  Contacts& c = w.contacts;
+  const Bodies& b = w.bodies;
+  const double dt = w.config.dt;
+  const auto n = static_cast<i64>(c.size());
+#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
+  for (i64 k = 0; k < n; ++k) {
+    const std::int32_t i = c.i[k], j = c.j[k];
+    const PairMaterial pm = combine(w.materials[b.material[i]], w.materials[b.material[j]]);
+    const Vec2 nrm{c.nx[k], c.ny[k]}, p{c.px[k], c.py[k]};
+    const Vec2 vi = point_velocity({b.vx[i], b.vy[i]}, b.w[i], {b.x[i], b.y[i]}, p);
+    const Vec2 vj = point_velocity({b.vx[j], b.vy[j]}, b.w[j], {b.x[j], b.y[j]}, p);
+    const double vt = dot(vj - vi, perp(nrm));
+    // The energy-conserving law stores L in depth (narrow phase) so kn * depth
+    // is kn * L; see docs/model.md section 2.
+    const ContactForce f = contact_force(pm.kn, pm.ks, pm.mu, c.depth[k], vt, c.ft[k], dt);
+    c.fn[k] = f.fn;
+    c.ft[k] = f.ft;
+  }
+}
+
+// ---- stage: wall contacts and forces -----------------------------------------
+void wall_contacts(World& w) {
+  const Bodies& b = w.bodies;
+  const auto n = static_cast<i64>(b.size());
+  const auto nw = static_cast<i64>(w.walls.size());
+  WallContacts& old = w.wall_contacts;
+  WallContacts nc;
+  if (nw == 0) {
+    w.wall_contacts = nc;
+    return;
+  }
+  auto& s = w.scratch;
+  s.hit.assign(static_cast<std::size_t>(n * nw), 0);
+  s.garea.resize(n * nw);
+  s.gpx.resize(n * nw);
+  s.gpy.resize(n * nw);
+  s.gnx.resize(n * nw);
+  s.gny.resize(n * nw);
+  s.gdepth.resize(n * nw);
+#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
+  for (i64 i = 0; i < n; ++i) {
+    for (i64 q = 0; q < nw; ++q) {
+      const Wall& wl = w.walls[q];
+      const double d = dot(wl.normal, Vec2{b.x[i], b.y[i]}) - wl.offset;
+      if (d >= b.radius[i]) continue;
+      Overlap o;
+      if (!overlap_halfplane(wl.normal, wl.offset, &b.world[b.vbegin[i]], b.vcount[i], o)) continue;
+      const double lmin = kChordMinFraction * b.radius[i];
+      const Vec2 cw = Vec2{b.x[i], b.y[i]} - (d + b.radius[i]) * wl.normal;  // a point behind the wall
+      const ContactGeom g = contact_from_overlap(o, cw, {b.x[i], b.y[i]}, lmin);
+      const i64 slot = q * n + i;
+      s.hit[slot] = 1;
+      s.garea[slot] = g.area;
+      s.gpx[slot] = g.point.x;
+      s.gpy[slot] = g.point.y;
+      s.gnx[slot] = g.normal.x;
+      s.gny[slot] = g.normal.y;
+      s.gdepth[slot] = g.depth;
+    }
+  }
+  std::size_t count = 0;
+  for (const auto h : s.hit) count += h;
+  nc.resize(count);
+  std::size_t m = 0, o = 0;
+  for (i64 q = 0; q < nw; ++q)
+    for (i64 i = 0; i < n; ++i) {
+      const i64 slot = q * n + i;
+      if (!s.hit[slot]) continue;
+      const std::uint64_t key = pair_key(static_cast<std::int32_t>(q), static_cast<std::int32_t>(i));
+      while (o < old.size() && old.key[o] < key) ++o;
+      nc.key[m] = key;
+      nc.wall[m] = static_cast<std::int32_t>(q);
+      nc.body[m] = static_cast<std::int32_t>(i);
+      nc.ft[m] = (o < old.size() && old.key[o] == key) ? old.ft[o] : 0.0;
+      nc.area[m] = s.garea[slot];
+      nc.px[m] = s.gpx[slot];
+      nc.py[m] = s.gpy[slot];
+      nc.nx[m] = s.gnx[slot];
+      nc.ny[m] = s.gny[slot];
+      nc.depth[m] = s.gdepth[slot];
+      ++m;
+    }
+  const double dt = w.config.dt;
+  for (auto& wl : w.walls) wl.force_n = wl.force_t = 0.0;
+  for (std::size_t k = 0; k < nc.size(); ++k) {
+    const Wall& wl = w.walls[nc.wall[k]];
+    const std::int32_t i = nc.body[k];
+    const Material& mb = w.materials[b.material[i]];
+    const Material& mw = w.materials[wl.material];
+    const double kn = std::min(mb.kn, mw.kn), ks = std::min(mb.ks, mw.ks);
+    const Vec2 nrm{nc.nx[k], nc.ny[k]}, p{nc.px[k], nc.py[k]};
+    const Vec2 vb = point_velocity({b.vx[i], b.vy[i]}, b.w[i], {b.x[i], b.y[i]}, p);
+    const Vec2 vw = wl.velocity * wl.normal;
+    const ContactForce f = contact_force(kn, ks, wl.mu, nc.depth[k], dot(vb - vw, perp(nrm)), nc.ft[k], dt);
+    nc.fn[k] = f.fn;
+    nc.ft[k] = f.ft;
+  }
+  // Wall totals in contact order (fixed): the reaction the servo reads.
+  for (std::size_t k = 0; k < nc.size(); ++k) {
+    Wall& wl = w.walls[nc.wall[k]];
+    wl.force_n += nc.fn[k];
+    wl.force_t += nc.ft[k];
+  }
+  w.wall_contacts = std::move(nc);
+}
+
+// ---- stage: bond forces and failure -------------------------------------------
+void bond_forces(World& w) {
+  Bonds& bd = w.bonds;
+  const Bodies& b = w.bodies;
+  auto& s = w.scratch;
+  const auto nb = static_cast<i64>(bd.size());
+  s.bfx.assign(nb, 0.0);
+  s.bfy.assign(nb, 0.0);
+  s.bpx.assign(nb, 0.0);
+  s.bpy.assign(nb, 0.0);
+  s.bm.assign(nb, 0.0);
+  std::vector<std::uint8_t> fail(nb, 0);
+#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (nb > 1024)
+  for (i64 k = 0; k < nb; ++k) {
+    if (!bd.intact(k)) continue;
+    const std::int32_t i = bd.i[k], j = bd.j[k];
+    const Rot qi{b.qc[i], b.qs[i]}, qj{b.qc[j], b.qs[j]};
+    const Vec2 mi = Vec2{b.x[i], b.y[i]} + rotate(qi, {bd.aix[k], bd.aiy[k]});
+    const Vec2 mj = Vec2{b.x[j], b.y[j]} + rotate(qj, {bd.ajx[k], bd.ajy[k]});
+    const BondForce f = bond_force(mi, mj, rotate(qi, {bd.nix[k], bd.niy[k]}),
+                                   rotate(qj, {bd.njx[k], bd.njy[k]}),
+                                   (b.theta[j] - b.theta[i]) - bd.theta0[k], bd.kn[k], bd.ks[k], bd.kr[k]);
+    bd.fn[k] = f.fn;
+    bd.fs[k] = f.fs;
+    bd.moment[k] = f.m;
+    const BondStress st = bond_stress(f.fn, f.fs, f.m, bd.length[k]);
+    const BreakMode mode = bond_failure(st, w.bond_strengths[bd.strength[k]]);
+    if (mode != BreakMode::none) {
+      fail[k] = static_cast<std::uint8_t>(mode);
+      continue;  // a failing bond carries nothing from this step on
+    }
+    s.bfx[k] = f.force_on_i.x;
+    s.bfy[k] = f.force_on_i.y;
+    s.bpx[k] = f.point.x;
+    s.bpy[k] = f.point.y;
+    s.bm[k] = f.moment_on_i;
+  }
+  // Events in bond order, whatever the thread count.
+  i64 broke = 0;
+  for (i64 k = 0; k < nb; ++k) {
+    if (!fail[k]) continue;
+    const BondStress st = bond_stress(bd.fn[k], bd.fs[k], bd.moment[k], bd.length[k]);
+    BreakEvent e;
+    e.step = w.step;
+    e.time = w.time;
+    e.bond = static_cast<std::int32_t>(k);
+    e.base = bd.base[k];
+    e.i = bd.i[k];
+    e.j = bd.j[k];
+    e.mode = static_cast<BreakMode>(fail[k]);
+    e.sigma_tension = st.sigma_tension;
+    e.sigma_compression = st.sigma_compression;
+    e.tau = st.tau;
+    e.sigma_n = st.sigma_n;
+    w.breaks.push_back(e);
+    bd.mode[k] = fail[k];
+    ++broke;
+  }
+  w.stats.bonds_broken_this_step = broke;
+}
+
+// ---- stage: per-body gather -----------------------------------------------------
+void gather_forces(World& w) {
+  Bodies& b = w.bodies;
+  const Contacts& c = w.contacts;
+  auto& s = w.scratch;
+  const auto n = static_cast<i64>(b.size());
+  // Contact lists per body, in contact order (a counting sort is stable).
+  s.body_start.assign(n + 1, 0);
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    ++s.body_start[c.i[k] + 1];
+    ++s.body_start[c.j[k] + 1];
+  }
+  for (i64 i = 0; i < n; ++i) s.body_start[i + 1] += s.body_start[i];
+  s.body_items.resize(s.body_start[n]);
+  {
+    std::vector<std::int32_t> fill(s.body_start.begin(), s.body_start.end() - 1);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      s.body_items[fill[c.i[k]]++] = static_cast<std::int32_t>(2 * k);
+      s.body_items[fill[c.j[k]]++] = static_cast<std::int32_t>(2 * k + 1);
+    }
+  }
+  // Wall contacts are few per body; index them by body too.
+  const WallContacts& wc = w.wall_contacts;
+  std::vector<std::int32_t> wstart(n + 1, 0), witems(wc.size());
+  for (std::size_t k = 0; k < wc.size(); ++k) ++wstart[wc.body[k] + 1];
+  for (i64 i = 0; i < n; ++i) wstart[i + 1] += wstart[i];
+  {
+    std::vector<std::int32_t> fill(wstart.begin(), wstart.end() - 1);
+    for (std::size_t k = 0; k < wc.size(); ++k) witems[fill[wc.body[k]]++] = static_cast<std::int32_t>(k);
+  }
+  const Vec2 g = w.config.gravity;
+  const Bonds& bd = w.bonds;
+#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
+  for (i64 i = 0; i < n; ++i) {
+    const Vec2 xi{b.x[i], b.y[i]};
+    double fx = 0.0, fy = 0.0, tq = 0.0;
+    for (std::int32_t e = s.body_start[i]; e < s.body_start[i + 1]; ++e) {
+      const std::int32_t item = s.body_items[e];
+      const std::int32_t k = item >> 1;
+      const Vec2 nrm{c.nx[k], c.ny[k]};
+      Vec2 f = c.fn[k] * nrm + c.ft[k] * perp(nrm);  // on j
+      if ((item & 1) == 0) f = -f;
+      fx += f.x;
+      fy += f.y;
+      tq += cross(Vec2{c.px[k], c.py[k]} - xi, f);
+    }
+    for (std::int32_t e = s.bond_start[i]; e < s.bond_start[i + 1]; ++e) {
+      const std::int32_t item = s.bond_items[e];
+      const std::int32_t k = item >> 1;
+      if (!bd.intact(k)) continue;
+      Vec2 f{s.bfx[k], s.bfy[k]};  // on i
+      double m = s.bm[k];
+      if (item & 1) {
+        f = -f;
+        m = -m;
+      }
+      fx += f.x;
+      fy += f.y;
+      tq += cross(Vec2{s.bpx[k], s.bpy[k]} - xi, f) + m;
+    }
+    for (std::int32_t e = wstart[i]; e < wstart[i + 1]; ++e) {
+      const std::int32_t k = witems[e];
+      const Vec2 nrm{wc.nx[k], wc.ny[k]};
+      const Vec2 f = wc.fn[k] * nrm + wc.ft[k] * perp(nrm);
+      fx += f.x;
+      fy += f.y;
+      tq += cross(Vec2{wc.px[k], wc.py[k]} - xi, f);
+    }
+    fx += b.ex[i] + b.mass[i] * g.x;
+    fy += b.ey[i] + b.mass[i] * g.y;
+    tq += b.et[i];
+    b.fx[i] = fx;
+    b.fy[i] = fy;
+    b.tq[i] = tq;
+  }
+}
+
+// ---- stage: integration -----------------------------------------------------------
+// Leapfrog with semi-implicit mass-proportional damping (docs/model.md section 4):
+// v+ = ((1 - c dt/2) v- + dt F/m) / (1 + c dt/2). The orientation advances as a
+// unit complex number, renormalised with sqrt: no trigonometry in the step.
+void integrate(World& w) {
+  Bodies& b = w.bodies;
+  const double dt = w.config.dt;
+  const double at = 1.0 - 0.5 * w.config.damp_t * dt, bt = 1.0 / (1.0 + 0.5 * w.config.damp_t * dt);
+  const double ar = 1.0 - 0.5 * w.config.damp_r * dt, br = 1.0 / (1.0 + 0.5 * w.config.damp_r * dt);
+  const auto n = static_cast<i64>(b.size());
+#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
+  for (i64 i = 0; i < n; ++i) {
+    if (b.inv_mass[i] == 0.0) continue;  // fixed body
+    b.vx[i] = (at * b.vx[i] + dt * b.fx[i] * b.inv_mass[i]) * bt;
+    b.vy[i] = (at * b.vy[i] + dt * b.fy[i] * b.inv_mass[i]) * bt;
+    b.w[i] = (ar * b.w[i] + dt * b.tq[i] * b.inv_inertia[i]) * br;
+    b.x[i] += dt * b.vx[i];
+    b.y[i] += dt * b.vy[i];
+    const double da = dt * b.w[i];
+    b.theta[i] += da;
+    const double c = b.qc[i] - da * b.qs[i], s = b.qs[i] + da * b.qc[i];
+    const double inv = 1.0 / std::sqrt(c * c + s * s);
+    b.qc[i] = c * inv;
+    b.qs[i] = s * inv;
+  }
+}
+
+void overlap_stats(World& w) {
+  const Contacts& c = w.contacts;
+  const Bodies& b = w.bodies;
+  double mx = 0.0, sum = 0.0, mxr = 0.0, sumr = 0.0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const double d = c.depth[k];
+    const double dia = equivalent_diameter(std::min(b.area[c.i[k]], b.area[c.j[k]]));
+    mx = std::max(mx, d);
+    sum += d;
+    mxr = std::max(mxr, d / dia);
+    sumr += d / dia;
+  }
+  const double nc = c.size() > 0 ? static_cast<double>(c.size()) : 1.0;
+  w.stats.max_depth = mx;
+  w.stats.mean_depth = sum / nc;
+  w.stats.max_depth_rel = mxr;
+  w.stats.mean_depth_rel = sumr / nc;
+}
+
+}  // namespace
+
+double World::effective_skin() const {
+  if (config.skin > 0.0) return config.skin;
+  if (bodies.size() == 0) return 0.0;
+  double r = 0.0;
+  for (const double v : bodies.radius) r += v;
+  return 0.2 * r / static_cast<double>(bodies.size());
+}
+
+void invalidate_caches(World& w) {
+  w.broad = BroadPhase{};
+  w.scratch = StepScratch{};
+}
+
+void step_world(World& w) {
+  const int threads = std::max(1, w.config.threads);
+  w.config.threads = threads;
+  // 1. world vertices from the orientations
+  w.bodies.transform_vertices(threads);
+  // 2. bonded pairs are not contacts while their bond is intact
+  refresh_bonded_keys(w);
+  // 3. broad phase (rebuilt only when a body moved more than skin/2)
+  w.stats.rebuilt = update_broadphase(w.broad, w.bodies, w.effective_skin(), threads);
+  w.stats.candidate_pairs = static_cast<i64>(w.broad.pairs.size());
+  // 4. narrow phase over the candidates (scalar or SIMD, identical bits)
+  narrow_phase(w.bodies, w.broad.pairs, w.scratch.bonded_keys, w.config.law, w.config.simd, threads,
+               w.scratch.narrow);
+  // 5. contact list with shear history carried over
+  merge_contacts(w);
+  // 6. contact forces
+  contact_forces(w);
+  // 7. walls: contacts, forces, reactions
+  wall_contacts(w);
+  // 8. bonds: forces, failure, break events
+  bond_forces(w);
+  // 9. per-body gather in a fixed order
+  gather_forces(w);
+  // 10. integration
+  integrate(w);
+  // 11. walls: stresses, servo, motion
+  update_walls(w);
+  overlap_stats(w);
+  ++w.step;
+  w.time += w.config.dt;
+}
+
+void step_world(World& w, std::int64_t n) {
+  for (std::int64_t k = 0; k < n; ++k) step_world(w);
+}
+
+}  // namespace breccia

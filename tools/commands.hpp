@@ -1,0 +1,17 @@
+// The `breccia` CLI: one file per subcommand, each registering itself here.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace breccia::cli {
+
+// Each adds its subcommand to `app`; the callback runs it and sets `exit_code`.
+void add_run(CLI::App& app, int& exit_code);      // cmd_run.cpp
+void add_resume(CLI::App& app, int& exit_code);   // cmd_resume.cpp
+void add_inspect(CLI::App& app, int& exit_code);  // cmd_inspect.cpp
+void add_replay(CLI::App& app, int& exit_code);   // cmd_replay.cpp
+void add_diff(CLI::App& app, int& exit_code);     // cmd_diff.cpp
+void add_export(CLI::App& app, int& exit_code);   // cmd_export.cpp
+void add_plot(CLI::App& app, int& exit_code);     // cmd_plot.cpp
+void add_snapshot(CLI::App& app, int& exit_code); // cmd_snapshot.cpp
+
+}  // namespace breccia::cli
