@@ -43,7 +43,12 @@ file(GLOB_RECURSE BRECCIA_AVX2_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib
 file(GLOB_RECURSE BRECCIA_AVX512_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*_avx512.cpp)
 set_source_files_properties(${BRECCIA_AVX2_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
 set_source_files_properties(${BRECCIA_AVX512_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma")
-add_library(breccia_core STATIC ${BRECCIA_CORE_SOURCES} ${BRECCIA_AVX2_SOURCES} ${BRECCIA_AVX512_SOURCES})
+# The paper's campaign is embedded in the library from examples/paper.toml.
+file(READ ${CMAKE_SOURCE_DIR}/examples/paper.toml BRECCIA_PAPER_TOML)
+configure_file(${CMAKE_SOURCE_DIR}/lib/io/paper_toml.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_toml.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml)
+add_library(breccia_core STATIC ${BRECCIA_CORE_SOURCES} ${BRECCIA_AVX2_SOURCES} ${BRECCIA_AVX512_SOURCES}
+            ${CMAKE_BINARY_DIR}/generated/paper_toml.cpp)
 target_include_directories(breccia_core PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(breccia_core PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden)
 target_compile_definitions(breccia_core PUBLIC BRECCIA_VERSION_STRING="${PROJECT_VERSION}")

@@ -3,6 +3,8 @@
 // result is the same for any thread count (docs/determinism.md).
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "collide/broadphase.hpp"
 #include "collide/narrowphase.hpp"
@@ -348,6 +350,17 @@ void integrate(World& w) {
   }
 }
 
+// A diverging run must stop with a clear message, not feed NaN to the next
+// stage (the broad phase would size its grid from it).
+void check_finite(const World& w) {
+  const Bodies& b = w.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    if (!std::isfinite(b.x[i]) || !std::isfinite(b.y[i]) || !std::isfinite(b.w[i]))
+      throw std::runtime_error("simulation diverged at step " + std::to_string(w.step) + ": body " +
+                               std::to_string(i) + " has a non-finite position or velocity (dt too large for the "
+                               "stiffness? see check_time_step)");
+}
+
 void overlap_stats(World& w) {
   const Contacts& c = w.contacts;
   const Bodies& b = w.bodies;
@@ -407,6 +420,7 @@ void step_world(World& w) {
   gather_forces(w);
   // 10. integration
   integrate(w);
+  check_finite(w);
   // 11. walls: stresses, servo, motion
   update_walls(w);
   overlap_stats(w);

@@ -1,0 +1,169 @@
+#include "boundary/flexible.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "geom/trig.hpp"
+
+namespace breccia {
+namespace {
+
+Vec2 vertex_position(const Bodies& b, std::int32_t body, std::int32_t v) {
+  return Vec2{b.x[body], b.y[body]} + rotate(Rot{b.qc[body], b.qs[body]}, b.local[v]);
+}
+
+// Which body owns global vertex v (vbegin is increasing).
+std::int32_t owner(const Bodies& b, std::int32_t v) {
+  std::int32_t lo = 0, hi = static_cast<std::int32_t>(b.size()) - 1;
+  while (lo < hi) {
+    const std::int32_t mid = (lo + hi + 1) / 2;
+    if (b.vbegin[mid] <= v) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+}  // namespace
+
+AssemblyExtent assembly_extent(const World& w) {
+  const Bodies& b = w.bodies;
+  AssemblyExtent e;
+  double as = 0.0, ax = 0.0, ay = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    as += b.area[i];
+    ax += b.area[i] * b.x[i];
+    ay += b.area[i] * b.y[i];
+  }
+  if (!(as > 0.0)) return e;
+  e.centroid = {ax / as, ay / as};
+  double ixx = 0.0, iyy = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double dx = b.x[i] - e.centroid.x, dy = b.y[i] - e.centroid.y;
+    // A body's own second moments: from its vertices (the polygon formula
+    // about its centroid, in the world frame).
+    double jxx = 0.0, jyy = 0.0;
+    const std::int32_t v0 = b.vbegin[i], n = b.vcount[i];
+    const Rot q{b.qc[i], b.qs[i]};
+    for (std::int32_t k = 0; k < n; ++k) {
+      const Vec2 p0 = rotate(q, b.local[v0 + k]), p1 = rotate(q, b.local[v0 + (k + 1) % n]);
+      const double cr = cross(p0, p1);
+      jxx += (p0.x * p0.x + p0.x * p1.x + p1.x * p1.x) * cr;
+      jyy += (p0.y * p0.y + p0.y * p1.y + p1.y * p1.y) * cr;
+    }
+    ixx += b.area[i] * dx * dx + jxx / 12.0;
+    iyy += b.area[i] * dy * dy + jyy / 12.0;
+  }
+  e.width = 4.0 * std::sqrt(ixx / as);
+  e.height = 4.0 * std::sqrt(iyy / as);
+  e.area = std::numbers::pi * e.width * e.height / 4.0;
+  return e;
+}
+
+void detect_perimeter(FlexibleBoundary& fb, const World& w) {
+  const Bodies& b = w.bodies;
+  fb.vertex.clear();
+  fb.body.clear();
+  if (b.size() == 0) return;
+  if (fb.sectors <= 0) {
+    // About two sectors per perimeter particle: N^(1/2) particles span the
+    // perimeter of a round assembly, pi N^(1/2) of them around it.
+    fb.sectors = static_cast<int>(2.0 * std::numbers::pi * std::sqrt(static_cast<double>(b.size())));
+    if (fb.sectors < 8) fb.sectors = 8;
+  }
+  double ax = 0.0, ay = 0.0, at = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ax += b.area[i] * b.x[i];
+    ay += b.area[i] * b.y[i];
+    at += b.area[i];
+  }
+  const Vec2 c{ax / at, ay / at};
+  const int m = fb.sectors;
+  std::vector<double> best(m, -1.0);
+  std::vector<std::int32_t> pick(m, -1);
+  for (std::size_t i = 0; i < b.size(); ++i)
+    for (std::int32_t v = b.vbegin[i]; v < b.vbegin[i] + b.vcount[i]; ++v) {
+      const Vec2 p = vertex_position(b, static_cast<std::int32_t>(i), v) - c;
+      const double r2 = dot(p, p);
+      double phi = det_atan2(p.y, p.x);
+      if (phi < 0.0) phi += 2.0 * std::numbers::pi;
+      int s = static_cast<int>(phi / (2.0 * std::numbers::pi) * m);
+      if (s >= m) s = m - 1;
+      if (r2 > best[s]) {  // ties keep the lower vertex id: deterministic
+        best[s] = r2;
+        pick[s] = v;
+      }
+    }
+  for (int s = 0; s < m; ++s)
+    if (pick[s] >= 0) {
+      fb.vertex.push_back(pick[s]);
+      fb.body.push_back(owner(b, pick[s]));
+    }
+}
+
+void boundary_geometry(FlexibleBoundary& fb, const World& w) {
+  const Bodies& b = w.bodies;
+  const std::size_t n = fb.vertex.size();
+  fb.area = 0.0;
+  if (n < 3) return;
+  std::vector<Vec2> p(n);
+  for (std::size_t k = 0; k < n; ++k) p[k] = vertex_position(b, fb.body[k], fb.vertex[k]);
+  // Shoelace area, centroid and second moments about the first vertex, then
+  // shifted to the centroid.
+  const Vec2 o = p[0];
+  double a2 = 0.0, cx = 0.0, cy = 0.0, ixx = 0.0, iyy = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 q0 = p[k] - o, q1 = p[(k + 1) % n] - o;
+    const double cr = cross(q0, q1);
+    a2 += cr;
+    cx += (q0.x + q1.x) * cr;
+    cy += (q0.y + q1.y) * cr;
+    iyy += (q0.y * q0.y + q0.y * q1.y + q1.y * q1.y) * cr;  // integral of y^2
+    ixx += (q0.x * q0.x + q0.x * q1.x + q1.x * q1.x) * cr;  // integral of x^2
+  }
+  const double area = 0.5 * a2;
+  if (!(area > 0.0)) return;
+  const Vec2 cen{cx / (3.0 * a2), cy / (3.0 * a2)};
+  const double jx = ixx / 12.0 - area * cen.x * cen.x;
+  const double jy = iyy / 12.0 - area * cen.y * cen.y;
+  fb.area = area;
+  fb.centroid = o + cen;
+  fb.width = 4.0 * std::sqrt(jx / area);
+  fb.height = 4.0 * std::sqrt(jy / area);
+}
+
+void apply_boundary_loads(FlexibleBoundary& fb, World& w) {
+  Bodies& b = w.bodies;
+  std::fill(b.ex.begin(), b.ex.end(), 0.0);
+  std::fill(b.ey.begin(), b.ey.end(), 0.0);
+  std::fill(b.et.begin(), b.et.end(), 0.0);
+  boundary_geometry(fb, w);
+  const std::size_t n = fb.vertex.size();
+  fb.sxx_applied = fb.syy_applied = 0.0;
+  if (n < 3 || !(fb.area > 0.0)) return;
+  std::vector<Vec2> p(n), f(n, Vec2{});
+  for (std::size_t k = 0; k < n; ++k) p[k] = vertex_position(b, fb.body[k], fb.vertex[k]);
+  // Edge k -> k+1 (counter-clockwise) has outward normal-length (dy, -dx); the
+  // traction of a compressive stress pushes inward: F = -sigma . (n l), half
+  // to each end.
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t k1 = (k + 1) % n;
+    const Vec2 d = p[k1] - p[k];
+    const Vec2 nl{d.y, -d.x};
+    const Vec2 force{-(fb.sxx * nl.x), -(fb.syy * nl.y)};
+    f[k] = f[k] + 0.5 * force;
+    f[k1] = f[k1] + 0.5 * force;
+  }
+  double sxx = 0.0, syy = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t i = fb.body[k];
+    b.ex[i] += f[k].x;
+    b.ey[i] += f[k].y;
+    b.et[i] += cross(p[k] - Vec2{b.x[i], b.y[i]}, f[k]);
+    sxx -= f[k].x * (p[k].x - fb.centroid.x);
+    syy -= f[k].y * (p[k].y - fb.centroid.y);
+  }
+  fb.sxx_applied = sxx / fb.area;
+  fb.syy_applied = syy / fb.area;
+}
+
+}  // namespace breccia

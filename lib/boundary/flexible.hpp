@@ -1,0 +1,53 @@
+// The flexible stress-controlled boundary of DISC/POLY (docs/model.md section
+// 5): the particles on the assembly's perimeter carry the forces of a target
+// boundary stress, F = -sigma . n l over the boundary polygon's edges, so the
+// sample's outline is free to deform. The perimeter is re-detected as the
+// assembly deforms.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "step/world.hpp"
+
+namespace breccia {
+
+struct FlexibleBoundary {
+  // Persistent (checkpointed) state.
+  int sectors = 0;                  ///< angular sectors used to find the perimeter
+  std::vector<std::int32_t> vertex; ///< global vertex ids (into Bodies::local) of the perimeter, CCW
+  std::vector<std::int32_t> body;   ///< owning body of each perimeter vertex
+  double sxx = 0.0, syy = 0.0;      ///< target boundary stress, Pa, compression +
+  // Geometry of the boundary polygon at the last apply (derived, m, m^2).
+  double area = 0.0;
+  /// Effective extent 4 sqrt(I/A) from the second moments about the centroid
+  /// (the axes of an ellipse of the same moments), m.
+  double width = 0.0, height = 0.0;
+  Vec2 centroid;
+  double sxx_applied = 0.0, syy_applied = 0.0;  ///< boundary stress from the applied forces, Pa
+};
+
+/// The assembly's extent from the second moments of its solid area about the
+/// area centroid (every body's own moment included): the axes of the ellipse
+/// of the same moments, width = 4 sqrt(Ixx / As), height = 4 sqrt(Iyy / As),
+/// area = pi width height / 4. Unlike the perimeter polygon it changes
+/// continuously as grains move, so strains and the axial servo use it.
+struct AssemblyExtent {
+  double width = 0.0, height = 0.0, area = 0.0;  ///< m, m, m^2
+  Vec2 centroid;
+};
+AssemblyExtent assembly_extent(const World& w);
+
+/// Finds the perimeter of the assembly: for each of `sectors` equal angular
+/// sectors about the area centroid of the bodies, the vertex farthest from it;
+/// the polygon through them in angular order is the boundary. Deterministic.
+void detect_perimeter(FlexibleBoundary& fb, const World& w);
+
+/// Writes the boundary forces into bodies.ex/ey/et (zeroing every other body)
+/// from the current positions, and updates the geometry fields.
+void apply_boundary_loads(FlexibleBoundary& fb, World& w);
+
+/// Geometry of the polygon through the perimeter vertices at the current
+/// positions, without applying anything.
+void boundary_geometry(FlexibleBoundary& fb, const World& w);
+
+}  // namespace breccia

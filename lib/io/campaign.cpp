@@ -1,0 +1,266 @@
+#include "io/campaign.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numbers>
+#include <thread>
+#include <unistd.h>
+
+#include "geom/polygon.hpp"
+#include "io/checkpoint.hpp"
+#include "io/protocol_blob.hpp"
+#include "io/state_hash.hpp"
+#include "measure/fragments.hpp"
+#include "measure/grading.hpp"
+
+namespace fs = std::filesystem;
+
+namespace breccia {
+namespace {
+
+double deg(double sin_phi) { return std::asin(std::clamp(sin_phi, -1.0, 1.0)) * 180.0 / std::numbers::pi; }
+
+// Grading by fragment (equivalent diameter, area) on log-spaced sieves.
+GradingCurve fragment_grading(const World& w, std::span<const double> sieves) {
+  const Fragments fr = world_fragments(w);
+  const auto area = fragment_areas(fr, w.bodies.area);
+  std::vector<GradingItem> items;
+  for (const double a : area) items.push_back({equivalent_diameter(a), a});
+  return grading_curve(items, sieves);
+}
+
+void write_breaks(const World& w, const std::string& path) {
+  std::ofstream f(path);
+  f << "step,time_s,bond,base,body_i,body_j,mode,sigma_tension_pa,sigma_compression_pa,tau_pa,sigma_n_pa\n";
+  static const char* mode[] = {"none", "tension", "compression", "shear"};
+  char buf[512];
+  for (const auto& e : w.breaks) {
+    std::snprintf(buf, sizeof buf, "%lld,%.9g,%d,%d,%d,%d,%s,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(e.step),
+                  e.time, e.bond, e.base, e.i, e.j, mode[static_cast<int>(e.mode) & 3], e.sigma_tension,
+                  e.sigma_compression, e.tau, e.sigma_n);
+    f << buf;
+  }
+}
+
+void write_summary(const TestResult& r, const std::string& path) {
+  std::ofstream f(path);
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "{\n  \"series\": \"%c\",\n  \"sigma3_mpa\": %g,\n  \"phi_peak_deg\": %.6g,\n"
+                "  \"axial_strain_at_peak\": %.6g,\n  \"phi_residual_deg\": %.6g,\n  \"paper_phi_deg\": %.6g,\n"
+                "  \"bonds_broken_pct\": %.6g,\n  \"particles_broken_pct\": %.6g,\n"
+                "  \"volumetric_strain_final\": %.6g,\n  \"max_dilation\": %.6g,\n  \"z_initial\": %.6g,\n"
+                "  \"z_final\": %.6g,\n  \"marsal_bg_pct\": %.6g,\n  \"hardin_br\": %.6g,\n"
+                "  \"max_overlap_rel\": %.6g,\n  \"bodies\": %d,\n  \"bonds\": %d,\n  \"breaks\": %d,\n"
+                "  \"steps\": %lld,\n  \"compaction_steps\": %lld,\n  \"wall_seconds\": %.3f,\n"
+                "  \"state_hash\": \"%s\",\n  \"error\": \"%s\"\n}\n",
+                r.series, r.sigma3_mpa, r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg,
+                paper_phi_deg(r.series, r.sigma3_mpa), r.bonds_broken_pct, r.particles_broken_pct,
+                r.volumetric_strain_final, r.max_dilation, r.z_initial, r.z_final, r.marsal_bg, r.hardin_br,
+                r.max_overlap_rel, r.bodies, r.bonds, r.breaks, static_cast<long long>(r.steps),
+                static_cast<long long>(r.compaction_steps), r.wall_seconds, r.state_hash.c_str(), r.error.c_str());
+  f << buf;
+}
+
+}  // namespace
+
+double paper_phi_deg(char series, double s3) {
+  static const double p[4] = {0.5, 1.0, 2.0, 4.0};
+  static const double a[4] = {37.6, 36.2, 34.8, 33.4};
+  static const double b[4] = {35.0, 27.4, 26.7, 26.1};
+  for (int k = 0; k < 4; ++k)
+    if (std::fabs(s3 - p[k]) < 1e-9) return series == 'B' ? b[k] : a[k];
+  return std::nan("");
+}
+
+TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
+                    std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  TestResult r;
+  r.dir = dir;
+  fs::create_directories(dir);
+  BiaxialSpec s = spec;
+  s.step.threads = threads;
+  BiaxialTest test(s);
+  World& w = test.world();
+  r.bodies = static_cast<int>(w.bodies.size());
+  r.bonds = static_cast<int>(w.bonds.size());
+  std::ofstream curves(dir + "/curves.csv");
+  curves << sample_csv_header() << "\n";
+  // Every 0.1 % of axial strain in shear; every 500 steps in compaction.
+  const std::int64_t shear_every =
+      s.output_every > 0 ? s.output_every
+                         : std::max<std::int64_t>(1, std::llround(0.001 / (s.shear.strain_rate * s.step.dt)));
+  const std::int64_t comp_every = s.output_every > 0 ? s.output_every : 500;
+  const auto sieves = log_spaced_sieves(0.25 * s.generation.d_min, 1.5 * s.generation.d_max, 16);
+  const GradingCurve before = fragment_grading(w, sieves);
+  double best = -1.0, sum_res = 0.0, max_dil = 0.0, last_vol = 0.0;
+  int n_res = 0;
+  bool first_shear = true;
+  auto blob = [&] { return encode_protocol({test.spec(), test.state(), shear}); };
+  while (test.state().stage != Stage::done) {
+    const Stage st = test.state().stage;
+    if (st == Stage::shear && !shear) break;
+    const std::int64_t every = st == Stage::shear ? shear_every : comp_every;
+    if (test.state().stage_steps % every == 0) {
+      const Sample smp = test.sample();
+      curves << sample_csv_row(smp) << "\n";
+      if (st == Stage::shear) {
+        if (first_shear) {
+          r.z_initial = smp.z;
+          first_shear = false;
+        }
+        const double e = smp.geom.axial_strain;
+        if (smp.sin_phi_boundary > best) {
+          best = smp.sin_phi_boundary;
+          r.axial_strain_at_peak = e;
+        }
+        if (e >= 0.9 * s.shear.final_strain) {
+          sum_res += smp.sin_phi_boundary;
+          ++n_res;
+        }
+        max_dil = std::min(max_dil, smp.geom.volumetric_strain);
+        last_vol = smp.geom.volumetric_strain;
+        r.z_final = smp.z;
+      }
+      if (on_progress) on_progress(st, test.progress());
+    }
+    if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0)
+      save_checkpoint(dir + "/checkpoint.brc", w, blob());
+    test.step();
+    if (st == Stage::compaction && test.state().stage != Stage::compaction) r.compaction_steps = w.step;
+  }
+  {
+    const Sample smp = test.sample();
+    curves << sample_csv_row(smp) << "\n";
+    r.bonds_broken_pct = smp.bonds_broken_pct;
+    r.particles_broken_pct = smp.particles_broken_pct;
+    r.max_overlap_rel = smp.max_overlap_rel;
+  }
+  curves.close();
+  const GradingCurve after = fragment_grading(w, sieves);
+  r.marsal_bg = marsal_bg(before, after);
+  r.hardin_br = hardin_br(before, after, sieves.front() * 1.0001);
+  r.phi_peak_deg = best >= 0.0 ? deg(best) : 0.0;
+  r.phi_residual_deg = n_res ? deg(sum_res / n_res) : r.phi_peak_deg;
+  r.volumetric_strain_final = last_vol;
+  r.max_dilation = max_dil;
+  r.breaks = static_cast<int>(w.breaks.size());
+  r.steps = w.step;
+  r.state_hash = hash_hex(state_hash(w));
+  write_breaks(w, dir + "/breaks.csv");
+  save_checkpoint(dir + "/final.brc", w, blob());
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return r;
+}
+
+std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt) {
+  struct Job {
+    char series;
+    double sigma3;
+    std::atomic<int> stage{0};
+    std::atomic<double> progress{0.0};
+    std::atomic<bool> done{false};
+  };
+  std::vector<std::unique_ptr<Job>> jobs;
+  for (const char se : sc.series)
+    for (const double s3 : sc.sigma3_mpa) {
+      auto j = std::make_unique<Job>();
+      j->series = se;
+      j->sigma3 = s3;
+      jobs.push_back(std::move(j));
+    }
+  std::vector<TestResult> results(jobs.size());
+  fs::create_directories(opt.out_dir);
+  std::atomic<std::size_t> next{0};
+  const int nthreads = std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < jobs.size();) {
+      Job& j = *jobs[k];
+      const BiaxialSpec spec = sc.test_spec(j.series, j.sigma3);
+      char name[64];
+      std::snprintf(name, sizeof name, "%c_%gMPa", j.series, j.sigma3);
+      try {
+        results[k] = run_test(spec, sc.shear, opt.out_dir + "/" + name, opt.threads,
+                              opt.checkpoint_every > 0 ? opt.checkpoint_every : sc.checkpoint_every,
+                              [&](Stage st, double p) {
+                                j.stage = static_cast<int>(st);
+                                j.progress = p;
+                              });
+      } catch (const std::exception& e) {
+        results[k].error = e.what();
+      }
+      results[k].series = j.series;
+      results[k].sigma3_mpa = j.sigma3;
+      j.done = true;
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min<int>(nthreads, static_cast<int>(jobs.size())); ++t) pool.emplace_back(worker);
+  if (opt.progress) {
+    // A live status line: each test's stage and progress, and the time left
+    // estimated from the mean progress so far.
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      double sum = 0.0;
+      int done = 0;
+      std::string line;
+      for (const auto& j : jobs) {
+        const double p = j->done ? 1.0 : (j->stage == 1 ? 0.1 + 0.9 * j->progress : 0.1 * j->progress);
+        sum += p;
+        done += j->done ? 1 : 0;
+        if (!j->done && (j->stage > 0 || j->progress > 0)) {
+          char b[64];
+          std::snprintf(b, sizeof b, " %c_%g:%s %.0f%%", j->series, j->sigma3, j->stage == 1 ? "shear" : "compact",
+                        100.0 * j->progress);
+          line += b;
+        }
+      }
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double frac = sum / static_cast<double>(jobs.size());
+      const double left = frac > 0.01 ? el * (1.0 - frac) / frac : 0.0;
+      std::fprintf(stderr, "\r\033[K[%d/%zu tests] %.0f s, ~%.0f s left |%s", done, jobs.size(), el, left,
+                   line.substr(0, 160).c_str());
+      std::fflush(stderr);
+      if (done == static_cast<int>(jobs.size())) break;
+    }
+    std::fprintf(stderr, "\n");
+  }
+  for (auto& t : pool) t.join();
+  write_table3(results, opt.out_dir);
+  return results;
+}
+
+void write_table3(const std::vector<TestResult>& results, const std::string& out_dir) {
+  std::ofstream csv(out_dir + "/table3.csv");
+  csv << "series,sigma3_mpa,phi_peak_deg,axial_strain_at_peak,phi_residual_deg,paper_phi_deg,bonds_broken_pct,"
+         "particles_broken_pct,volumetric_strain_final,max_overlap_rel,state_hash\n";
+  std::ofstream md(out_dir + "/table3.md");
+  md << "# Table 3: internal friction angle, breccia beside the paper\n\n"
+        "Peak friction angle phi = asin(max sin(phi_mob)) from the boundary stresses during shearing;\n"
+        "residual = mean over the last 10 % of the axial strain. Paper: seed/paper.txt, Table 3.\n\n"
+        "| series | sigma_3 (MPa) | phi peak (deg) | paper (deg) | difference (deg) | strain at peak | "
+        "phi residual (deg) | bonds broken (%) |\n|---|---|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (const auto& r : results) {
+    const double p = paper_phi_deg(r.series, r.sigma3_mpa);
+    std::snprintf(buf, sizeof buf, "%c,%g,%.3f,%.5f,%.3f,%.1f,%.3f,%.3f,%.6f,%.4f,%s\n", r.series, r.sigma3_mpa,
+                  r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg, p, r.bonds_broken_pct,
+                  r.particles_broken_pct, r.volumetric_strain_final, r.max_overlap_rel, r.state_hash.c_str());
+    csv << buf;
+    std::snprintf(buf, sizeof buf, "| %c | %g | %.1f | %.1f | %+.1f | %.3f | %.1f | %.2f |\n", r.series,
+                  r.sigma3_mpa, r.phi_peak_deg, p, r.phi_peak_deg - p, r.axial_strain_at_peak, r.phi_residual_deg,
+                  r.bonds_broken_pct);
+    md << buf;
+    if (!r.error.empty()) md << "\n> test " << r.series << " " << r.sigma3_mpa << " MPa failed: " << r.error << "\n";
+  }
+}
+
+}  // namespace breccia

@@ -1,0 +1,54 @@
+// Runs a campaign of biaxial tests (independent tests in parallel threads) and
+// writes its files: per test curves.csv, breaks.csv, summary.json, final.brc;
+// for the campaign table3.csv and table3.md beside the paper's values.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "io/scenario.hpp"
+#include "protocol/biaxial.hpp"
+
+namespace breccia {
+
+struct CampaignOptions {
+  std::string out_dir = "results/paper";
+  int jobs = 0;            ///< tests at once (0: the number of cores)
+  int threads = 1;         ///< OpenMP threads inside each test
+  bool progress = false;   ///< a live status line on stderr
+  std::string record_path; ///< run record of the first test ("" for none)
+  std::int64_t checkpoint_every = 0;
+};
+
+struct TestResult {
+  char series = 'A';
+  double sigma3_mpa = 0.0;
+  double phi_peak_deg = 0.0, axial_strain_at_peak = 0.0, phi_residual_deg = 0.0;
+  double bonds_broken_pct = 0.0, particles_broken_pct = 0.0;
+  double volumetric_strain_final = 0.0, max_dilation = 0.0;
+  double z_initial = 0.0, z_final = 0.0;
+  double marsal_bg = 0.0, hardin_br = 0.0;
+  double max_overlap_rel = 0.0;
+  std::int64_t steps = 0, compaction_steps = 0;
+  int bodies = 0, bonds = 0, breaks = 0;
+  double wall_seconds = 0.0;
+  std::string state_hash;
+  std::string dir;
+  std::string error;  ///< non-empty if the test failed
+};
+
+/// The paper's friction angle (Table 3), deg, or NaN when it has none.
+double paper_phi_deg(char series, double sigma3_mpa);
+
+/// Runs one test to the end, writing into `dir`. `on_progress(stage, fraction)`
+/// is called now and then (from the test's thread).
+TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
+                    std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress);
+
+/// Runs every test of the scenario; returns the results in (series, sigma3) order.
+std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt);
+
+/// table3.csv and table3.md.
+void write_table3(const std::vector<TestResult>& results, const std::string& out_dir);
+
+}  // namespace breccia

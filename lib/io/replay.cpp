@@ -1,0 +1,182 @@
+#include "io/replay.hpp"
+
+#include <cinttypes>
+#include <cstdio>
+#include <exception>
+
+#include "io/diff.hpp"
+#include "io/state_hash.hpp"
+
+namespace breccia {
+
+namespace {
+
+/// First array (in the recorded order) whose hash differs from the replayed one.
+std::string first_differing_array(const std::vector<NamedHash>& recorded, const std::vector<NamedHash>& replayed) {
+  for (std::size_t k = 0; k < recorded.size(); ++k) {
+    const NamedHash* mine = nullptr;
+    if (k < replayed.size() && replayed[k].name == recorded[k].name) {
+      mine = &replayed[k];
+    } else {
+      for (const auto& r : replayed)
+        if (r.name == recorded[k].name) mine = &r;
+    }
+    if (!mine || mine->hash != recorded[k].hash) return recorded[k].name;
+  }
+  return "(state hash only: the array lists differ)";
+}
+
+std::uint64_t combine(const std::vector<NamedHash>& hs) {
+  std::vector<std::uint64_t> v;
+  v.reserve(hs.size());
+  for (const auto& h : hs) v.push_back(h.hash);
+  return xxh3({reinterpret_cast<const std::uint8_t*>(v.data()), v.size() * sizeof(std::uint64_t)});
+}
+
+/// Fills index/values from a recorded state compared with the replayed one.
+void locate(ReplayResult& r, const World& recorded, const World& replayed, std::int64_t step) {
+  const WorldDiff d = diff_worlds(recorded, replayed);
+  const ArrayDiff* a = d.find(r.array);
+  if (!a || a->identical()) a = d.first_difference();
+  if (!a) return;
+  if (r.array.empty() || r.array[0] == '(') r.array = a->name;
+  if (a->name != r.array) r.array += " (at step " + std::to_string(step) + ": " + a->name + ")";
+  r.index = a->first_index;
+  r.index_step = step;
+  r.recorded_value = a->first_a;
+  r.replayed_value = a->first_b;
+}
+
+}  // namespace
+
+std::string ReplayResult::summary() const {
+  char buf[768];
+  if (identical) {
+    std::snprintf(buf, sizeof buf, "replay: bit-identical (%" PRId64 " hashes checked)", hashes_checked);
+    return buf;
+  }
+  if (diverged) {
+    std::string s = "replay: diverged at step " + std::to_string(divergent_step) + ": array " + array;
+    if (index >= 0) {
+      std::snprintf(buf, sizeof buf, ", index %" PRId64 "%s (recorded %.17g, replayed %.17g)", index,
+                    index_step != divergent_step ? (" at step " + std::to_string(index_step)).c_str() : "",
+                    recorded_value, replayed_value);
+      s += buf;
+    } else {
+      s += ", index unknown (no recorded checkpoint at or after that step)";
+    }
+    s += "; state hash recorded " + hash_hex(recorded_hash) + ", replayed " + hash_hex(replayed_hash);
+    return s;
+  }
+  return "replay: failed: " + error;
+}
+
+ReplayResult replay_record(const std::string& path, int from_checkpoint, const ApplyCall& apply_call,
+                           const ReplayStart& on_start) {
+  const RecordReader rec(path);
+  return replay_record(rec, from_checkpoint, apply_call, on_start);
+}
+
+ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const ApplyCall& apply_call,
+                           const ReplayStart& on_start) {
+  ReplayResult r;
+  r.from_checkpoint = from_checkpoint;
+  if (!rec.tail_error().empty())
+    r.record_warning = "record has a bad tail: " + rec.tail_error() + "; verified the " +
+                       std::to_string(rec.chunks().size()) + " complete chunks before it";
+  const auto cks = rec.checkpoint_chunks();
+  if (cks.empty()) {
+    r.error = "record holds no complete initial checkpoint";
+    return r;
+  }
+  if (from_checkpoint < 0 || static_cast<std::size_t>(from_checkpoint) >= cks.size()) {
+    r.error = "no embedded checkpoint " + std::to_string(from_checkpoint) + " (the record has " +
+              std::to_string(cks.size()) + ", numbered from 0 = initial)";
+    return r;
+  }
+  const auto& chunks = rec.chunks();
+  World w;
+  try {
+    LoadedCheckpoint start = rec.checkpoint(chunks[cks[from_checkpoint]]);
+    w = std::move(start.world);
+    if (on_start) on_start(w, start.protocol_blob);
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    return r;
+  }
+  r.start_step = w.step;
+  std::int64_t end_step = w.step;
+
+  auto checkpoint_at = [&](std::int64_t step) -> const ChunkRef* {
+    for (const auto& c : chunks)
+      if (c.type == ChunkType::checkpoint && c.step == step) return &c;
+    return nullptr;
+  };
+
+  bool locating = false;  // diverged, looking for a later checkpoint to name the index
+  try {
+    for (std::size_t k = cks[from_checkpoint] + 1; k < chunks.size(); ++k) {
+      const ChunkRef& c = chunks[k];
+      if (c.step < w.step) {
+        r.error = "chunk " + std::to_string(k) + " at step " + std::to_string(c.step) + " is behind the world (step " +
+                  std::to_string(w.step) + ")";
+        break;
+      }
+      step_world(w, c.step - w.step);
+      if (c.type == ChunkType::call) {
+        const CallChunk call = rec.call(c);
+        if (call.name == kCallStep) {
+          end_step = std::max(end_step, call.step + decode_step_args(call.args));
+        } else {
+          apply_call(w, call);
+          ++r.calls_applied;
+        }
+      } else if (c.type == ChunkType::hash && !locating) {
+        const HashChunk h = rec.hash(c);
+        const auto mine = array_hashes(w);
+        const std::uint64_t mh = combine(mine);
+        ++r.hashes_checked;
+        if (mh != h.state_hash) {
+          r.diverged = true;
+          r.divergent_step = c.step;
+          r.recorded_hash = h.state_hash;
+          r.replayed_hash = mh;
+          r.array = first_differing_array(h.arrays, mine);
+          if (const ChunkRef* ck = checkpoint_at(c.step)) {
+            locate(r, rec.checkpoint(*ck).world, w, c.step);
+            break;
+          }
+          locating = true;
+        }
+      } else if (c.type == ChunkType::checkpoint) {
+        if (locating) {
+          locate(r, rec.checkpoint(c).world, w, c.step);
+          break;
+        }
+        const CheckpointInfo info = rec.checkpoint_info(c);
+        const std::uint64_t mh = state_hash(w);
+        ++r.hashes_checked;
+        ++r.checkpoints_checked;
+        if (mh != info.state_hash) {
+          r.diverged = true;
+          r.divergent_step = c.step;
+          r.recorded_hash = info.state_hash;
+          r.replayed_hash = mh;
+          locate(r, rec.checkpoint(c).world, w, c.step);
+          break;
+        }
+      } else if (c.type == ChunkType::end) {
+        end_step = std::max(end_step, c.step);
+      }
+      end_step = std::max(end_step, c.step);
+    }
+    if (!r.diverged && r.error.empty() && w.step < end_step) step_world(w, end_step - w.step);
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  }
+  r.end_step = w.step;
+  r.identical = !r.diverged && r.error.empty();
+  return r;
+}
+
+}  // namespace breccia

@@ -1,0 +1,18 @@
+// Generation stage: N angular base particles placed without overlap in a
+// circle (or a box), split into bonded sub-particles for series B
+// (docs/model.md sections 1 and 5).
+#pragma once
+#include "protocol/spec.hpp"
+#include "step/world.hpp"
+
+namespace breccia {
+
+/// Builds the world of a test: materials, particles, and walls when the
+/// boundary is BoundaryKind::walls. Throws std::invalid_argument naming the
+/// bad parameter.
+World build_assembly(const BiaxialSpec& spec);
+
+/// Throws std::invalid_argument for a parameter out of its range.
+void validate_spec(const BiaxialSpec& spec);
+
+}  // namespace breccia

@@ -1,0 +1,201 @@
+#include "protocol/biaxial.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "protocol/assembly.hpp"
+#include "step/walls.hpp"
+
+namespace breccia {
+namespace {
+
+enum WallId { kBottom = 0, kRight = 1, kTop = 2, kLeft = 3 };
+
+// Mean |net force| over free bodies divided by the mean contact normal force:
+// the usual quasi-static criterion.
+double unbalanced_ratio(const World& w) {
+  const Bodies& b = w.bodies;
+  double sf = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) sf += std::sqrt(b.fx[i] * b.fx[i] + b.fy[i] * b.fy[i]);
+  double sc = 0.0;
+  std::size_t nc = 0;
+  for (std::size_t k = 0; k < w.contacts.size(); ++k)
+    if (w.contacts.fn[k] > 0.0) {
+      sc += w.contacts.fn[k];
+      ++nc;
+    }
+  for (std::size_t k = 0; k < w.wall_contacts.size(); ++k) {
+    sc += w.wall_contacts.fn[k];
+    ++nc;
+  }
+  if (nc == 0 || b.size() == 0) return 1.0;
+  return (sf / static_cast<double>(b.size())) / (sc / static_cast<double>(nc));
+}
+
+}  // namespace
+
+const char* stage_name(Stage s) {
+  switch (s) {
+    case Stage::compaction: return "compaction";
+    case Stage::shear: return "shear";
+    case Stage::done: return "done";
+  }
+  return "?";
+}
+
+BiaxialTest::BiaxialTest(const BiaxialSpec& spec) : spec_(spec), world_(build_assembly(spec)) {
+  begin_compaction();
+}
+
+BiaxialTest::BiaxialTest(const BiaxialSpec& spec, World world, const BiaxialState& state)
+    : spec_(spec), world_(std::move(world)), state_(state) {}
+
+void BiaxialTest::begin_compaction() {
+  state_.stage = Stage::compaction;
+  state_.stage_steps = 0;
+  const double s3 = spec_.compaction.sigma3;
+  if (spec_.boundary.kind == BoundaryKind::walls) {
+    for (Wall& q : world_.walls) {
+      q.mode = WallMode::stress;
+      q.target_stress = s3;
+    }
+  } else {
+    state_.flex.sectors = spec_.boundary.perimeter_sectors;
+    state_.flex.sxx = state_.flex.syy = s3;
+    detect_perimeter(state_.flex, world_);
+  }
+}
+
+void BiaxialTest::begin_shear() {
+  state_.stage = Stage::shear;
+  state_.stage_steps = 0;
+  state_.t0 = world_.time;
+  const SampleGeometry g = geometry();
+  state_.h0 = g.height;
+  state_.w0 = g.width;
+  state_.a0 = g.area;
+  state_.servo_error = 0.0;
+  if (spec_.boundary.kind == BoundaryKind::walls) {
+    // Platens close at a constant speed: engineering strain rate = rate.
+    const double v = 0.5 * spec_.shear.strain_rate * state_.h0;
+    for (const int k : {kBottom, kTop}) {
+      world_.walls[k].mode = WallMode::velocity;
+      world_.walls[k].velocity = v;
+    }
+  }
+}
+
+double BiaxialTest::axial_strain() const {
+  if (state_.stage == Stage::compaction || state_.h0 <= 0.0) return 0.0;
+  return (state_.h0 - geometry().height) / state_.h0;
+}
+
+SampleGeometry BiaxialTest::geometry() const {
+  SampleGeometry g;
+  g.stage = static_cast<int>(state_.stage);
+  g.unbalanced = state_.unbalanced;
+  if (spec_.boundary.kind == BoundaryKind::walls) {
+    const auto& wl = world_.walls;
+    const double x0 = wl[kLeft].offset, x1 = -wl[kRight].offset;
+    const double y0 = wl[kBottom].offset, y1 = -wl[kTop].offset;
+    g.width = x1 - x0;
+    g.height = y1 - y0;
+    g.area = g.width * g.height;
+    g.sxx_boundary = 0.5 * (wl[kLeft].stress + wl[kRight].stress);
+    g.syy_boundary = 0.5 * (wl[kBottom].stress + wl[kTop].stress);
+  } else {
+    const AssemblyExtent e = assembly_extent(world_);
+    g.width = e.width;
+    g.height = e.height;
+    g.area = e.area;
+    // The stress the boundary applies (its forces are sigma . n l exactly).
+    g.sxx_boundary = state_.flex.sxx;
+    g.syy_boundary = state_.flex.syy;
+  }
+  if (state_.stage != Stage::compaction && state_.h0 > 0.0) {
+    g.axial_strain = (state_.h0 - g.height) / state_.h0;
+    g.volumetric_strain = (state_.a0 - g.area) / state_.a0;
+  }
+  return g;
+}
+
+bool BiaxialTest::compaction_done() {
+  const auto& c = spec_.compaction;
+  if (state_.stage_steps >= c.max_steps) return true;
+  if (state_.stage_steps < c.min_steps || state_.stage_steps % 100 != 0) return false;
+  state_.unbalanced = unbalanced_ratio(world_);
+  if (state_.unbalanced > c.balance) return false;
+  const double s3 = c.sigma3;
+  if (spec_.boundary.kind == BoundaryKind::walls) {
+    for (const Wall& q : world_.walls)
+      if (std::fabs(q.stress - s3) > c.tolerance * s3) return false;
+    return true;
+  }
+  // Flexible: the applied stress is sigma3 once the ramp is over, so balance
+  // is the criterion.
+  return std::fabs(state_.flex.sxx - s3) <= c.tolerance * s3;
+}
+
+void BiaxialTest::control_before_step() {
+  if (spec_.boundary.kind != BoundaryKind::flexible) return;
+  FlexibleBoundary& f = state_.flex;
+  const std::int64_t every = spec_.boundary.redetect_every > 0 ? spec_.boundary.redetect_every
+                              : state_.stage == Stage::compaction ? 50 : 200;
+  if (state_.stage_steps % every == 0) detect_perimeter(f, world_);
+  if (state_.stage == Stage::compaction) {
+    // Ramp the confining stress over the first min_steps: a loose assembly
+    // under the full stress would drive its perimeter grains into the gaps at
+    // the terminal speed sigma3 / (rho d c_t), tens of m/s.
+    const double ramp = static_cast<double>(std::max<std::int64_t>(1, spec_.compaction.min_steps));
+    const double s3 = spec_.compaction.sigma3 * std::min(1.0, static_cast<double>(state_.stage_steps + 1) / ramp);
+    f.sxx = f.syy = s3;
+  }
+  if (state_.stage == Stage::shear) {
+    // Axial servo: a velocity-form PI controller on the axial strain. G turns a
+    // strain error into stress (the assembly's stiffness scale kn / 1 m).
+    const double target = spec_.shear.strain_rate * (world_.time - state_.t0);
+    const double eps = (state_.h0 - assembly_extent(world_).height) / state_.h0;
+    const double e = target - eps;
+    const double g = world_.materials[0].kn;  // Pa per unit strain
+    const double tau = 0.02;                   // s: integral time
+    f.syy += g * ((e - state_.servo_error) + world_.config.dt / tau * e);
+    if (f.syy < 0.0) f.syy = 0.0;
+    state_.servo_error = e;
+  }
+  apply_boundary_loads(f, world_);
+}
+
+void BiaxialTest::step() {
+  if (state_.stage == Stage::done) return;
+  control_before_step();
+  step_world(world_);
+  ++state_.stage_steps;
+  if (state_.stage == Stage::compaction) {
+    if (compaction_done()) begin_shear();
+  } else if (state_.stage == Stage::shear) {
+    if (axial_strain() >= spec_.shear.final_strain) state_.stage = Stage::done;
+  }
+}
+
+std::int64_t BiaxialTest::run_stage(std::int64_t max_steps) {
+  const Stage s = state_.stage;
+  std::int64_t n = 0;
+  while (state_.stage == s && s != Stage::done && n < max_steps) {
+    step();
+    ++n;
+  }
+  return n;
+}
+
+double BiaxialTest::progress() const {
+  switch (state_.stage) {
+    case Stage::compaction:
+      return std::min(1.0, static_cast<double>(state_.stage_steps) /
+                               static_cast<double>(std::max<std::int64_t>(1, spec_.compaction.max_steps)));
+    case Stage::shear: return std::clamp(axial_strain() / spec_.shear.final_strain, 0.0, 1.0);
+    case Stage::done: return 1.0;
+  }
+  return 0.0;
+}
+
+}  // namespace breccia

@@ -1,0 +1,75 @@
+// What a biaxial test is: every parameter of generation, material, breakage,
+// boundary and stages (docs/model.md section 5). Defaults are the paper's
+// series A; series_b() switches on breakage with the paper's series B values.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "state/bonds.hpp"
+#include "state/material.hpp"
+#include "step/config.hpp"
+
+namespace breccia {
+
+enum class BoundaryKind : std::uint8_t { flexible = 0, walls = 1 };
+enum class SplitMethod : std::uint8_t { voronoi = 0, chords = 1 };
+enum class Region : std::uint8_t { circle = 0, box = 1 };
+
+struct GenerationSpec {
+  int count = 500;              ///< base particles
+  int min_vertices = 5, max_vertices = 8;
+  double d_min = 0.20, d_max = 0.40;  ///< equivalent diameter range, m (docs/model.md)
+  bool log_uniform = false;
+  Region region = Region::circle;
+  std::uint64_t seed = 1;
+};
+
+struct BreakageSpec {
+  bool enabled = false;
+  SplitMethod method = SplitMethod::voronoi;
+  int k_min = 2, k_max = 4;     ///< sub-particles per base particle, uniform (mean 3)
+  double lambda = 2.0;          ///< bond stiffness Kn Lb = lambda kn (docs/model.md section 3)
+  double min_edge_fraction = 0.05;
+  BondStrength strength;        ///< Table 2 of the paper
+};
+
+struct BoundarySpec {
+  BoundaryKind kind = BoundaryKind::flexible;
+  double wall_friction = 0.0;   ///< rigid-wall friction (walls only)
+  double servo_alpha = 0.05;    ///< fraction of the stress error closed per step
+  double max_wall_speed = 2.0;  ///< m/s
+  int perimeter_sectors = 0;    ///< flexible: angular sectors (0: from the particle count)
+  int redetect_every = 0;       ///< flexible: steps between perimeter detections (0: 50 in compaction, 200 in shear)
+};
+
+struct CompactionSpec {
+  double sigma3 = 1.0e6;        ///< confining pressure, Pa
+  double tolerance = 0.01;      ///< relative stress error to accept
+  double balance = 0.01;        ///< mean unbalanced force / mean contact force to accept
+  std::int64_t min_steps = 2000;
+  std::int64_t max_steps = 200000;
+};
+
+struct ShearSpec {
+  double strain_rate = 0.005;   ///< axial strain rate, 1/s (compression +)
+  double final_strain = 0.20;   ///< axial strain at the end
+};
+
+struct BiaxialSpec {
+  std::string name = "test";
+  Material material;            ///< kn = ks = 2e7 N/m, mu = 0.5, rho = 2500
+  StepConfig step;              ///< dt and damping; series A by default
+  GenerationSpec generation;
+  BreakageSpec breakage;
+  BoundarySpec boundary;
+  CompactionSpec compaction;
+  ShearSpec shear;
+  std::int64_t output_every = 0;  ///< steps between samples (0: every 0.1 % strain)
+
+  BiaxialSpec();
+};
+
+/// The paper's series: 'A' (no breakage, Table 1) or 'B' (breakage, Table 2).
+BiaxialSpec paper_spec(char series, double sigma3_pa);
+
+}  // namespace breccia

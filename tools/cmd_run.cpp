@@ -1,0 +1,72 @@
+// breccia run [SCENARIO.toml]: a campaign of biaxial tests; with no scenario,
+// the paper's campaign embedded in the program.
+#include <cstdio>
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "io/campaign.hpp"
+#include "io/scenario.hpp"
+
+namespace breccia::cli {
+
+void add_run(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("run", "run a scenario (default: the paper's campaign)");
+  struct Opts {
+    std::string scenario, out = "results/paper", record, simd = "auto";
+    int threads = 1, jobs = 0;
+    std::vector<std::string> series;
+    std::vector<double> sigma3;
+    bool quick = false;
+    std::int64_t checkpoint_every = 0;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("scenario", o->scenario, "scenario TOML file (default: embedded examples/paper.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "output folder")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "OpenMP threads per test")->check(CLI::Range(1, 256));
+  cmd->add_option("--jobs", o->jobs, "tests run at once (default: cores)")->check(CLI::Range(0, 256));
+  cmd->add_option("--series", o->series, "series to run: A, B (repeatable)")->check(CLI::IsMember({"A", "B"}));
+  cmd->add_option("--sigma3", o->sigma3, "confining pressure in MPa (repeatable)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign (~30 s)");
+  cmd->add_option("--record", o->record, "write a run record of the run");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
+  cmd->callback([o, &exit_code] {
+    Scenario sc = o->scenario.empty() ? paper_scenario() : load_scenario(o->scenario);
+    if (o->quick) sc = quick_scenario(sc);
+    if (!o->series.empty()) {
+      sc.series.clear();
+      for (const auto& s : o->series) sc.series.push_back(s[0]);
+    }
+    if (!o->sigma3.empty()) sc.sigma3_mpa = o->sigma3;
+    const SimdLevel simd = o->simd == "scalar" ? SimdLevel::scalar : o->simd == "avx2" ? SimdLevel::avx2
+                         : o->simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
+    sc.series_a.step.simd = sc.series_b.step.simd = simd;
+    CampaignOptions opt;
+    opt.out_dir = o->out;
+    opt.jobs = o->jobs;
+    opt.threads = o->threads;
+    opt.progress = isatty(STDERR_FILENO);
+    opt.record_path = o->record;
+    opt.checkpoint_every = o->checkpoint_every;
+    const auto res = run_campaign(sc, opt);
+    int failed = 0;
+    for (const auto& r : res) {
+      if (!r.error.empty()) {
+        std::fprintf(stderr, "breccia: test %c %g MPa failed: %s\n", r.series, r.sigma3_mpa, r.error.c_str());
+        ++failed;
+        continue;
+      }
+      std::printf("%c_%gMPa: phi_peak=%.2f deg (paper %.1f) at strain %.4f, bonds broken %.2f %%, %lld steps, %.1f s, "
+                  "state_hash=%s\n",
+                  r.series, r.sigma3_mpa, r.phi_peak_deg, paper_phi_deg(r.series, r.sigma3_mpa),
+                  r.axial_strain_at_peak, r.bonds_broken_pct, static_cast<long long>(r.steps), r.wall_seconds,
+                  r.state_hash.c_str());
+    }
+    std::printf("results: %s/table3.md, %s/table3.csv\n", o->out.c_str(), o->out.c_str());
+    if (res.size() == 1 && res[0].error.empty()) std::printf("state_hash=%s\n", res[0].state_hash.c_str());
+    exit_code = failed ? 1 : 0;
+  });
+}
+
+}  // namespace breccia::cli
