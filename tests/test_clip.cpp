@@ -144,8 +144,9 @@ bool overlap(const Poly& a, const Poly& b, Overlap& o) {
 }  // namespace
 
 // Tolerances. Both exact methods are sums of O(32) products of coordinates of
-// size ~ size, so their area agrees to ~1e-14 size^2; 1e-12 size^2 leaves
-// margin for ill-conditioned crossings of nearly parallel edges. The first
+// size ~ size, so their area agrees to a few ulp of size^2 (measured: 4e-16
+// size^2 over these pairs); 1e-12 size^2 leaves margin for ill-conditioned
+// crossings of nearly parallel edges and still catches a 1e-11 relative error. The first
 // moment (area x centroid) is held to 1e-12 size^3 for the same reason, which
 // keeps the centroid test meaningful for sliver overlaps.
 TEST_CASE("overlap_convex against the hull of candidate vertices and grid sampling") {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -286,6 +287,17 @@ std::uint64_t hash_polys(const std::vector<std::vector<Vec2>>& ps) {
   return h;
 }
 }  // namespace
+
+TEST_CASE("random_angular_polygon rejects bad arguments") {
+  Rng rng{1, 0};
+  CHECK_THROWS_AS(random_angular_polygon(rng, 2, 8, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(random_angular_polygon(rng, 5, 17, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(random_angular_polygon(rng, 8, 5, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(random_angular_polygon(rng, 5, 8, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(random_angular_polygon(rng, 5, 8, std::nan("")), std::invalid_argument);
+  CHECK_THROWS_AS(sample_diameter(rng, Gradation{2.0, 1.0, false}), std::invalid_argument);
+  CHECK_THROWS_AS(sample_diameter(rng, Gradation{0.0, 1.0, true}), std::invalid_argument);
+}
 
 TEST_CASE("random_angular_polygon is deterministic") {
   auto make = [](std::uint64_t seed) {

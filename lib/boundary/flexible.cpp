@@ -1,5 +1,6 @@
 #include "boundary/flexible.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -93,11 +94,31 @@ void detect_perimeter(FlexibleBoundary& fb, const World& w) {
         pick[s] = v;
       }
     }
-  for (int s = 0; s < m; ++s)
-    if (pick[s] >= 0) {
-      fb.vertex.push_back(pick[s]);
-      fb.body.push_back(owner(b, pick[s]));
-    }
+  // One entry per body, ordered by the angle of its centroid (a body chosen by
+  // two sectors appears once).
+  std::vector<std::pair<double, std::int32_t>> chosen;
+  std::vector<std::int32_t> chosen_vertex;
+  for (int s = 0; s < m; ++s) {
+    if (pick[s] < 0) continue;
+    const std::int32_t i = owner(b, pick[s]);
+    bool seen = false;
+    for (const auto& q : chosen) seen = seen || q.second == i;
+    if (seen) continue;
+    double phi = det_atan2(b.y[i] - c.y, b.x[i] - c.x);
+    if (phi < 0.0) phi += 2.0 * std::numbers::pi;
+    chosen.emplace_back(phi, i);
+    chosen_vertex.push_back(pick[s]);
+  }
+  std::vector<std::size_t> order(chosen.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t z) {
+    return chosen[a].first != chosen[z].first ? chosen[a].first < chosen[z].first
+                                              : chosen[a].second < chosen[z].second;
+  });
+  for (const std::size_t k : order) {
+    fb.body.push_back(chosen[k].second);
+    fb.vertex.push_back(chosen_vertex[k]);
+  }
 }
 
 void boundary_geometry(FlexibleBoundary& fb, const World& w) {
@@ -106,7 +127,7 @@ void boundary_geometry(FlexibleBoundary& fb, const World& w) {
   fb.area = 0.0;
   if (n < 3) return;
   std::vector<Vec2> p(n);
-  for (std::size_t k = 0; k < n; ++k) p[k] = vertex_position(b, fb.body[k], fb.vertex[k]);
+  for (std::size_t k = 0; k < n; ++k) p[k] = {b.x[fb.body[k]], b.y[fb.body[k]]};
   // Shoelace area, centroid and second moments about the first vertex, then
   // shifted to the centroid.
   const Vec2 o = p[0];
@@ -141,7 +162,7 @@ void apply_boundary_loads(FlexibleBoundary& fb, World& w) {
   fb.sxx_applied = fb.syy_applied = 0.0;
   if (n < 3 || !(fb.area > 0.0)) return;
   std::vector<Vec2> p(n), f(n, Vec2{});
-  for (std::size_t k = 0; k < n; ++k) p[k] = vertex_position(b, fb.body[k], fb.vertex[k]);
+  for (std::size_t k = 0; k < n; ++k) p[k] = {b.x[fb.body[k]], b.y[fb.body[k]]};
   // Edge k -> k+1 (counter-clockwise) has outward normal-length (dy, -dx); the
   // traction of a compressive stress pushes inward: F = -sigma . (n l), half
   // to each end.
@@ -158,7 +179,6 @@ void apply_boundary_loads(FlexibleBoundary& fb, World& w) {
     const std::int32_t i = fb.body[k];
     b.ex[i] += f[k].x;
     b.ey[i] += f[k].y;
-    b.et[i] += cross(p[k] - Vec2{b.x[i], b.y[i]}, f[k]);
     sxx -= f[k].x * (p[k].x - fb.centroid.x);
     syy -= f[k].y * (p[k].y - fb.centroid.y);
   }

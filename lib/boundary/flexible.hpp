@@ -1,8 +1,13 @@
 // The flexible stress-controlled boundary of DISC/POLY (docs/model.md section
 // 5): the particles on the assembly's perimeter carry the forces of a target
-// boundary stress, F = -sigma . n l over the boundary polygon's edges, so the
-// sample's outline is free to deform. The perimeter is re-detected as the
-// assembly deforms.
+// boundary stress, F_i = -sigma . n_i l_i, where n_i l_i is the outward
+// normal-length of the boundary polygon that belongs to particle i, so the
+// sample's outline is free to deform. The boundary polygon runs through the
+// perimeter particles' centroids and the forces act there: then the applied
+// stress (1/A) sum x_i F_i is exactly sigma, and it matches the internal
+// stress from contacts with centroid-to-centroid branches, which a polygon
+// through vertices would not. The perimeter is re-detected as the assembly
+// deforms.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -14,8 +19,8 @@ namespace breccia {
 struct FlexibleBoundary {
   // Persistent (checkpointed) state.
   int sectors = 0;                  ///< angular sectors used to find the perimeter
-  std::vector<std::int32_t> vertex; ///< global vertex ids (into Bodies::local) of the perimeter, CCW
-  std::vector<std::int32_t> body;   ///< owning body of each perimeter vertex
+  std::vector<std::int32_t> vertex; ///< the outermost vertex (global id) that selected each body
+  std::vector<std::int32_t> body;   ///< perimeter bodies, counter-clockwise by centroid angle
   double sxx = 0.0, syy = 0.0;      ///< target boundary stress, Pa, compression +
   // Geometry of the boundary polygon at the last apply (derived, m, m^2).
   double area = 0.0;
@@ -38,15 +43,16 @@ struct AssemblyExtent {
 AssemblyExtent assembly_extent(const World& w);
 
 /// Finds the perimeter of the assembly: for each of `sectors` equal angular
-/// sectors about the area centroid of the bodies, the vertex farthest from it;
-/// the polygon through them in angular order is the boundary. Deterministic.
+/// sectors about the area centroid of the bodies, the body owning the vertex
+/// farthest from it; the polygon through those bodies' centroids, in angular
+/// order, is the boundary. Deterministic.
 void detect_perimeter(FlexibleBoundary& fb, const World& w);
 
 /// Writes the boundary forces into bodies.ex/ey/et (zeroing every other body)
 /// from the current positions, and updates the geometry fields.
 void apply_boundary_loads(FlexibleBoundary& fb, World& w);
 
-/// Geometry of the polygon through the perimeter vertices at the current
+/// Geometry of the polygon through the perimeter centroids at the current
 /// positions, without applying anything.
 void boundary_geometry(FlexibleBoundary& fb, const World& w);
 

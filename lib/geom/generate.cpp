@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kJitter = 0.35;           // of the angular step 2 pi/n
 constexpr double kMinEdgeOfDiameter = 0.15;
-constexpr int kMaxAttempts = 10000;        // a 16-gon needs about 10 on average
+constexpr int kMaxAttempts = 10000;        // a 16-gon needs 2 on average, n <= 8 one
 
 }  // namespace
 
@@ -52,7 +52,7 @@ std::vector<Vec2> random_angular_polygon(Rng& rng, int min_vertices, int max_ver
     if (short_edge) continue;
     return v;
   }
-  // Unreachable in practice (the acceptance rate is above 5 % for every n).
+  // Unreachable in practice (the acceptance rate is above 50 % for every n).
   throw std::runtime_error("random_angular_polygon: no acceptable polygon after " +
                            std::to_string(kMaxAttempts) + " draws");
 }

@@ -15,6 +15,7 @@ namespace {
 using Poly = std::vector<Vec2>;
 
 constexpr int kAttempts = 64;         // redraws per piece count
+constexpr int kMaxPieces = 64;        // larger k is treated as this
 constexpr int kSeedTries = 200;       // dart throws per Voronoi seed
 constexpr double kSeedSpacing = 0.5;  // of sqrt(A/k)
 constexpr double kSeedMargin = 0.15;  // of sqrt(A/k)
@@ -124,7 +125,7 @@ bool draw_seeds(std::span<const Vec2> base, int k, double area, Rng& rng, std::v
 std::vector<Poly> split_voronoi(std::span<const Vec2> base, int k, Rng& rng) {
   const Base b = base_info(base);
   std::vector<Vec2> seeds;
-  for (int kk = std::min(k, kMaxVertices * 4); kk >= 2; --kk) {
+  for (int kk = std::min(k, kMaxPieces); kk >= 2; --kk) {
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
       if (!draw_seeds(base, kk, b.area, rng, seeds)) continue;
       std::vector<Poly> cells;
@@ -156,7 +157,7 @@ std::vector<Poly> split_chords(std::span<const Vec2> base, int k, Rng& rng) {
   std::vector<Poly> pieces{Poly(base.begin(), base.end())};
   std::vector<double> areas{b.area};
   const double pi = trig_detail::kPiHi;
-  while (static_cast<int>(pieces.size()) < k) {
+  while (static_cast<int>(pieces.size()) < std::min(k, kMaxPieces)) {
     // The largest piece, lowest index on ties.
     const std::size_t i = static_cast<std::size_t>(std::max_element(areas.begin(), areas.end()) - areas.begin());
     const Poly& p = pieces[i];

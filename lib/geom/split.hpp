@@ -25,7 +25,8 @@ inline constexpr double kSplitMinRoundness = 0.3;
 /// and 0.15 sqrt(A/k) from its edges, so that cells are not slivers); cell i
 /// is the base clipped by the perpendicular bisectors of seed i with every
 /// other seed. Pieces are counter-clockwise and valid; if k pieces cannot be
-/// made (after 64 draws for each count) fewer are returned, at least {base}.
+/// made (after 64 draws for each count) fewer are returned, at least {base};
+/// k above 64 is treated as 64.
 /// Throws std::invalid_argument if the base itself is not a valid polygon.
 std::vector<std::vector<Vec2>> split_voronoi(std::span<const Vec2> base, int k, Rng& rng);
 

@@ -170,8 +170,8 @@ std::uint32_t check_file_prefix(std::span<const std::uint8_t> bytes, const char 
     }
     throw FileError(k + " format version " + std::to_string(version) +
                         (writer.empty() ? std::string() : " (written by breccia " + writer + ")") +
-                        " is newer than this library (breccia " BRECCIA_VERSION_STRING ") reads: versions 1 to " +
-                        std::to_string(max_version),
+                        " is newer than this library supports: breccia " BRECCIA_VERSION_STRING
+                        " reads versions 1 to " + std::to_string(max_version),
                     base + 16);
   }
   return version;

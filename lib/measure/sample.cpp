@@ -69,8 +69,9 @@ Sample measure_sample(const World& w, const SampleGeometry& g) {
   s.s1_boundary = std::max(g.sxx_boundary, g.syy_boundary);
   s.s3_boundary = std::min(g.sxx_boundary, g.syy_boundary);
   s.sin_phi_boundary = sin_phi_mobilised(s.s1_boundary, s.s3_boundary);
-  if (g.area > 0.0) {
-    s.stress = internal_stress(w, g.area);
+  const double sa = g.stress_area > 0.0 ? g.stress_area : g.area;
+  if (sa > 0.0) {
+    s.stress = internal_stress(w, sa);
     const Principal p = principal(s.stress);
     s.s1 = p.s1;
     s.s3 = p.s3;

@@ -14,7 +14,10 @@ namespace breccia {
 
 /// What only the protocol knows: the sample's extent and boundary stresses.
 struct SampleGeometry {
-  double area = 0.0;               ///< m^2 (per unit thickness)
+  double area = 0.0;               ///< m^2 (per unit thickness), for strains
+  /// The area the internal stress is averaged over, m^2 (0: `area`): the
+  /// region whose boundary the applied forces act on.
+  double stress_area = 0.0;
   double width = 0.0, height = 0.0;  ///< m
   double axial_strain = 0.0;       ///< compression +
   double volumetric_strain = 0.0;  ///< compression +, dilation -

@@ -105,6 +105,9 @@ SampleGeometry BiaxialTest::geometry() const {
     g.syy_boundary = 0.5 * (wl[kBottom].stress + wl[kTop].stress);
   } else {
     const AssemblyExtent e = assembly_extent(world_);
+    FlexibleBoundary f = state_.flex;
+    boundary_geometry(f, world_);
+    g.stress_area = f.area;
     g.width = e.width;
     g.height = e.height;
     g.area = e.area;

@@ -1,0 +1,54 @@
+# C API tests (docs/c-api.md): the error-path test in C99, the C example, the
+# exported symbols, and an install of the package used from outside.
+if(NOT TARGET breccia)
+  return()
+endif()
+
+set(BRECCIA_CAPI_TEST_DIR ${CMAKE_BINARY_DIR}/capi-tests)
+file(MAKE_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
+
+# Environment for programs that load an ASan-instrumented libbreccia from an
+# uninstrumented host (python3): the sanitizer runtime must come first.
+set(BRECCIA_SANITIZER_ENV "")
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE _asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(BRECCIA_SANITIZER_ENV "LD_PRELOAD=${_asan}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
+# ---- every function with bad arguments: a status and a message, never a crash ----
+add_executable(test_capi_errors ${CMAKE_SOURCE_DIR}/capi/tests/test_capi_errors.c)
+set_target_properties(test_capi_errors PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(test_capi_errors PRIVATE -Werror)
+target_link_libraries(test_capi_errors PRIVATE breccia m)
+add_test(NAME capi_errors COMMAND test_capi_errors WORKING_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
+
+# ---- the C examples, as C99 against the shared library -----------------------------
+file(GLOB BRECCIA_C_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/c/*.c)
+foreach(src ${BRECCIA_C_EXAMPLES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_c_${name} ${src})
+  set_target_properties(example_c_${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(example_c_${name} PRIVATE -Werror)
+  target_link_libraries(example_c_${name} PRIVATE breccia)
+  add_test(NAME capi_example_${name} COMMAND example_c_${name} WORKING_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
+  set_tests_properties(capi_example_${name} PROPERTIES PASS_REGULAR_EXPRESSION "state_hash=[0-9a-f]+" TIMEOUT 300)
+endforeach()
+
+# ---- nm -D: nothing but brc_ -------------------------------------------------------
+find_program(BRECCIA_NM NAMES nm)
+if(BRECCIA_NM)
+  add_test(NAME capi_symbols COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:breccia> -DNM=${BRECCIA_NM}
+           -P ${CMAKE_SOURCE_DIR}/capi/tools/check_symbols.cmake)
+endif()
+
+# ---- install, then build examples/c with find_package and with pkg-config -------------
+if(PKG_CONFIG_EXECUTABLE)
+  add_test(NAME capi_install COMMAND ${CMAKE_COMMAND}
+           -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+           -DWORK_DIR=${BRECCIA_CAPI_TEST_DIR}/install
+           -DC_COMPILER=${CMAKE_C_COMPILER} "-DC_FLAGS=${CMAKE_C_FLAGS}"
+           "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE}
+           -P ${CMAKE_SOURCE_DIR}/capi/tools/install_test.cmake)
+  set_tests_properties(capi_install PROPERTIES TIMEOUT 300 RESOURCE_LOCK capi_install)
+endif()
