@@ -234,18 +234,22 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     std::fprintf(stderr, "\n");
   }
   for (auto& t : pool) t.join();
-  write_table3(results, opt.out_dir);
+  write_table3(results, opt.out_dir, sc.quick);
   return results;
 }
 
-void write_table3(const std::vector<TestResult>& results, const std::string& out_dir) {
+void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick) {
   std::ofstream csv(out_dir + "/table3.csv");
   csv << "series,sigma3_mpa,phi_peak_deg,axial_strain_at_peak,phi_residual_deg,paper_phi_deg,bonds_broken_pct,"
          "particles_broken_pct,volumetric_strain_final,max_overlap_rel,state_hash\n";
   std::ofstream md(out_dir + "/table3.md");
   md << "# Table 3: internal friction angle, breccia beside the paper\n\n"
         "Peak friction angle phi = asin(max sin(phi_mob)) from the boundary stresses during shearing;\n"
-        "residual = mean over the last 10 % of the axial strain. Paper: seed/paper.txt, Table 3.\n\n"
+        "residual = mean over the last 10 % of the axial strain. Paper: seed/paper.txt, Table 3.\n\n";
+  if (quick)
+    md << "> **--quick run**: at most 60 grains, 4x the strain rate, 5 % axial strain, bond strengths x 0.05.\n"
+          "> A smoke test of the pipeline, not the paper's numbers.\n\n";
+  md << 
         "| series | sigma_3 (MPa) | phi peak (deg) | paper (deg) | difference (deg) | strain at peak | "
         "phi residual (deg) | bonds broken (%) |\n|---|---|---|---|---|---|---|---|\n";
   char buf[512];

@@ -49,6 +49,6 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt);
 
 /// table3.csv and table3.md.
-void write_table3(const std::vector<TestResult>& results, const std::string& out_dir);
+void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick = false);
 
 }  // namespace breccia

@@ -96,6 +96,7 @@ std::string validate_world(const World& w) {
     if (d.i[k] < 0 || d.j[k] < 0 || static_cast<std::size_t>(d.i[k]) >= n || static_cast<std::size_t>(d.j[k]) >= n ||
         d.i[k] == d.j[k])
       return "bonds.i/j" + at(k) + " out of range";
+    if (d.base[k] < 0 || static_cast<std::size_t>(d.base[k]) >= n) return "bonds.base" + at(k) + " out of range";
     if (d.strength[k] < 0 || d.strength[k] >= nbs) return "bonds.strength" + at(k) + " out of range";
     if (d.mode[k] > 3) return "bonds.mode" + at(k) + " is not a break mode";
   }

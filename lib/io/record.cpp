@@ -4,6 +4,8 @@
 #include <cstring>
 #include <xxhash.h>
 
+#include "io/state_arrays.hpp"
+
 #include <unistd.h>
 
 namespace breccia {
@@ -54,15 +56,24 @@ std::vector<std::uint8_t> encode_call_payload(std::string_view name, std::string
 }
 
 std::vector<std::uint8_t> encode_hash_payload(std::uint64_t state_hash, const std::vector<NamedHash>& arrays) {
+  // Names are not repeated in every chunk: the layout hash identifies the
+  // canonical list (io/state_arrays.hpp) they come from.
   ByteWriter w;
   w.u64(state_hash);
+  w.u64(layout_hash());
   w.u32(static_cast<std::uint32_t>(arrays.size()));
-  for (const NamedHash& a : arrays) {
-    w.u16(static_cast<std::uint16_t>(a.name.size()));
-    w.raw(a.name);
-    w.u64(a.hash);
-  }
+  for (const NamedHash& a : arrays) w.u64(a.hash);
   return std::move(w.bytes);
+}
+
+const std::vector<std::string>& state_array_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    const World empty;
+    for (const ArrayView& a : state_arrays(empty).arrays) v.emplace_back(a.name);
+    return v;
+  }();
+  return names;
 }
 
 // ---- writer -------------------------------------------------------------------
@@ -310,14 +321,14 @@ HashChunk RecordReader::hash(const ChunkRef& c) const {
   out.step = c.step;
   try {
     out.state_hash = r.u64("state hash");
+    const std::uint64_t layout = r.u64("layout hash");
     const std::uint32_t n = r.u32("array count");
-    if (n > r.remaining() / 10) throw FileError("array count " + std::to_string(n) + " too large", r.offset() - 4);
+    if (n > r.remaining() / 8) throw FileError("array count " + std::to_string(n) + " too large", r.offset() - 4);
+    const auto& names = state_array_names();
+    const bool named = layout == layout_hash() && n == names.size();
     out.arrays.reserve(n);
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const std::uint16_t len = r.u16("array name length");
-      std::string nm = r.string(len, "array name");
-      out.arrays.push_back({std::move(nm), r.u64("array hash")});
-    }
+    for (std::uint32_t k = 0; k < n; ++k)
+      out.arrays.push_back({named ? names[k] : "array#" + std::to_string(k), r.u64("array hash")});
     if (r.remaining() != 0) throw FileError("unexpected bytes after the array hashes", r.offset());
   } catch (const FileError& e) {
     throw e.with_prefix(name_ + ": ");

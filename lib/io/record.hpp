@@ -144,6 +144,9 @@ class RecordReader {
   std::uint64_t valid_end_ = 0;
 };
 
+/// The names of state_arrays(), in canonical order.
+const std::vector<std::string>& state_array_names();
+
 /// Chunk payload encodings (exposed for tests and tools).
 std::vector<std::uint8_t> encode_call_payload(std::string_view name, std::string_view args);
 std::vector<std::uint8_t> encode_hash_payload(std::uint64_t state_hash, const std::vector<NamedHash>& arrays);

@@ -282,13 +282,19 @@ Scenario quick_scenario(const Scenario& full) {
   q.name = full.name + "-quick";
   for (BiaxialSpec* s : {&q.series_a, &q.series_b}) {
     s->generation.count = std::min(s->generation.count, 60);
-    s->shear.strain_rate *= 20.0;
+    s->shear.strain_rate *= 4.0;  // still slow against the sample's ~1 s relaxation
     s->shear.final_strain = std::min(s->shear.final_strain, 0.05);
     s->compaction.min_steps = std::min<std::int64_t>(s->compaction.min_steps, 500);
     s->compaction.max_steps = std::min<std::int64_t>(s->compaction.max_steps, 6000);
     s->compaction.tolerance = std::max(s->compaction.tolerance, 0.03);
     s->compaction.balance = std::max(s->compaction.balance, 0.05);
+    // Weaker bonds so that a 5 % strain smoke test exercises breakage at all;
+    // the full campaign keeps Table 2's strengths (docs/validation.md).
+    s->breakage.strength.sigma_t *= 0.05;
+    s->breakage.strength.sigma_c *= 0.05;
+    s->breakage.strength.cohesion *= 0.05;
   }
+  q.quick = true;
   return q;
 }
 

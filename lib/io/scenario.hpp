@@ -23,6 +23,7 @@ struct Scenario {
   bool shear = true;           ///< false: stop after compaction
   BiaxialSpec series_a, series_b;  ///< the spec of each series (sigma3 set per test)
   std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: final only)
+  bool quick = false;                 ///< made by quick_scenario (a smoke test)
 
   /// The spec of one test.
   BiaxialSpec test_spec(char series, double sigma3_mpa) const;
@@ -30,7 +31,8 @@ struct Scenario {
 
 /// The paper's campaign, as examples/paper.toml spells it out.
 Scenario paper_scenario();
-/// The same campaign made small and short for a first look and for tests.
+/// The same campaign made small and short for a first look and for tests:
+/// at most 60 grains, 4x the strain rate, 5 % strain, bond strengths x 0.05.
 Scenario quick_scenario(const Scenario& full);
 
 /// Parses TOML text; `origin` names the file in messages. Throws ScenarioError.

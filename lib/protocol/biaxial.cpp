@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "protocol/assembly.hpp"
 #include "step/walls.hpp"
@@ -74,20 +76,55 @@ void BiaxialTest::begin_shear() {
   state_.h0 = g.height;
   state_.w0 = g.width;
   state_.a0 = g.area;
-  state_.servo_error = 0.0;
-  if (spec_.boundary.kind == BoundaryKind::walls) {
-    // Platens close at a constant speed: engineering strain rate = rate.
-    const double v = 0.5 * spec_.shear.strain_rate * state_.h0;
-    for (const int k : {kBottom, kTop}) {
-      world_.walls[k].mode = WallMode::velocity;
-      world_.walls[k].velocity = v;
+  if (spec_.boundary.kind == BoundaryKind::flexible) {
+    // Axial loading by two rigid frictionless platens placed on the sample's
+    // top and bottom; the flexible boundary keeps only the lateral stress
+    // (docs/model.md section 5: an axial stress servo was unstable against
+    // the sample's ~1 s relaxation under the paper's damping).
+    double y0 = 1e300, y1 = -1e300;
+    const Bodies& b = world_.bodies;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      for (std::int32_t v = b.vbegin[i]; v < b.vbegin[i] + b.vcount[i]; ++v) {
+        const double y = b.y[i] + b.qs[i] * b.local[v].x + b.qc[i] * b.local[v].y;
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+    world_.walls.clear();
+    for (const auto& [n, off] : {std::pair{Vec2{0.0, 1.0}, y0}, std::pair{Vec2{0.0, -1.0}, -y1}}) {
+      Wall q;
+      q.normal = n;
+      q.offset = off;
+      q.mu = spec_.boundary.wall_friction;
+      q.length = g.width;
+      world_.walls.push_back(q);
     }
+    state_.flex.syy = 0.0;
+    state_.h0 = y1 - y0;
   }
+  // Platens close at a constant speed: engineering strain rate = rate.
+  const double v = 0.5 * spec_.shear.strain_rate * state_.h0;
+  for (Wall* q : platens()) {
+    q->mode = WallMode::velocity;
+    q->velocity = v;
+  }
+  invalidate_caches(world_);
+}
+
+std::vector<Wall*> BiaxialTest::platens() {
+  if (spec_.boundary.kind == BoundaryKind::walls) return {&world_.walls[kBottom], &world_.walls[kTop]};
+  if (world_.walls.size() >= 2) return {&world_.walls[0], &world_.walls[1]};
+  return {};
+}
+
+double BiaxialTest::platen_gap() const {
+  const auto& wl = world_.walls;
+  if (spec_.boundary.kind == BoundaryKind::walls) return -wl[kTop].offset - wl[kBottom].offset;
+  return wl.size() >= 2 ? -wl[1].offset - wl[0].offset : 0.0;
 }
 
 double BiaxialTest::axial_strain() const {
   if (state_.stage == Stage::compaction || state_.h0 <= 0.0) return 0.0;
-  return (state_.h0 - geometry().height) / state_.h0;
+  return (state_.h0 - platen_gap()) / state_.h0;
 }
 
 SampleGeometry BiaxialTest::geometry() const {
@@ -114,9 +151,16 @@ SampleGeometry BiaxialTest::geometry() const {
     // The stress the boundary applies (its forces are sigma . n l exactly).
     g.sxx_boundary = state_.flex.sxx;
     g.syy_boundary = state_.flex.syy;
+    if (state_.stage != Stage::compaction) {
+      // Under the platens: the axial stress from the internal stress tensor,
+      // scaled so that its lateral part is the applied sigma3 (the ratio does
+      // not depend on the area the tensor is averaged over).
+      const Sample s = measure_sample(world_, g);
+      g.syy_boundary = s.stress.xx > 0.0 ? state_.flex.sxx * s.stress.yy / s.stress.xx : 0.0;
+    }
   }
   if (state_.stage != Stage::compaction && state_.h0 > 0.0) {
-    g.axial_strain = (state_.h0 - g.height) / state_.h0;
+    g.axial_strain = (state_.h0 - platen_gap()) / state_.h0;
     g.volumetric_strain = (state_.a0 - g.area) / state_.a0;
   }
   return g;
@@ -149,21 +193,9 @@ void BiaxialTest::control_before_step() {
     // Ramp the confining stress over the first min_steps: a loose assembly
     // under the full stress would drive its perimeter grains into the gaps at
     // the terminal speed sigma3 / (rho d c_t), tens of m/s.
-    const double ramp = static_cast<double>(std::max<std::int64_t>(1, spec_.compaction.min_steps));
+    const double ramp = static_cast<double>(std::max<std::int64_t>(2000, spec_.compaction.min_steps));
     const double s3 = spec_.compaction.sigma3 * std::min(1.0, static_cast<double>(state_.stage_steps + 1) / ramp);
     f.sxx = f.syy = s3;
-  }
-  if (state_.stage == Stage::shear) {
-    // Axial servo: a velocity-form PI controller on the axial strain. G turns a
-    // strain error into stress (the assembly's stiffness scale kn / 1 m).
-    const double target = spec_.shear.strain_rate * (world_.time - state_.t0);
-    const double eps = (state_.h0 - assembly_extent(world_).height) / state_.h0;
-    const double e = target - eps;
-    const double g = world_.materials[0].kn;  // Pa per unit strain
-    const double tau = 0.02;                   // s: integral time
-    f.syy += g * ((e - state_.servo_error) + world_.config.dt / tau * e);
-    if (f.syy < 0.0) f.syy = 0.0;
-    state_.servo_error = e;
   }
   apply_boundary_loads(f, world_);
 }
@@ -176,7 +208,11 @@ void BiaxialTest::step() {
   if (state_.stage == Stage::compaction) {
     if (compaction_done()) begin_shear();
   } else if (state_.stage == Stage::shear) {
-    if (axial_strain() >= spec_.shear.final_strain) state_.stage = Stage::done;
+    const double e = axial_strain();
+    if (!(std::fabs(e) < 1.0))
+      throw std::runtime_error("shear diverged at step " + std::to_string(world_.step) + ": axial strain " +
+                               std::to_string(e));
+    if (e >= spec_.shear.final_strain) state_.stage = Stage::done;
   }
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "boundary/flexible.hpp"
 #include "measure/sample.hpp"
@@ -22,9 +23,8 @@ struct BiaxialState {
   // Reference geometry at the start of shearing.
   double h0 = 0.0, w0 = 0.0, a0 = 0.0;  ///< m, m, m^2
   double t0 = 0.0;                      ///< s
-  // Flexible boundary and its axial servo.
+  // Flexible boundary (lateral stress; platens load axially in shear).
   FlexibleBoundary flex;
-  double servo_error = 0.0;             ///< last strain error of the axial servo
   double unbalanced = 1.0;              ///< last mean |F| / mean contact force
 };
 
@@ -56,6 +56,8 @@ class BiaxialTest {
   void begin_shear();
   bool compaction_done();
   void control_before_step();
+  std::vector<Wall*> platens();
+  double platen_gap() const;
 
   BiaxialSpec spec_;
   World world_;

@@ -1,0 +1,38 @@
+// breccia diff A B: array-by-array comparison of two states (checkpoints, or
+// the last checkpoint of a record). Exit status 0 when bit-identical, 1 not.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "io/diff.hpp"
+#include "io/record.hpp"
+#include "io/state_hash.hpp"
+
+namespace breccia::cli {
+
+void add_diff(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("diff", "compare two states array by array");
+  struct Opts {
+    std::string a, b;
+    bool all = false;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("a", o->a, "checkpoint or run record")->required()->check(CLI::ExistingFile);
+  cmd->add_option("b", o->b, "checkpoint or run record")->required()->check(CLI::ExistingFile);
+  cmd->add_flag("--all", o->all, "list identical arrays too");
+  cmd->callback([o, &exit_code] {
+    const LoadedCheckpoint a = load_any_state(o->a), b = load_any_state(o->b);
+    std::printf("A: %s: step %lld, state hash %s\n", o->a.c_str(), static_cast<long long>(a.world.step),
+                hash_hex(a.info.state_hash).c_str());
+    std::printf("B: %s: step %lld, state hash %s\n", o->b.c_str(), static_cast<long long>(b.world.step),
+                hash_hex(b.info.state_hash).c_str());
+    const WorldDiff d = diff_worlds(a.world, b.world);
+    std::fputs(format_diff(d, o->all).c_str(), stdout);
+    if (const ArrayDiff* f = d.first_difference())
+      std::printf("first difference: %s[%lld]\n", f->name.c_str(), static_cast<long long>(f->first_index));
+    exit_code = d.identical() ? 0 : 1;
+  });
+}
+
+}  // namespace breccia::cli
