@@ -7,21 +7,14 @@ endif()
 set(BRECCIA_CAPI_TEST_DIR ${CMAKE_BINARY_DIR}/capi-tests)
 file(MAKE_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
 
-# Environment for programs that load an ASan-instrumented libbreccia from an
-# uninstrumented host (python3): the sanitizer runtime must come first.
-set(BRECCIA_SANITIZER_ENV "")
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
-  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-                  OUTPUT_VARIABLE _asan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(BRECCIA_SANITIZER_ENV "LD_PRELOAD=${_asan}" "ASAN_OPTIONS=detect_leaks=0")
-endif()
+include(${CMAKE_SOURCE_DIR}/capi/tools/sanitizer_env.cmake)
 
 # ---- every function with bad arguments: a status and a message, never a crash ----
 add_executable(test_capi_errors ${CMAKE_SOURCE_DIR}/capi/tests/test_capi_errors.c)
 set_target_properties(test_capi_errors PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(test_capi_errors PRIVATE -Werror)
 target_link_libraries(test_capi_errors PRIVATE breccia m)
-add_test(NAME capi_errors COMMAND test_capi_errors WORKING_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
+add_test(NAME capi_errors COMMAND test_capi_errors ${CMAKE_SOURCE_DIR}/examples/c/small_biaxial.toml WORKING_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
 
 # ---- the C examples, as C99 against the shared library -----------------------------
 file(GLOB BRECCIA_C_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/c/*.c)

@@ -144,9 +144,8 @@ TEST_CASE("a record replays bit-identically, from the start and from an embedded
 }
 
 TEST_CASE("a one-ulp perturbation is reported at its step, naming bodies.x and the index") {
-  const std::string dir = test_dir("perturbed");
   SUBCASE("at a step with a recorded checkpoint: the index comes from it") {
-    const std::string path = dir + "/at_checkpoint.brr";
+    const std::string path = test_dir("perturbed_at_checkpoint") + "/run.brr";
     driven_run(path, {.perturb_step = 1500, .perturb_body = 7});
     const ReplayResult r = replay_record(path);
     MESSAGE(r.summary());
@@ -160,7 +159,7 @@ TEST_CASE("a one-ulp perturbation is reported at its step, naming bodies.x and t
     CHECK(r.summary().find("diverged at step 1500: array bodies.x, index 7") != std::string::npos);
   }
   SUBCASE("between checkpoints: the step and array from the hashes, the index from the next checkpoint") {
-    const std::string path = dir + "/between.brr";
+    const std::string path = test_dir("perturbed_between") + "/run.brr";
     driven_run(path, {.perturb_step = 1230, .perturb_body = 7});
     const ReplayResult r = replay_record(path);
     MESSAGE(r.summary());
@@ -171,14 +170,16 @@ TEST_CASE("a one-ulp perturbation is reported at its step, naming bodies.x and t
     CHECK(r.index >= 0);
   }
   SUBCASE("in a recorded checkpoint") {
-    const std::string path = dir + "/clean.brr";
+    const std::string path = test_dir("perturbed_checkpoint") + "/clean.brr";
     driven_run(path, {});
     const auto file = read_all(path);
     const RecordReader rec(path);
     const std::size_t k = rec.checkpoint_chunks()[2];  // step 1000
     LoadedCheckpoint c = rec.checkpoint(rec.chunks()[k]);
     c.world.bodies.x[11] = std::nextafter(c.world.bodies.x[11], -1.0);
-    const RecordReader bad(with_chunk_replaced(file, rec, k, encode_checkpoint(c.world, c.protocol_blob)), "bad");
+    const auto bytes = with_chunk_replaced(file, rec, k, encode_checkpoint(c.world, c.protocol_blob));
+    write_file_atomic(fs::path(path).replace_filename("bad.brr").string(), bytes);  // for a look with the CLI
+    const RecordReader bad(bytes, "bad");
     REQUIRE(bad.complete());
     const ReplayResult r = replay_record(bad);
     MESSAGE(r.summary());

@@ -57,6 +57,9 @@ void add_run(CLI::App& app, int& exit_code) {
         ++failed;
         continue;
       }
+      if (!r.compaction_converged)
+        std::fprintf(stderr, "breccia: warning: test %c %g MPa: compaction stopped at max_steps before reaching "
+                     "sigma3 within tolerance (raise compaction.max_steps)\n", r.series, r.sigma3_mpa);
       std::printf("%c_%gMPa: phi_peak=%.2f deg (paper %.1f) at strain %.4f, bonds broken %.2f %%, %lld steps, %.1f s, "
                   "state_hash=%s\n",
                   r.series, r.sigma3_mpa, r.phi_peak_deg, paper_phi_deg(r.series, r.sigma3_mpa),

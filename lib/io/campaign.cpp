@@ -58,13 +58,13 @@ void write_summary(const TestResult& r, const std::string& path) {
                 "  \"volumetric_strain_final\": %.6g,\n  \"max_dilation\": %.6g,\n  \"z_initial\": %.6g,\n"
                 "  \"z_final\": %.6g,\n  \"marsal_bg_pct\": %.6g,\n  \"hardin_br\": %.6g,\n"
                 "  \"max_overlap_rel\": %.6g,\n  \"bodies\": %d,\n  \"bonds\": %d,\n  \"breaks\": %d,\n"
-                "  \"steps\": %lld,\n  \"compaction_steps\": %lld,\n  \"wall_seconds\": %.3f,\n"
+                "  \"steps\": %lld,\n  \"compaction_steps\": %lld,\n  \"compaction_converged\": %s,\n  \"wall_seconds\": %.3f,\n"
                 "  \"state_hash\": \"%s\",\n  \"error\": \"%s\"\n}\n",
                 r.series, r.sigma3_mpa, r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg,
                 paper_phi_deg(r.series, r.sigma3_mpa), r.bonds_broken_pct, r.particles_broken_pct,
                 r.volumetric_strain_final, r.max_dilation, r.z_initial, r.z_final, r.marsal_bg, r.hardin_br,
                 r.max_overlap_rel, r.bodies, r.bonds, r.breaks, static_cast<long long>(r.steps),
-                static_cast<long long>(r.compaction_steps), r.wall_seconds, r.state_hash.c_str(), r.error.c_str());
+                static_cast<long long>(r.compaction_steps), r.compaction_converged ? "true" : "false", r.wall_seconds, r.state_hash.c_str(), r.error.c_str());
   f << buf;
 }
 
@@ -134,7 +134,10 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0)
       save_checkpoint(dir + "/checkpoint.brc", w, blob());
     test.step();
-    if (st == Stage::compaction && test.state().stage != Stage::compaction) r.compaction_steps = w.step;
+    if (st == Stage::compaction && test.state().stage != Stage::compaction) {
+      r.compaction_steps = w.step;
+      r.compaction_converged = test.state().compaction_converged;
+    }
   }
   {
     const Sample smp = test.sample();

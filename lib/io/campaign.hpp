@@ -30,6 +30,7 @@ struct TestResult {
   double marsal_bg = 0.0, hardin_br = 0.0;
   double max_overlap_rel = 0.0;
   std::int64_t steps = 0, compaction_steps = 0;
+  bool compaction_converged = false;
   int bodies = 0, bonds = 0, breaks = 0;
   double wall_seconds = 0.0;
   std::string state_hash;

@@ -42,7 +42,7 @@ void spec_fields(A& ar, BiaxialSpec& s) {
 template <class A>
 void state_fields(A& ar, BiaxialState& st) {
   en(ar, st.stage);
-  ar(st.stage_steps, st.h0, st.w0, st.a0, st.t0, st.unbalanced);
+  ar(st.stage_steps, st.h0, st.w0, st.a0, st.t0, st.unbalanced, st.compaction_converged);
   auto& f = st.flex;
   ar(f.sectors, f.sxx, f.syy, f.area, f.width, f.height, f.centroid.x, f.centroid.y, f.sxx_applied,
      f.syy_applied);

@@ -285,7 +285,7 @@ Scenario quick_scenario(const Scenario& full) {
     s->shear.strain_rate *= 4.0;  // still slow against the sample's ~1 s relaxation
     s->shear.final_strain = std::min(s->shear.final_strain, 0.05);
     s->compaction.min_steps = std::min<std::int64_t>(s->compaction.min_steps, 500);
-    s->compaction.max_steps = std::min<std::int64_t>(s->compaction.max_steps, 6000);
+    s->compaction.max_steps = std::min<std::int64_t>(s->compaction.max_steps, 15000);
     s->compaction.tolerance = std::max(s->compaction.tolerance, 0.03);
     s->compaction.balance = std::max(s->compaction.balance, 0.05);
     // Weaker bonds so that a 5 % strain smoke test exercises breakage at all;

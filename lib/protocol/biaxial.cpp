@@ -168,7 +168,7 @@ SampleGeometry BiaxialTest::geometry() const {
 
 bool BiaxialTest::compaction_done() {
   const auto& c = spec_.compaction;
-  if (state_.stage_steps >= c.max_steps) return true;
+  if (state_.stage_steps >= c.max_steps) return true;  // compaction_converged stays false
   if (state_.stage_steps < c.min_steps || state_.stage_steps % 100 != 0) return false;
   state_.unbalanced = unbalanced_ratio(world_);
   if (state_.unbalanced > c.balance) return false;
@@ -176,11 +176,13 @@ bool BiaxialTest::compaction_done() {
   if (spec_.boundary.kind == BoundaryKind::walls) {
     for (const Wall& q : world_.walls)
       if (std::fabs(q.stress - s3) > c.tolerance * s3) return false;
+    state_.compaction_converged = true;
     return true;
   }
   // Flexible: the applied stress is sigma3 once the ramp is over, so balance
   // is the criterion.
-  return std::fabs(state_.flex.sxx - s3) <= c.tolerance * s3;
+  state_.compaction_converged = std::fabs(state_.flex.sxx - s3) <= c.tolerance * s3;
+  return state_.compaction_converged;
 }
 
 void BiaxialTest::control_before_step() {

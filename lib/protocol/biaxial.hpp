@@ -26,6 +26,7 @@ struct BiaxialState {
   // Flexible boundary (lateral stress; platens load axially in shear).
   FlexibleBoundary flex;
   double unbalanced = 1.0;              ///< last mean |F| / mean contact force
+  bool compaction_converged = false;    ///< false if compaction stopped at max_steps
 };
 
 class BiaxialTest {

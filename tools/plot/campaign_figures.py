@@ -342,8 +342,10 @@ def rose_figure(tests, out, kind):
     with_state = [t for t in tests if t.state]
     ser = series_of(tests)
     s3s = sorted({t.sigma3 for t in tests})
-    fig = plt.figure(figsize=ps.FIGSIZE, dpi=ps.DPI, layout="constrained")
+    # A fixed layout: the constrained one costs seconds on polar axes.
+    fig = plt.figure(figsize=ps.FIGSIZE, dpi=ps.DPI)
     grid = fig.subplots(len(ser), len(s3s), subplot_kw={"projection": "polar"}, squeeze=False)
+    fig.subplots_adjust(left=0.04, right=0.96, bottom=0.07, top=0.82, wspace=0.35, hspace=0.45)
     fit_drawn = False
     for r, s in enumerate(ser):
         for k, s3 in enumerate(s3s):
@@ -384,8 +386,8 @@ def rose_figure(tests, out, kind):
     kinds = sorted({t.state_kind for t in with_state})
     at = " / ".join(when.get(k, k) for k in kinds) or "no state"
     titles = {"normals": "Contact normals: density E(θ) per sector (1/rad)",
-              "fn": "Mean normal contact force per sector (kN/m)",
-              "ft": "Mean tangential contact force per sector, |f_t| (kN/m)"}
+              "fn": "Mean normal contact force per sector (kN, per m of thickness)",
+              "ft": "Mean tangential contact force per sector, |f_t| (kN, per m of thickness)"}
     fits = {"normals": r"line: eq. 3, $[1 + a\cos 2(\theta-\theta_a)]/2\pi$",
             "fn": r"line: eq. 4, $f_0[1 + a_n\cos 2(\theta-\theta_n)]$",
             "ft": r"bars: blue $f_t > 0$, red $f_t < 0$; line: eq. 5, $|f_0 a_t \sin 2(\theta-\theta_t)|$"}

@@ -53,7 +53,7 @@ def draw_state(ax, st, color="base", forces=True, legend=True):
         ax.add_collection(LineCollection(segs, linewidths=0.2 + 4.0 * fn[on] / fmax, colors="black", alpha=0.85,
                                          capstyle="round", zorder=3))
         handles.append(Line2D([], [], color="black", lw=2.0,
-                              label=f"force chain between centroids,\nwidth ∝ normal force\n(widest {fmax / 1e3:.3g} kN/m)"))
+                              label=f"force chain between centroids,\nwidth ∝ normal force\n(widest {fmax / 1e3:.3g} kN)"))
     # Broken bonds: the shared edge the bond sat on, coloured by failure mode.
     d = st["bonds"]
     mode = np.asarray(d["mode"], dtype=int)

@@ -56,9 +56,10 @@ def check_png(path, width=WIDTH, height=HEIGHT):
     check((w, h) == (width, height), f"{name} is {width}x{height} (is {w}x{h})")
     import numpy as np
     import matplotlib.image as mpimg
-    px = mpimg.imread(path)[..., :3]
+    px = mpimg.imread(path)[::3, ::3, :3]            # every 9th pixel is plenty
     ink = float((px.min(axis=2) < 0.9).mean())      # share of pixels that are not (near) white
-    colours = len(np.unique((px.reshape(-1, 3) * 255).astype(np.uint8), axis=0))
+    rgb = (px.reshape(-1, 3) * 255).astype(np.uint32)
+    colours = len(np.unique((rgb[:, 0] << 16) | (rgb[:, 1] << 8) | rgb[:, 2]))
     check(ink > 0.01 and colours > 8, f"{name} is not blank ({100 * ink:.1f} % inked, {colours} colours)")
 
 

@@ -1,0 +1,137 @@
+// The wide types of the SIMD contact kernels (docs/performance.md), in the
+// manner of Box2D's b2FloatW: a vector F of N doubles (one lane per pair), a
+// lane mask M, and the handful of operations the kernels use. Every operation
+// is the IEEE operation of the scalar code applied lane by lane: no FMA (the
+// ISA files are compiled with -mno-fma and -ffp-contract=off), no
+// reciprocal or rsqrt approximations, so each lane gives the scalar bits.
+//
+// Scalar (N = 1) is always defined; Avx2 (N = 4) only in a translation unit
+// compiled with -mavx2 and without AVX-512, Avx512 (N = 8) only with
+// -mavx512f/dq/vl. Everything is in an unnamed namespace: a unit compiled for
+// one instruction set never lends an inline function to another.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#if defined(__AVX2__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace breccia::simd {
+namespace {
+
+// ---- scalar: one lane, the reference ------------------------------------------
+struct Scalar {
+  static constexpr int N = 1;
+  using F = double;
+  using M = bool;
+  static F load(const double* p) { return *p; }
+  static void store(double* p, F v) { *p = v; }
+  static F set1(double v) { return v; }
+  static F sqrt(F a) { return std::sqrt(a); }
+  static F select(M m, F a, F b) { return m ? a : b; }  // a where m
+  static M select(M m, M a, M b) { return m ? a : b; }
+  static M ge(F a, F b) { return a >= b; }
+  static M gt(F a, F b) { return a > b; }
+  static M lt(F a, F b) { return a < b; }
+  static M eq(F a, F b) { return a == b; }
+  static M neq(F a, F b) { return a != b; }
+  static M mand(M a, M b) { return a && b; }
+  static M mor(M a, M b) { return a || b; }
+  static M mxor(M a, M b) { return a != b; }
+  static M mandnot(M a, M b) { return !a && b; }  // ~a & b
+  static M mnot(M a) { return !a; }
+  static M mtrue() { return true; }
+  static M mfalse() { return false; }
+  static bool any(M m) { return m; }
+  static unsigned bits(M m) { return m ? 1u : 0u; }
+  static M from_bits(unsigned b) { return (b & 1u) != 0; }
+};
+
+#if defined(__AVX2__) && !defined(__AVX512F__)
+// ---- AVX2: four lanes; a mask is a vector of all-ones / all-zeros lanes ---------
+struct Avx2 {
+  static constexpr int N = 4;
+  struct F {
+    __m256d v;
+    friend F operator+(F a, F b) { return {_mm256_add_pd(a.v, b.v)}; }
+    friend F operator-(F a, F b) { return {_mm256_sub_pd(a.v, b.v)}; }
+    friend F operator*(F a, F b) { return {_mm256_mul_pd(a.v, b.v)}; }
+    friend F operator/(F a, F b) { return {_mm256_div_pd(a.v, b.v)}; }
+    friend F operator-(F a) { return {_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))}; }
+  };
+  struct M {
+    __m256d v;
+  };
+  static F load(const double* p) { return {_mm256_load_pd(p)}; }
+  static void store(double* p, F a) { _mm256_store_pd(p, a.v); }
+  static F set1(double a) { return {_mm256_set1_pd(a)}; }
+  static F sqrt(F a) { return {_mm256_sqrt_pd(a.v)}; }
+  static F select(M m, F a, F b) { return {_mm256_blendv_pd(b.v, a.v, m.v)}; }
+  static M select(M m, M a, M b) { return {_mm256_blendv_pd(b.v, a.v, m.v)}; }
+  // Ordered, non-signalling predicates: false for NaN like the C++ operators,
+  // except != which is true for NaN.
+  static M ge(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
+  static M gt(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+  static M lt(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+  static M eq(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_EQ_OQ)}; }
+  static M neq(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
+  static M mand(M a, M b) { return {_mm256_and_pd(a.v, b.v)}; }
+  static M mor(M a, M b) { return {_mm256_or_pd(a.v, b.v)}; }
+  static M mxor(M a, M b) { return {_mm256_xor_pd(a.v, b.v)}; }
+  static M mandnot(M a, M b) { return {_mm256_andnot_pd(a.v, b.v)}; }
+  static M mnot(M a) { return {_mm256_xor_pd(a.v, mtrue().v)}; }
+  static M mtrue() { return {_mm256_castsi256_pd(_mm256_set1_epi64x(-1))}; }
+  static M mfalse() { return {_mm256_setzero_pd()}; }
+  static bool any(M m) { return _mm256_movemask_pd(m.v) != 0; }
+  static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m.v)); }
+  static M from_bits(unsigned b) {
+    const __m256i sel = _mm256_set_epi64x(8, 4, 2, 1);
+    const __m256i v = _mm256_and_si256(_mm256_set1_epi64x(static_cast<long long>(b)), sel);
+    return {_mm256_castsi256_pd(_mm256_cmpeq_epi64(v, sel))};
+  }
+};
+#endif
+
+#if defined(__AVX512F__)
+// ---- AVX-512: eight lanes; a mask is a k-register ------------------------------
+struct Avx512 {
+  static constexpr int N = 8;
+  struct F {
+    __m512d v;
+    friend F operator+(F a, F b) { return {_mm512_add_pd(a.v, b.v)}; }
+    friend F operator-(F a, F b) { return {_mm512_sub_pd(a.v, b.v)}; }
+    friend F operator*(F a, F b) { return {_mm512_mul_pd(a.v, b.v)}; }
+    friend F operator/(F a, F b) { return {_mm512_div_pd(a.v, b.v)}; }
+    friend F operator-(F a) {
+      return {_mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(a.v), _mm512_set1_epi64(INT64_MIN)))};
+    }
+  };
+  struct M {
+    __mmask8 v;
+  };
+  static F load(const double* p) { return {_mm512_load_pd(p)}; }
+  static void store(double* p, F a) { _mm512_store_pd(p, a.v); }
+  static F set1(double a) { return {_mm512_set1_pd(a)}; }
+  static F sqrt(F a) { return {_mm512_sqrt_pd(a.v)}; }
+  static F select(M m, F a, F b) { return {_mm512_mask_blend_pd(m.v, b.v, a.v)}; }
+  static M select(M m, M a, M b) { return {static_cast<__mmask8>((m.v & a.v) | (~m.v & b.v))}; }
+  static M ge(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ)}; }
+  static M gt(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
+  static M lt(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
+  static M eq(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_EQ_OQ)}; }
+  static M neq(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
+  static M mand(M a, M b) { return {static_cast<__mmask8>(a.v & b.v)}; }
+  static M mor(M a, M b) { return {static_cast<__mmask8>(a.v | b.v)}; }
+  static M mxor(M a, M b) { return {static_cast<__mmask8>(a.v ^ b.v)}; }
+  static M mandnot(M a, M b) { return {static_cast<__mmask8>(~a.v & b.v)}; }
+  static M mnot(M a) { return {static_cast<__mmask8>(~a.v)}; }
+  static M mtrue() { return {static_cast<__mmask8>(0xff)}; }
+  static M mfalse() { return {static_cast<__mmask8>(0)}; }
+  static bool any(M m) { return m.v != 0; }
+  static unsigned bits(M m) { return m.v; }
+  static M from_bits(unsigned b) { return {static_cast<__mmask8>(b)}; }
+};
+#endif
+
+}  // namespace
+}  // namespace breccia::simd

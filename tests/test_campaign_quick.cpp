@@ -1,0 +1,94 @@
+// The --quick campaign end to end: what must hold even when it is small
+// (the checks; docs/validation.md has the full campaign).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/campaign.hpp"
+
+using namespace breccia;
+
+namespace {
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(f, line);) {
+    std::vector<std::string> row;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+int column(const std::vector<std::string>& header, const std::string& name) {
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (header[k] == name) return static_cast<int>(k);
+  FAIL("no column " << name);
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("quick campaign: compaction reaches sigma3, B breaks bonds, A does not, table3 has 8 rows") {
+  const Scenario sc = quick_scenario(paper_scenario());
+  CampaignOptions opt;
+  opt.out_dir = std::string(BRECCIA_BINARY_DIR) + "/test-quick-campaign";
+  opt.jobs = 2;
+  const auto results = run_campaign(sc, opt);
+  REQUIRE(results.size() == 8);
+  for (const auto& r : results) {
+    INFO("test " << std::string(1, r.series) << " " << r.sigma3_mpa << " MPa");
+    REQUIRE(r.error.empty());
+    CHECK(r.compaction_converged);
+    const auto rows = read_csv(r.dir + "/curves.csv");
+    REQUIRE(rows.size() > 3);
+    const auto& h = rows[0];
+    const int stage = column(h, "stage"), sxx = column(h, "sxx_boundary_pa"), syy = column(h, "syy_boundary_pa");
+    const int vol = column(h, "volumetric_strain");
+    // The first shear sample is taken the step compaction converged: the
+    // walls hold sigma3 within the quick scenario's tolerance (3 %), plus 1 %
+    // for the one step of servo motion since the check.
+    std::size_t last = 0;
+    for (std::size_t k = rows.size() - 1; k >= 1; --k)
+      if (rows[k][stage] == "1") last = k;
+    REQUIRE(last > 0);
+    const double s3 = r.sigma3_mpa * 1e6;
+    CHECK(std::stod(rows[last][sxx]) == doctest::Approx(s3).epsilon(0.04));
+    CHECK(std::stod(rows[last][syy]) == doctest::Approx(s3).epsilon(0.04));
+    for (std::size_t k = 1; k < rows.size(); ++k) CHECK(std::isfinite(std::stod(rows[k][vol])));
+    CHECK(std::isfinite(r.phi_peak_deg));
+    CHECK(r.phi_peak_deg > 0.0);
+    CHECK(r.state_hash.size() == 16);
+    if (r.series == 'A') CHECK(r.breaks == 0);
+  }
+  int b_breaks = 0;
+  for (const auto& r : results)
+    if (r.series == 'B') b_breaks += r.breaks;
+  CHECK(b_breaks > 0);
+  const auto table = read_csv(opt.out_dir + "/table3.csv");
+  CHECK(table.size() == 9);  // header + 8 tests
+  CHECK(table[0][0] == "series");
+  std::ifstream md(opt.out_dir + "/table3.md");
+  CHECK(md.good());
+}
+
+TEST_CASE("the embedded campaign is examples/paper.toml, byte for byte") {
+  std::ifstream f(std::string(BRECCIA_SOURCE_DIR) + "/examples/paper.toml", std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  CHECK(ss.str() == std::string(paper_scenario_toml()));
+  const Scenario sc = paper_scenario();
+  CHECK(sc.series.size() == 2);
+  CHECK(sc.sigma3_mpa.size() == 4);
+  CHECK(sc.series_a.step.dt == 3.2e-4);
+  CHECK(sc.series_b.step.dt == 1.52e-4);
+  CHECK(sc.series_b.breakage.enabled);
+  CHECK_FALSE(sc.series_a.breakage.enabled);
+  CHECK(sc.series_b.breakage.strength.sigma_t == 35e6);
+}
