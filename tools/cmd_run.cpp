@@ -57,6 +57,7 @@ void add_run(CLI::App& app, int& exit_code) {
         ++failed;
         continue;
       }
+      if (!r.warning.empty()) std::fprintf(stderr, "breccia: warning: %s\n", r.warning.c_str());
       if (!r.compaction_converged)
         std::fprintf(stderr, "breccia: warning: test %c %g MPa: compaction stopped at max_steps before reaching "
                      "sigma3 within tolerance (raise compaction.max_steps)\n", r.series, r.sigma3_mpa);

@@ -112,7 +112,7 @@ struct Avx512 {
   static F load(const double* p) { return {_mm512_load_pd(p)}; }
   static void store(double* p, F a) { _mm512_store_pd(p, a.v); }
   static F set1(double a) { return {_mm512_set1_pd(a)}; }
-  static F sqrt(F a) { return {_mm512_sqrt_pd(a.v)}; }
+  static F sqrt(F a) { return {_mm512_maskz_sqrt_pd(static_cast<__mmask8>(0xff), a.v)}; }  // (GCC 12: no -Wmaybe-uninitialized)
   static F select(M m, F a, F b) { return {_mm512_mask_blend_pd(m.v, b.v, a.v)}; }
   static M select(M m, M a, M b) { return {static_cast<__mmask8>((m.v & a.v) | (~m.v & b.v))}; }
   static M ge(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ)}; }

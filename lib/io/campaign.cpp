@@ -88,6 +88,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   BiaxialSpec s = spec;
   s.step.threads = threads;
   BiaxialTest test(s);
+  r.warning = test.warning();
   World& w = test.world();
   r.bodies = static_cast<int>(w.bodies.size());
   r.bonds = static_cast<int>(w.bonds.size());

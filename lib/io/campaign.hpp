@@ -36,6 +36,7 @@ struct TestResult {
   std::string state_hash;
   std::string dir;
   std::string error;  ///< non-empty if the test failed
+  std::string warning;  ///< e.g. a time step above the safe fraction
 };
 
 /// The paper's friction angle (Table 3), deg, or NaN when it has none.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "protocol/assembly.hpp"
+#include "step/critical_dt.hpp"
 #include "step/walls.hpp"
 
 namespace breccia {
@@ -46,6 +47,9 @@ const char* stage_name(Stage s) {
 }
 
 BiaxialTest::BiaxialTest(const BiaxialSpec& spec) : spec_(spec), world_(build_assembly(spec)) {
+  const TimeStepCheck c = check_time_step(world_);
+  if (c.unsafe) throw std::invalid_argument(spec.name + ": " + c.message);
+  if (c.warn) warning_ = spec.name + ": " + c.message;
   begin_compaction();
 }
 

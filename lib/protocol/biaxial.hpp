@@ -49,6 +49,8 @@ class BiaxialTest {
   Sample sample() const { return measure_sample(world_, geometry()); }
   /// Axial strain, compression +.
   double axial_strain() const;
+  /// Non-empty when the time step is above the safe fraction of the critical one.
+  const std::string& warning() const { return warning_; }
   /// Fraction of the current stage done, 0..1 (compaction: by its step cap).
   double progress() const;
 
@@ -63,6 +65,7 @@ class BiaxialTest {
   BiaxialSpec spec_;
   World world_;
   BiaxialState state_;
+  std::string warning_;
 };
 
 }  // namespace breccia

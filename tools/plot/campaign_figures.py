@@ -536,11 +536,11 @@ def run(folder, out, breccia, snapshots=True):
                 for st, kind in ((t.final_state, "final"), (t.state if t.state_kind == "peak" else None, "peak")):
                     if not st:
                         continue
-                    fig, ax = ps.figure()
+                    fig, ax, lax = snapshot_figure.snapshot_axes()
                     colour = "fragment" if t.series == "B" else "base"
-                    summary = snapshot_figure.draw_state(ax[0][0], st, colour)
+                    summary = snapshot_figure.draw_state(ax, st, colour, True, lax)
                     when = "at the peak" if kind == "peak" else "at the end of the test"
-                    ax[0][0].set_title(f"{ps.SERIES_NAME[t.series]}, {ps.sigma3_label(t.sigma3)}, {when} "
+                    ax.set_title(f"{ps.SERIES_NAME[t.series]}, {ps.sigma3_label(t.sigma3)}, {when} "
                                        f"(step {st['step']:.0f})\n{summary}", fontsize=11)
                     written.append(ps.save(fig, os.path.join(out, f"snapshot_{t.name}_{kind}.png")))
     for p in written:

@@ -29,8 +29,16 @@ def id_colours(ids):
     return c
 
 
-def draw_state(ax, st, color="base", forces=True, legend=True):
-    """Polygons, cracks (broken bonds) and force chains on `ax`; returns a summary line."""
+def snapshot_axes():
+    """A figure of the standard size: the picture, and a narrow column for its legend."""
+    fig, axes = plot_style.figure(1, 2, gridspec_kw={"width_ratios": [4.2, 1.0]})
+    axes[0][1].axis("off")
+    return fig, axes[0][0], axes[0][1]
+
+
+def draw_state(ax, st, color="base", forces=True, legend_ax=None):
+    """Polygons, cracks (broken bonds) and force chains on `ax` (the legend on
+    `legend_ax`, when given); returns a summary line."""
     b = st["bodies"]
     vx, vy = np.asarray(b["vx"]), np.asarray(b["vy"])
     polys = [np.column_stack((vx[s:s + n], vy[s:s + n])) for s, n in zip(b["vbegin"], b["vcount"])]
@@ -53,7 +61,7 @@ def draw_state(ax, st, color="base", forces=True, legend=True):
         ax.add_collection(LineCollection(segs, linewidths=0.2 + 4.0 * fn[on] / fmax, colors="black", alpha=0.85,
                                          capstyle="round", zorder=3))
         handles.append(Line2D([], [], color="black", lw=2.0,
-                              label=f"force chain between centroids,\nwidth ∝ normal force\n(widest {fmax / 1e3:.3g} kN)"))
+                              label=f"force chain: centroid to\ncentroid, width ∝ normal\nforce (widest {fmax / 1e3:.3g} kN)"))
     # Broken bonds: the shared edge the bond sat on, coloured by failure mode.
     d = st["bonds"]
     mode = np.asarray(d["mode"], dtype=int)
@@ -65,12 +73,13 @@ def draw_state(ax, st, color="base", forces=True, legend=True):
                          np.column_stack((np.asarray(d["x1"])[sel], np.asarray(d["y1"])[sel]))], axis=1)
         ax.add_collection(LineCollection(segs, linewidths=2.2, colors=MODE_COLOUR[m], zorder=4))
         handles.append(Line2D([], [], color=MODE_COLOUR[m], lw=2.2,
-                              label=f"broken bond: {MODE_NAME[m]}\n({int(sel.sum())}, drawn on its edge)"))
+                              label=f"broken bond, {MODE_NAME[m]}:\n{int(sel.sum())}, drawn on its edge"))
     allv = np.column_stack((vx, vy)) if vx.size else np.zeros((1, 2))
     lo, hi = allv.min(axis=0), allv.max(axis=0)
     pad = 0.03 * max(hi - lo) if vx.size else 1.0
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_autoscale_on(False)  # the walls are drawn across the view, not into it
     # Walls: the lines n.p = offset inside the view.
     w = st.get("walls", {})
     for nx, ny, off in zip(w.get("nx", []), w.get("ny", []), w.get("offset", [])):
@@ -88,8 +97,10 @@ def draw_state(ax, st, color="base", forces=True, legend=True):
     kind = "fragment" if color == "fragment" else "base particle"
     handles.insert(0, Patch(facecolor=_PALETTE[3], edgecolor="#505050",
                             label=f"sub-particles,\none colour per {kind}"))
-    if legend:
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=10)
+    if w.get("nx"):
+        handles.append(Line2D([], [], color="#404040", lw=2.5, label="wall"))
+    if legend_ax is not None:
+        legend_ax.legend(handles=handles, loc="upper left", frameon=False, fontsize=10)
     return (f"{n['bodies']} sub-particles, {n['base_particles']} base particles, {n['fragments']} fragments; "
             f"bonds broken {broken} of {n['bonds']}; {n['contacts']} contacts")
 
@@ -100,10 +111,10 @@ def run(json_path, out, color, title="", forces=True):
     except (OSError, ValueError) as e:
         print(f"breccia snapshot: cannot read {json_path}: {e}", file=sys.stderr)
         return 2
-    fig, ax = plot_style.figure()
-    summary = draw_state(ax[0][0], st, color, forces)
+    fig, ax, lax = snapshot_axes()
+    summary = draw_state(ax, st, color, forces, lax)
     head = title or f"{st.get('file', '')}: step {st['step']:.0f}, t = {st['time_s']:.4g} s"
-    ax[0][0].set_title(f"{head}\n{summary}", fontsize=11)
+    ax.set_title(f"{head}\n{summary}", fontsize=11)
     plot_style.save(fig, out)
     print(f"wrote {out}")
     return 0

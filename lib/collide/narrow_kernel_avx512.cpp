@@ -1,0 +1,16 @@
+// The AVX-512 instantiation of the narrow-phase kernel (8 lanes of double).
+// Compiled with -mavx512f -mavx512dq -mavx512vl -mno-fma (CMakeLists.txt).
+#include "collide/narrow_kernel_impl.hpp"
+
+#if !defined(__AVX512F__) || defined(__FMA__)
+#error "narrow_kernel_avx512.cpp must be compiled with -mavx512f -mno-fma"
+#endif
+
+namespace breccia {
+
+void narrow_kernel_avx512(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
+  run_kernel<simd::Avx512>(b, p, out, st);
+}
+bool narrow_kernel_has_avx512() { return true; }
+
+}  // namespace breccia

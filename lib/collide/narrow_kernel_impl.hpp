@@ -1,0 +1,382 @@
+// The narrow-phase kernel, written once over a wide type W (lib/collide/simd.hpp)
+// and included by narrow_kernel.cpp (W = Scalar), narrow_kernel_avx2.cpp and
+// narrow_kernel_avx512.cpp. Include it from nowhere else.
+//
+// What each lane computes is overlap_convex (lib/geom/clip.cpp) followed by
+// contact_from_overlap (lib/collide/contact_geometry.hpp), operation for
+// operation. Only the bookkeeping differs, so that no lane ever moves its
+// polygon by a lane-dependent amount:
+//
+// * The working polygon lives in slots 0..C-1 (C is the same for every lane
+//   of a batch). A slot may be a *copy* of the next slot (flag DUP): a run of
+//   equal slots stands for one vertex. Slot 0 always holds the first vertex of
+//   the scalar polygon (the one the shoelace sum is taken about), and the
+//   slots in order, runs collapsed, are exactly the scalar polygon.
+// * Clipping by one edge keeps a contiguous run of slots (convexity; a lane
+//   whose in/out pattern has more than one run falls back to the scalar
+//   reference). Out slots all become copies of the entering crossing X_en;
+//   the exiting crossing X_exit goes into the first out slot. When only one
+//   slot is out (two new points for one slot), the slots after it move up by
+//   one until a copy absorbs the move, or the batch grows by one slot.
+// * The sums (area, centroid, chord, moment) run over the slots in order: a
+//   run of copies adds exact zeros (x - x = +0, 0 * y = +-0, and a sum that
+//   starts at +0 is never -0), so they equal the scalar sums bit for bit.
+#pragma once
+#include <algorithm>
+#include <cstdint>
+
+#include "collide/narrow_kernel.hpp"
+#include "collide/simd.hpp"
+
+namespace breccia {
+namespace {
+
+inline constexpr int kKernelMaxVertices = 16;                      // geom/polygon.hpp kMaxVertices
+inline constexpr int kKernelSlots = 2 * kKernelMaxVertices + 2;    // geom/clip.hpp kMaxOverlapVertices
+inline constexpr double kKernelChordMinFraction = 0.01;            // contact_geometry.hpp
+
+template <class W>
+struct alignas(64) KernelBatch {
+  static constexpr int N = W::N;
+  using F = typename W::F;
+  using M = typename W::M;
+  // Working polygon (SoA: slot-major, lane-minor) and B's vertices with B[0]
+  // repeated after the last one (and in every slot past it: a zero-length edge
+  // keeps every vertex, as dc = +-0 >= 0).
+  alignas(64) double x[kKernelSlots + 1][N];
+  alignas(64) double y[kKernelSlots + 1][N];
+  alignas(64) double bx[kKernelMaxVertices + 2][N];
+  alignas(64) double by[kKernelMaxVertices + 2][N];
+  alignas(64) double cax[N], cay[N], cbx[N], cby[N], lmin[N];
+  M lb[kKernelSlots + 1];   // edge starting at the slot lies on B (else on A)
+  M dup[kKernelSlots + 1];  // the slot is a copy of the next one
+  // Per-clip scratch.
+  alignas(64) double dc[kKernelSlots + 1][N];
+  M in[kKernelSlots + 1], ex[kKernelSlots + 1], en[kKernelSlots + 1];
+  int lanes = 0;  // valid lanes (the rest repeat the last pair)
+  int na_max = 0, nb_max = 0;
+};
+
+template <class W>
+struct KernelResult {
+  using F = typename W::F;
+  using M = typename W::M;
+  M hit, fallback;
+  F area, cx, cy, chx, chy, moment, p1x, p1y, p2x, p2y, crossings;
+  F nx, ny, cnx, cny, depth, chord, midx, midy;
+};
+
+template <class W>
+void load_batch(KernelBatch<W>& kb, const KernelBodies& b, const KernelPairs& p, std::size_t first) {
+  constexpr int N = W::N;
+  const std::size_t left = p.count - first;
+  kb.lanes = static_cast<int>(left < static_cast<std::size_t>(N) ? left : N);
+  int na_max = 0, nb_max = 0;
+  for (int l = 0; l < N; ++l) {
+    const std::size_t k = first + static_cast<std::size_t>(l < kb.lanes ? l : kb.lanes - 1);
+    na_max = std::max(na_max, static_cast<int>(b.vcount[p.i[k]]));
+    nb_max = std::max(nb_max, static_cast<int>(b.vcount[p.j[k]]));
+  }
+  kb.na_max = na_max;
+  kb.nb_max = nb_max;
+  unsigned dupbits[kKernelSlots + 1] = {};
+  for (int l = 0; l < N; ++l) {
+    const std::size_t k = first + static_cast<std::size_t>(l < kb.lanes ? l : kb.lanes - 1);
+    const std::int32_t i = p.i[k], j = p.j[k];
+    const double* av = b.world + 2 * static_cast<std::size_t>(b.vbegin[i]);
+    const double* bv = b.world + 2 * static_cast<std::size_t>(b.vbegin[j]);
+    const int na = b.vcount[i], nb = b.vcount[j];
+    for (int s = 0; s < na; ++s) {
+      kb.x[s][l] = av[2 * s];
+      kb.y[s][l] = av[2 * s + 1];
+    }
+    for (int s = na; s < na_max; ++s) {  // copies of the first vertex
+      kb.x[s][l] = av[0];
+      kb.y[s][l] = av[1];
+      dupbits[s] |= 1u << l;
+    }
+    for (int s = 0; s < nb; ++s) {
+      kb.bx[s][l] = bv[2 * s];
+      kb.by[s][l] = bv[2 * s + 1];
+    }
+    for (int s = nb; s <= nb_max; ++s) {
+      kb.bx[s][l] = bv[0];
+      kb.by[s][l] = bv[1];
+    }
+    kb.cax[l] = b.x[i];
+    kb.cay[l] = b.y[i];
+    kb.cbx[l] = b.x[j];
+    kb.cby[l] = b.y[j];
+    kb.lmin[l] = kKernelChordMinFraction * std::min(b.radius[i], b.radius[j]);
+  }
+  for (int s = 0; s < na_max; ++s) {
+    kb.lb[s] = W::mfalse();
+    kb.dup[s] = W::from_bits(dupbits[s]);
+  }
+}
+
+// Sutherland-Hodgman over the batch: clip the working polygon (A) by each
+// edge of B in turn. Returns the slot count C; alive: lanes whose polygon is
+// not empty; fallback: lanes left to the scalar reference.
+template <class W>
+int clip_batch(KernelBatch<W>& kb, typename W::M& alive, typename W::M& fallback, KernelStats* st) {
+  using F = typename W::F;
+  using M = typename W::M;
+  int C = kb.na_max;
+  alive = W::mtrue();
+  fallback = W::mfalse();
+  const F zero = W::set1(0.0);
+  for (int e = 0; e < kb.nb_max; ++e) {
+    const F e0x = W::load(kb.bx[e]), e0y = W::load(kb.by[e]);
+    const F exx = W::load(kb.bx[e + 1]) - e0x, exy = W::load(kb.by[e + 1]) - e0y;
+    M anyin = W::mfalse(), allin = W::mtrue();
+    for (int s = 0; s < C; ++s) {
+      // dc = cross(e, v - e0)
+      const F d = exx * (W::load(kb.y[s]) - e0y) - exy * (W::load(kb.x[s]) - e0x);
+      W::store(kb.dc[s], d);
+      const M in = W::ge(d, zero);
+      kb.in[s] = in;
+      anyin = W::mor(anyin, in);
+      allin = W::mand(allin, in);
+    }
+    alive = W::mand(alive, anyin);  // every vertex out: the overlap is empty
+    M mixed = W::mandnot(fallback, W::mandnot(allin, alive));
+    if (st) {
+      ++st->clips;
+      st->clip_slots += C;
+    }
+    if (!W::any(mixed)) {
+      if (st) ++st->skipped_clips;
+      if (!W::any(alive)) break;
+      continue;
+    }
+    // The two crossings: exit (in -> out) and entry (out -> in) of each lane.
+    F xcx = zero, xcy = zero, xnx = zero, xny = zero, xdc = W::set1(1.0), xdn = W::set1(-1.0);
+    F ncx = zero, ncy = zero, nnx = zero, nny = zero, ndc = W::set1(1.0), ndn = W::set1(-1.0);
+    M nlab = W::mfalse(), seen = W::mfalse(), multi = W::mfalse();
+    for (int s = 0; s < C; ++s) {
+      const int sn = s + 1 == C ? 0 : s + 1;
+      const M ex = W::mandnot(kb.in[sn], kb.in[s]);
+      const M en = W::mandnot(kb.in[s], kb.in[sn]);
+      kb.ex[s] = ex;
+      kb.en[s] = en;
+      multi = W::mor(multi, W::mand(seen, ex));
+      seen = W::mor(seen, ex);
+      const F vx = W::load(kb.x[s]), vy = W::load(kb.y[s]), d = W::load(kb.dc[s]);
+      const F wx = W::load(kb.x[sn]), wy = W::load(kb.y[sn]), dn = W::load(kb.dc[sn]);
+      xcx = W::select(ex, vx, xcx);
+      xcy = W::select(ex, vy, xcy);
+      xdc = W::select(ex, d, xdc);
+      xnx = W::select(ex, wx, xnx);
+      xny = W::select(ex, wy, xny);
+      xdn = W::select(ex, dn, xdn);
+      ncx = W::select(en, vx, ncx);
+      ncy = W::select(en, vy, ncy);
+      ndc = W::select(en, d, ndc);
+      nnx = W::select(en, wx, nnx);
+      nny = W::select(en, wy, nny);
+      ndn = W::select(en, dn, ndn);
+      nlab = W::select(en, kb.lb[s], nlab);
+    }
+    multi = W::mand(multi, mixed);
+    fallback = W::mor(fallback, multi);
+    mixed = W::mandnot(multi, mixed);
+    // cur + t (nxt - cur), t = dc / (dc - dn), as clip_by_edge.
+    const F tx = xdc / (xdc - xdn);
+    const F Xex = xcx + tx * (xnx - xcx), Xey = xcy + tx * (xny - xcy);
+    const F tn = ndc / (ndc - ndn);
+    const F Xnx = ncx + tn * (nnx - ncx), Xny = ncy + tn * (nny - ncy);
+    // Rewrite the slots in one ascending pass.
+    M shifting = W::mfalse(), cL = W::mfalse(), cD = W::mfalse();
+    F cx = zero, cy = zero;  // the pre-update value of the previous slot (what a shift moves up)
+    for (int s = 0; s < C; ++s) {
+      const M out = W::mandnot(kb.in[s], mixed);
+      const F qx = W::select(out, Xnx, W::load(kb.x[s]));
+      const F qy = W::select(out, Xny, W::load(kb.y[s]));
+      const M qL = W::select(out, nlab, kb.lb[s]);
+      const M qD = W::select(out, W::mnot(kb.en[s]), kb.dup[s]);
+      const M tgt = s == 0 ? W::mfalse() : W::mand(mixed, kb.ex[s - 1]);
+      W::store(kb.x[s], W::select(tgt, Xex, W::select(shifting, cx, qx)));
+      W::store(kb.y[s], W::select(tgt, Xey, W::select(shifting, cy, qy)));
+      kb.lb[s] = W::select(tgt, W::mtrue(), W::select(shifting, cL, qL));
+      kb.dup[s] = W::select(tgt, W::mfalse(), W::select(shifting, cD, qD));
+      // One out slot took X_exit: its X_en moves up, and so on until a copy.
+      shifting = W::mor(W::mand(tgt, kb.en[s]), W::mandnot(qD, shifting));
+      cx = qx;
+      cy = qy;
+      cL = qL;
+      cD = qD;
+    }
+    const M tail = W::mand(mixed, kb.ex[C - 1]);  // exit on the closing edge: X_exit goes last
+    if (W::any(W::mor(shifting, tail))) {
+      const F ox = W::load(kb.x[0]), oy = W::load(kb.y[0]);
+      W::store(kb.x[C], W::select(tail, Xex, W::select(shifting, cx, ox)));
+      W::store(kb.y[C], W::select(tail, Xey, W::select(shifting, cy, oy)));
+      kb.lb[C] = W::select(tail, W::mtrue(), W::select(shifting, cL, kb.lb[0]));
+      kb.dup[C] = W::select(tail, W::mfalse(), W::select(shifting, cD, W::mtrue()));
+      ++C;
+    }
+  }
+  if (st) ++st->batches;
+  return C;
+}
+
+// Area, centroid, chord, moment, crossings (overlap_convex after the clip)
+// and contact_from_overlap.
+template <class W>
+KernelResult<W> finish_batch(const KernelBatch<W>& kb, int C, typename W::M alive, typename W::M fallback) {
+  using F = typename W::F;
+  using M = typename W::M;
+  KernelResult<W> r;
+  const F zero = W::set1(0.0);
+  // area_centroid: shoelace about slot 0.
+  const F ox = W::load(kb.x[0]), oy = W::load(kb.y[0]);
+  F a2 = zero, sx = zero, sy = zero;
+  F px = W::load(kb.x[0]) - ox, py = W::load(kb.y[0]) - oy;
+  for (int s = 0; s + 1 < C; ++s) {
+    const F qx = W::load(kb.x[s + 1]) - ox, qy = W::load(kb.y[s + 1]) - oy;
+    const F w = px * qy - py * qx;
+    a2 = a2 + w;
+    sx = sx + (px + qx) * w;
+    sy = sy + (py + qy) * w;
+    px = qx;
+    py = qy;
+  }
+  const M hit = W::mandnot(fallback, W::mand(alive, W::gt(a2, zero)));
+  r.hit = hit;
+  r.fallback = fallback;
+  r.area = W::set1(0.5) * a2;
+  const F a3 = W::set1(3.0) * a2;
+  r.cx = ox + sx / a3;
+  r.cy = oy + sy / a3;
+  // Chord and moment over the A-labelled edges, crossings where labels change.
+  F chx = zero, chy = zero, mom = zero, cnt = zero;
+  F p1x = zero, p1y = zero, p2x = zero, p2y = zero;
+  const F half = W::set1(0.5), one = W::set1(1.0);
+  for (int s = 0; s < C; ++s) {
+    const int sn = s + 1 == C ? 0 : s + 1;
+    const int sp = s == 0 ? C - 1 : s - 1;
+    const F vx = W::load(kb.x[s]), vy = W::load(kb.y[s]);
+    const F wx = W::load(kb.x[sn]), wy = W::load(kb.y[sn]);
+    const M onA = W::mnot(kb.lb[s]);
+    const F ex = wx - vx, ey = wy - vy;
+    chx = W::select(onA, chx + ex, chx);
+    chy = W::select(onA, chy + ey, chy);
+    // cross(0.5 (v[kn] + v[k]), (e.y, -e.x))
+    const F mx = half * (wx + vx), my = half * (wy + vy);
+    mom = W::select(onA, mom + (mx * (-ex) - my * ey), mom);
+    const M tr = W::mxor(kb.lb[sp], kb.lb[s]);
+    cnt = W::select(tr, cnt + one, cnt);
+    const M toA = W::mandnot(kb.lb[s], tr), toB = W::mand(tr, kb.lb[s]);
+    p1x = W::select(toA, vx, p1x);
+    p1y = W::select(toA, vy, p1y);
+    p2x = W::select(toB, vx, p2x);
+    p2y = W::select(toB, vy, p2y);
+  }
+  const M two = W::eq(cnt, W::set1(2.0));
+  r.chx = chx;
+  r.chy = chy;
+  r.moment = mom;
+  r.crossings = cnt;
+  r.p1x = W::select(two, p1x, r.cx - half * chx);
+  r.p1y = W::select(two, p1y, r.cy - half * chy);
+  r.p2x = W::select(two, p2x, r.cx + half * chx);
+  r.p2y = W::select(two, p2y, r.cy + half * chy);
+  // contact_from_overlap
+  const F lmin = W::load(kb.lmin);
+  const F L = W::sqrt(chx * chx + chy * chy);
+  F nx = chy, ny = -chx;
+  const F L0 = W::sqrt(nx * nx + ny * ny);
+  const M p0 = W::gt(L0, zero);
+  const F i0 = one / L0;
+  r.cnx = W::select(p0, i0 * nx, one);
+  r.cny = W::select(p0, i0 * ny, zero);
+  const M small = W::lt(L, lmin);
+  F ux = W::load(kb.cbx) - W::load(kb.cax), uy = W::load(kb.cby) - W::load(kb.cay);
+  const F d = W::sqrt(ux * ux + uy * uy);
+  const M dp = W::gt(d, zero);
+  const F id = one / d;
+  ux = W::select(dp, id * ux, one);
+  uy = W::select(dp, id * uy, zero);
+  const F g = lmin - L;
+  nx = W::select(small, nx + g * ux, nx);
+  ny = W::select(small, ny + g * uy, ny);
+  const F nl = W::sqrt(nx * nx + ny * ny);
+  const M np = W::gt(nl, zero);
+  const F in = one / nl;
+  r.nx = W::select(np, in * nx, one);
+  r.ny = W::select(np, in * ny, zero);
+  r.chord = L;
+  r.depth = r.area / W::select(W::gt(L, lmin), L, lmin);
+  F mdx = half * (r.p1x + r.p2x), mdy = half * (r.p1y + r.p2y);
+  const F fx = chy, fy = -chx;
+  const F il = one / L;
+  const F tx = il * chx, ty = il * chy;
+  const F txf = tx * fy - ty * fx;
+  const M shift = W::mand(W::gt(L, zero), W::neq(txf, zero));
+  const F k = (mom - (mdx * fy - mdy * fx)) / txf;
+  r.midx = W::select(shift, mdx + k * tx, mdx);
+  r.midy = W::select(shift, mdy + k * ty, mdy);
+  return r;
+}
+
+template <class W>
+void store_batch(const KernelResult<W>& r, const KernelBatch<W>& kb, const KernelPairs& p, std::size_t first,
+                 KernelOut& out) {
+  constexpr int N = W::N;
+  const unsigned hit = W::bits(r.hit), fb = W::bits(r.fallback);
+  if (((hit | fb) & ((1u << kb.lanes) - 1u)) == 0) return;
+  alignas(64) double area[N], v1[N], v2[N], v3[N], v4[N], dep[N];
+  W::store(area, r.area);
+  W::store(v1, out.energy ? r.cnx : r.nx);
+  W::store(v2, out.energy ? r.cny : r.ny);
+  W::store(v3, out.energy ? r.midx : r.cx);
+  W::store(v4, out.energy ? r.midy : r.cy);
+  W::store(dep, out.energy ? r.chord : r.depth);
+  for (int l = 0; l < kb.lanes; ++l) {
+    const std::int64_t slot = p.slot ? p.slot[first + l] : static_cast<std::int64_t>(first + l);
+    if (fb >> l & 1u) {
+      out.fallback[out.fallback_count++] = slot;
+      continue;
+    }
+    if (!(hit >> l & 1u)) continue;
+    out.hit[slot] = 1;
+    out.area[slot] = area[l];
+    out.nx[slot] = v1[l];
+    out.ny[slot] = v2[l];
+    out.px[slot] = v3[l];
+    out.py[slot] = v4[l];
+    out.depth[slot] = dep[l];
+  }
+  if (out.full) {
+    KernelFull& f = *out.full;
+    alignas(64) double t[19][N];
+    const typename W::F fields[19] = {r.area, r.cx,  r.cy,  r.chx, r.chy,   r.moment, r.p1x, r.p1y, r.p2x, r.p2y,
+                                      r.nx,   r.ny,  r.cnx, r.cny, r.depth, r.chord,  r.midx, r.midy, r.crossings};
+    for (int q = 0; q < 19; ++q) W::store(t[q], fields[q]);
+    double* dst[18] = {f.area, f.cx, f.cy, f.chx, f.chy, f.moment, f.p1x, f.p1y, f.p2x,
+                       f.p2y, f.nx, f.ny, f.cnx, f.cny, f.depth, f.chord, f.midx, f.midy};
+    for (int l = 0; l < kb.lanes; ++l) {
+      const std::int64_t slot = p.slot ? p.slot[first + l] : static_cast<std::int64_t>(first + l);
+      if (!(hit >> l & 1u)) continue;
+      for (int q = 0; q < 18; ++q) dst[q][slot] = t[q][l];
+      f.crossings[slot] = static_cast<std::int32_t>(t[18][l]);
+    }
+  }
+}
+
+template <class W>
+void run_kernel(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
+  KernelBatch<W> kb;
+  for (std::size_t first = 0; first < p.count; first += W::N) {
+    load_batch<W>(kb, b, p, first);
+    typename W::M alive, fallback;
+    const int C = clip_batch<W>(kb, alive, fallback, st);
+    const KernelResult<W> r = finish_batch<W>(kb, C, alive, fallback);
+    store_batch<W>(r, kb, p, first, out);
+    if (st) st->fallbacks += __builtin_popcount(W::bits(fallback) & ((1u << kb.lanes) - 1u));
+  }
+}
+
+}  // namespace
+}  // namespace breccia
