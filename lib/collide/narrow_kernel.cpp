@@ -4,6 +4,9 @@
 
 namespace breccia {
 
+void narrow_classify_scalar(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
+  run_classify<simd::Scalar>(b, p, cap);
+}
 void narrow_kernel_scalar(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
   run_kernel<simd::Scalar>(b, p, out, st);
 }

@@ -23,6 +23,7 @@
 //   starts at +0 is never -0), so they equal the scalar sums bit for bit.
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "collide/narrow_kernel.hpp"
@@ -35,83 +36,130 @@ inline constexpr int kKernelMaxVertices = 16;                      // geom/polyg
 inline constexpr int kKernelSlots = 2 * kKernelMaxVertices + 2;    // geom/clip.hpp kMaxOverlapVertices
 inline constexpr double kKernelChordMinFraction = 0.01;            // contact_geometry.hpp
 
+// Per-lane scalars of one batch, staged one batch ahead (so that the scalar
+// stores have reached the cache when the vector loads read them).
+template <class W>
+struct alignas(64) KernelMeta {
+  static constexpr int N = W::N;
+  alignas(64) std::int64_t abase[N], na[N], bbase[N], nb[N], edges[N], ncap[N];
+  alignas(64) double cax[N], cay[N], cbx[N], cby[N], lmin[N], scale[N];
+  int lanes = 0;  // valid lanes (the rest repeat the last pair)
+  int na_max = 0, nb_max = 0, clips = 0;
+};
+
 template <class W>
 struct alignas(64) KernelBatch {
   static constexpr int N = W::N;
   using F = typename W::F;
   using M = typename W::M;
-  // Working polygon (SoA: slot-major, lane-minor) and B's vertices with B[0]
-  // repeated after the last one (and in every slot past it: a zero-length edge
-  // keeps every vertex, as dc = +-0 >= 0).
+  // Working polygon (SoA: slot-major, lane-minor).
   alignas(64) double x[kKernelSlots + 1][N];
   alignas(64) double y[kKernelSlots + 1][N];
-  alignas(64) double bx[kKernelMaxVertices + 2][N];
-  alignas(64) double by[kKernelMaxVertices + 2][N];
-  alignas(64) double cax[N], cay[N], cbx[N], cby[N], lmin[N];
+  // B's vertices (classification), B[0] repeated after the last one.
+  alignas(64) double bx[kKernelMaxVertices + 1][N], by[kKernelMaxVertices + 1][N];
   M lb[kKernelSlots + 1];   // edge starting at the slot lies on B (else on A)
   M dup[kKernelSlots + 1];  // the slot is a copy of the next one
   // Per-clip scratch.
   alignas(64) double dc[kKernelSlots + 1][N];
   M in[kKernelSlots + 1], ex[kKernelSlots + 1], en[kKernelSlots + 1];
-  int lanes = 0;  // valid lanes (the rest repeat the last pair)
-  int na_max = 0, nb_max = 0;
 };
 
+// Lane l of the batch holds pair first + l (the last pair again past the end).
 template <class W>
-struct KernelResult {
-  using F = typename W::F;
-  using M = typename W::M;
-  M hit, fallback;
-  F area, cx, cy, chx, chy, moment, p1x, p1y, p2x, p2y, crossings;
-  F nx, ny, cnx, cny, depth, chord, midx, midy;
-};
-
-template <class W>
-void load_batch(KernelBatch<W>& kb, const KernelBodies& b, const KernelPairs& p, std::size_t first) {
+void stage_meta(KernelMeta<W>& m, const KernelBodies& b, const KernelPairs& p, std::size_t first, bool clip) {
   constexpr int N = W::N;
   const std::size_t left = p.count - first;
-  kb.lanes = static_cast<int>(left < static_cast<std::size_t>(N) ? left : N);
-  int na_max = 0, nb_max = 0;
+  m.lanes = static_cast<int>(left < static_cast<std::size_t>(N) ? left : N);
+  int na_max = 0, nb_max = 0, clips = 0;
   for (int l = 0; l < N; ++l) {
-    const std::size_t k = first + static_cast<std::size_t>(l < kb.lanes ? l : kb.lanes - 1);
-    na_max = std::max(na_max, static_cast<int>(b.vcount[p.i[k]]));
-    nb_max = std::max(nb_max, static_cast<int>(b.vcount[p.j[k]]));
-  }
-  kb.na_max = na_max;
-  kb.nb_max = nb_max;
-  unsigned dupbits[kKernelSlots + 1] = {};
-  for (int l = 0; l < N; ++l) {
-    const std::size_t k = first + static_cast<std::size_t>(l < kb.lanes ? l : kb.lanes - 1);
+    const std::size_t k = first + static_cast<std::size_t>(l < m.lanes ? l : m.lanes - 1);
     const std::int32_t i = p.i[k], j = p.j[k];
-    const double* av = b.world + 2 * static_cast<std::size_t>(b.vbegin[i]);
-    const double* bv = b.world + 2 * static_cast<std::size_t>(b.vbegin[j]);
     const int na = b.vcount[i], nb = b.vcount[j];
-    for (int s = 0; s < na; ++s) {
-      kb.x[s][l] = av[2 * s];
-      kb.y[s][l] = av[2 * s + 1];
+    na_max = std::max(na_max, na);
+    nb_max = std::max(nb_max, nb);
+    m.abase[l] = 2 * static_cast<std::int64_t>(b.vbegin[i]);
+    m.bbase[l] = 2 * static_cast<std::int64_t>(b.vbegin[j]);
+    m.na[l] = na;
+    m.nb[l] = nb;
+    m.cax[l] = b.x[i];
+    m.cay[l] = b.y[i];
+    m.cbx[l] = b.x[j];
+    m.cby[l] = b.y[j];
+    m.lmin[l] = kKernelChordMinFraction * std::min(b.radius[i], b.radius[j]);
+    if (clip) {
+      // The edges that may cut, in order, four bits each.
+      std::uint32_t c = p.cap[k];
+      std::uint64_t packed = 0;
+      int t = 0;
+      for (; c != 0; c &= c - 1, ++t) packed |= static_cast<std::uint64_t>(__builtin_ctz(c)) << (4 * t);
+      m.edges[l] = static_cast<std::int64_t>(packed);
+      m.ncap[l] = t;
+      clips = std::max(clips, t);
+    } else {
+      // The largest coordinate magnitude of the two polygons, bounded through
+      // the bounding circles.
+      const double s = std::max(std::max(std::fabs(b.x[i]), std::fabs(b.y[i])),
+                                std::max(std::fabs(b.x[j]), std::fabs(b.y[j])));
+      m.scale[l] = (s + 2.0 * std::max(b.radius[i], b.radius[j])) * 0x1p-30;
     }
-    for (int s = na; s < na_max; ++s) {  // copies of the first vertex
-      kb.x[s][l] = av[0];
-      kb.y[s][l] = av[1];
-      dupbits[s] |= 1u << l;
-    }
-    for (int s = 0; s < nb; ++s) {
-      kb.bx[s][l] = bv[2 * s];
-      kb.by[s][l] = bv[2 * s + 1];
-    }
-    for (int s = nb; s <= nb_max; ++s) {
-      kb.bx[s][l] = bv[0];
-      kb.by[s][l] = bv[1];
-    }
-    kb.cax[l] = b.x[i];
-    kb.cay[l] = b.y[i];
-    kb.cbx[l] = b.x[j];
-    kb.cby[l] = b.y[j];
-    kb.lmin[l] = kKernelChordMinFraction * std::min(b.radius[i], b.radius[j]);
   }
-  for (int s = 0; s < na_max; ++s) {
+  m.na_max = na_max;
+  m.nb_max = nb_max;
+  m.clips = clips;
+}
+
+// A's vertices into slots 0..na_max-1 (copies of A[0] past a lane's last).
+template <class W>
+void gather_a(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world) {
+  using I = typename W::I;
+  const I base = W::loadi(m.abase), na = W::loadi(m.na);
+  for (int s = 0; s < m.na_max; ++s) {
+    const typename W::M real = W::lti(W::set1i(s), na);
+    const I idx = W::selecti(real, W::addi(base, W::set1i(2 * s)), base);
+    W::store(kb.x[s], W::gather(world, idx));
+    W::store(kb.y[s], W::gather(world + 1, idx));
     kb.lb[s] = W::mfalse();
-    kb.dup[s] = W::from_bits(dupbits[s]);
+    kb.dup[s] = W::mnot(real);
+  }
+}
+
+// narrow_classify: per lane, the edges of B that may cut A, or kSeparated.
+template <class W>
+void classify_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world, std::size_t first,
+                    std::uint32_t* cap) {
+  using F = typename W::F;
+  using M = typename W::M;
+  using I = typename W::I;
+  gather_a<W>(kb, m, world);
+  const I base = W::loadi(m.bbase), nb = W::loadi(m.nb);
+  for (int s = 0; s <= m.nb_max; ++s) {
+    const I idx = W::selecti(W::lti(W::set1i(s), nb), W::addi(base, W::set1i(2 * s)), base);
+    W::store(kb.bx[s], W::gather(world, idx));
+    W::store(kb.by[s], W::gather(world + 1, idx));
+  }
+  const F zero = W::set1(0.0), scale = W::load(m.scale);
+  M sep = W::mfalse();
+  unsigned keep[kKernelMaxVertices] = {};
+  for (int e = 0; e < m.nb_max; ++e) {
+    const F e0x = W::load(kb.bx[e]), e0y = W::load(kb.by[e]);
+    const F exx = W::load(kb.bx[e + 1]) - e0x, exy = W::load(kb.by[e + 1]) - e0y;
+    const F T = (W::max(exx, -exx) + W::max(exy, -exy)) * scale;
+    F lo = W::set1(HUGE_VAL), hi = W::set1(-HUGE_VAL);
+    for (int s = 0; s < m.na_max; ++s) {
+      const F d = exx * (W::load(kb.y[s]) - e0y) - exy * (W::load(kb.x[s]) - e0x);
+      lo = W::min(lo, d);
+      hi = W::max(hi, d);
+    }
+    sep = W::mor(sep, W::lt(hi, -T));
+    keep[e] = W::bits(W::gt(lo, T));  // every vertex safely inside: the clip is a no-op
+  }
+  const unsigned sepbits = W::bits(sep);
+  for (int l = 0; l < m.lanes; ++l) {
+    const int nbl = static_cast<int>(m.nb[l]);
+    std::uint32_t c = 0;
+    for (int e = 0; e < nbl; ++e)
+      if (!(keep[e] >> l & 1u)) c |= 1u << e;
+    cap[first + static_cast<std::size_t>(l)] = (sepbits >> l & 1u) ? kSeparated : c;
   }
 }
 
@@ -119,16 +167,27 @@ void load_batch(KernelBatch<W>& kb, const KernelBodies& b, const KernelPairs& p,
 // edge of B in turn. Returns the slot count C; alive: lanes whose polygon is
 // not empty; fallback: lanes left to the scalar reference.
 template <class W>
-int clip_batch(KernelBatch<W>& kb, typename W::M& alive, typename W::M& fallback, KernelStats* st) {
+int clip_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world, typename W::M& alive,
+               typename W::M& fallback, KernelStats* st) {
   using F = typename W::F;
   using M = typename W::M;
-  int C = kb.na_max;
+  using I = typename W::I;
+  gather_a<W>(kb, m, world);
+  const I packed = W::loadi(m.edges), ncap = W::loadi(m.ncap), nb = W::loadi(m.nb), base = W::loadi(m.bbase);
+  const I zeroi = W::set1i(0), onei = W::set1i(1);
+  int C = m.na_max;
   alive = W::mtrue();
   fallback = W::mfalse();
   const F zero = W::set1(0.0);
-  for (int e = 0; e < kb.nb_max; ++e) {
-    const F e0x = W::load(kb.bx[e]), e0y = W::load(kb.by[e]);
-    const F exx = W::load(kb.bx[e + 1]) - e0x, exy = W::load(kb.by[e + 1]) - e0y;
+  for (int e = 0; e < m.clips; ++e) {
+    // The lane's e-th edge that may cut (a zero-length edge past its last).
+    const typename W::M valid = W::lti(W::set1i(e), ncap);
+    const I k0 = W::selecti(valid, W::andi(W::srli(packed, 4 * e), W::set1i(15)), zeroi);
+    I k1 = W::addi(k0, onei);
+    k1 = W::selecti(W::mand(valid, W::mnot(W::eqi(k1, nb))), k1, zeroi);
+    const I i0 = W::addi(base, W::addi(k0, k0)), i1 = W::addi(base, W::addi(k1, k1));
+    const F e0x = W::gather(world, i0), e0y = W::gather(world + 1, i0);
+    const F exx = W::gather(world, i1) - e0x, exy = W::gather(world + 1, i1) - e0y;
     M anyin = W::mfalse(), allin = W::mtrue();
     for (int s = 0; s < C; ++s) {
       // dc = cross(e, v - e0)
@@ -224,7 +283,8 @@ int clip_batch(KernelBatch<W>& kb, typename W::M& alive, typename W::M& fallback
 // Area, centroid, chord, moment, crossings (overlap_convex after the clip)
 // and contact_from_overlap.
 template <class W>
-KernelResult<W> finish_batch(const KernelBatch<W>& kb, int C, typename W::M alive, typename W::M fallback) {
+KernelResult<W> finish_batch(const KernelBatch<W>& kb, const KernelMeta<W>& m, int C, typename W::M alive,
+                             typename W::M fallback) {
   using F = typename W::F;
   using M = typename W::M;
   KernelResult<W> r;
@@ -283,7 +343,7 @@ KernelResult<W> finish_batch(const KernelBatch<W>& kb, int C, typename W::M aliv
   r.p2x = W::select(two, p2x, r.cx + half * chx);
   r.p2y = W::select(two, p2y, r.cy + half * chy);
   // contact_from_overlap
-  const F lmin = W::load(kb.lmin);
+  const F lmin = W::load(m.lmin);
   const F L = W::sqrt(chx * chx + chy * chy);
   F nx = chy, ny = -chx;
   const F L0 = W::sqrt(nx * nx + ny * ny);
@@ -292,7 +352,7 @@ KernelResult<W> finish_batch(const KernelBatch<W>& kb, int C, typename W::M aliv
   r.cnx = W::select(p0, i0 * nx, one);
   r.cny = W::select(p0, i0 * ny, zero);
   const M small = W::lt(L, lmin);
-  F ux = W::load(kb.cbx) - W::load(kb.cax), uy = W::load(kb.cby) - W::load(kb.cay);
+  F ux = W::load(m.cbx) - W::load(m.cax), uy = W::load(m.cby) - W::load(m.cay);
   const F d = W::sqrt(ux * ux + uy * uy);
   const M dp = W::gt(d, zero);
   const F id = one / d;
@@ -321,7 +381,7 @@ KernelResult<W> finish_batch(const KernelBatch<W>& kb, int C, typename W::M aliv
 }
 
 template <class W>
-void store_batch(const KernelResult<W>& r, const KernelBatch<W>& kb, const KernelPairs& p, std::size_t first,
+void store_batch(const KernelResult<W>& r, const KernelMeta<W>& kb, const KernelPairs& p, std::size_t first,
                  KernelOut& out) {
   constexpr int N = W::N;
   const unsigned hit = W::bits(r.hit), fb = W::bits(r.fallback);
@@ -336,7 +396,7 @@ void store_batch(const KernelResult<W>& r, const KernelBatch<W>& kb, const Kerne
   for (int l = 0; l < kb.lanes; ++l) {
     const std::int64_t slot = p.slot ? p.slot[first + l] : static_cast<std::int64_t>(first + l);
     if (fb >> l & 1u) {
-      out.fallback[out.fallback_count++] = slot;
+      out.fallback[out.fallback_count++] = static_cast<std::int64_t>(first + l);
       continue;
     }
     if (!(hit >> l & 1u)) continue;
@@ -366,15 +426,35 @@ void store_batch(const KernelResult<W>& r, const KernelBatch<W>& kb, const Kerne
 }
 
 template <class W>
-void run_kernel(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
+void run_classify(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
+  if (p.count == 0) return;
   KernelBatch<W> kb;
+  KernelMeta<W> meta[2];
+  stage_meta<W>(meta[0], b, p, 0, false);
+  int cur = 0;
   for (std::size_t first = 0; first < p.count; first += W::N) {
-    load_batch<W>(kb, b, p, first);
+    if (first + W::N < p.count) stage_meta<W>(meta[cur ^ 1], b, p, first + W::N, false);
+    classify_batch<W>(kb, meta[cur], b.world, first, cap);
+    cur ^= 1;
+  }
+}
+
+template <class W>
+void run_kernel(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
+  if (p.count == 0) return;
+  KernelBatch<W> kb;
+  KernelMeta<W> meta[2];
+  stage_meta<W>(meta[0], b, p, 0, true);
+  int cur = 0;
+  for (std::size_t first = 0; first < p.count; first += W::N) {
+    if (first + W::N < p.count) stage_meta<W>(meta[cur ^ 1], b, p, first + W::N, true);
+    const KernelMeta<W>& m = meta[cur];
     typename W::M alive, fallback;
-    const int C = clip_batch<W>(kb, alive, fallback, st);
-    const KernelResult<W> r = finish_batch<W>(kb, C, alive, fallback);
-    store_batch<W>(r, kb, p, first, out);
-    if (st) st->fallbacks += __builtin_popcount(W::bits(fallback) & ((1u << kb.lanes) - 1u));
+    const int C = clip_batch<W>(kb, m, b.world, alive, fallback, st);
+    const KernelResult<W> r = finish_batch<W>(kb, m, C, alive, fallback);
+    store_batch<W>(r, m, p, first, out);
+    if (st) st->fallbacks += __builtin_popcount(W::bits(fallback) & ((1u << m.lanes) - 1u));
+    cur ^= 1;
   }
 }
 

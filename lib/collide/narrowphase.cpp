@@ -37,22 +37,46 @@ SimdLevel cpu_best() {
   return best;
 }
 
-using KernelFn = void (*)(const KernelBodies&, const KernelPairs&, KernelOut&, KernelStats*);
+struct Kernels {
+  void (*classify)(const KernelBodies&, const KernelPairs&, std::uint32_t*);
+  void (*clip)(const KernelBodies&, const KernelPairs&, KernelOut&, KernelStats*);
+};
 
-KernelFn kernel_for(SimdLevel s) {
+Kernels kernels_for(SimdLevel s) {
   switch (s) {
-    case SimdLevel::avx512: return narrow_kernel_avx512;
-    case SimdLevel::avx2: return narrow_kernel_avx2;
-    default: return narrow_kernel_scalar;
+    case SimdLevel::avx512: return {narrow_classify_avx512, narrow_kernel_avx512};
+    case SimdLevel::avx2: return {narrow_classify_avx2, narrow_kernel_avx2};
+    default: return {narrow_classify_scalar, narrow_kernel_scalar};
   }
+}
+
+KernelBodies kernel_view(const Bodies& b) {
+  KernelBodies kb;
+  kb.x = b.x.data();
+  kb.y = b.y.data();
+  kb.radius = b.radius.data();
+  kb.world = reinterpret_cast<const double*>(b.world.data());
+  kb.vbegin = b.vbegin.data();
+  kb.vcount = b.vcount.data();
+  return kb;
 }
 
 // Per-thread work lists, kept between calls.
 struct NarrowScratch {
   std::vector<std::int32_t> i, j, bi, bj;
   std::vector<std::int64_t> slot, bslot, fallback;
-  std::vector<std::uint16_t> key;
+  std::vector<std::uint32_t> cap, bcap;
   std::vector<std::int32_t> start;
+  void clear() {
+    i.clear();
+    j.clear();
+    slot.clear();
+  }
+  void push(std::int32_t pi, std::int32_t pj, std::int64_t k) {
+    i.push_back(pi);
+    j.push_back(pj);
+    slot.push_back(k);
+  }
 };
 
 void write_geometry(NarrowOutput& out, std::int64_t k, const ContactGeom& g, bool energy) {
@@ -63,6 +87,94 @@ void write_geometry(NarrowOutput& out, std::int64_t k, const ContactGeom& g, boo
   out.px[k] = energy ? g.mid.x : g.point.x;
   out.py[k] = energy ? g.mid.y : g.point.y;
   out.depth[k] = energy ? g.chord : g.depth;
+}
+
+inline int popcount16(std::uint32_t x) {  // (no popcnt in the baseline ISA: avoid the libgcc call)
+  x = x - ((x >> 1) & 0x5555u);
+  x = (x & 0x3333u) + ((x >> 2) & 0x3333u);
+  x = (x + (x >> 4)) & 0x0f0fu;
+  return static_cast<int>((x + (x >> 8)) & 0x1fu);
+}
+
+inline bool circles_overlap(const Bodies& b, std::int32_t i, std::int32_t j) {
+  const double dx = b.x[j] - b.x[i], dy = b.y[j] - b.y[i], r = b.radius[i] + b.radius[j];
+  return !(dx * dx + dy * dy >= r * r);  // the test of pair_geometry
+}
+
+// The pairs in s (bounding circles overlap): classify, drop the separated
+// ones, sort the rest by (vertices of A, edges that may cut) so that the lanes
+// of a batch do the same number of clips on the same number of slots, run the
+// kernel, and the scalar reference for what it hands back.
+void run_pairs(const Bodies& b, const KernelBodies& kb, const Kernels& kern, NarrowScratch& s, bool energy,
+               NarrowOutput& out, KernelFull* full, KernelStats* stats) {
+  const std::size_t m = s.i.size();
+  if (m == 0) return;
+  s.cap.resize(m);
+  KernelPairs kp;
+  kp.i = s.i.data();
+  kp.j = s.j.data();
+  kp.slot = s.slot.data();
+  kp.count = m;
+  kern.classify(kb, kp, s.cap.data());
+  constexpr int kKeys = 17 * 17;
+  s.start.assign(kKeys + 1, 0);
+  auto key = [&](std::size_t q) { return b.vcount[s.i[q]] * 17 + popcount16(s.cap[q]); };
+  for (std::size_t q = 0; q < m; ++q)
+    if (s.cap[q] != kSeparated) ++s.start[key(q) + 1];
+  for (int q = 0; q < kKeys; ++q) s.start[q + 1] += s.start[q];
+  const std::size_t live = static_cast<std::size_t>(s.start[kKeys]);
+  s.bi.resize(live);
+  s.bj.resize(live);
+  s.bslot.resize(live);
+  s.bcap.resize(live);
+  for (std::size_t q = 0; q < m; ++q) {
+    if (s.cap[q] == kSeparated) continue;
+    const std::int32_t at = s.start[key(q)]++;
+    s.bi[at] = s.i[q];
+    s.bj[at] = s.j[q];
+    s.bslot[at] = s.slot[q];
+    s.bcap[at] = s.cap[q];
+  }
+  if (live == 0) return;
+  s.fallback.resize(live);
+  kp.i = s.bi.data();
+  kp.j = s.bj.data();
+  kp.slot = s.bslot.data();
+  kp.cap = s.bcap.data();
+  kp.count = live;
+  KernelOut ko;
+  ko.hit = out.hit.data();
+  ko.area = out.area.data();
+  ko.px = out.px.data();
+  ko.py = out.py.data();
+  ko.nx = out.nx.data();
+  ko.ny = out.ny.data();
+  ko.depth = out.depth.data();
+  ko.energy = energy;
+  ko.fallback = s.fallback.data();
+  ko.full = full;
+  kern.clip(kb, kp, ko, stats);
+  for (std::size_t q = 0; q < ko.fallback_count; ++q) {
+    const auto at = static_cast<std::size_t>(s.fallback[q]);
+    const std::int64_t k = s.bslot[at];
+    ContactGeom g;
+    if (!pair_geometry(b, s.bi[at], s.bj[at], g)) continue;
+    write_geometry(out, k, g, energy);
+    if (full) {
+      // The fallback's fields for the tests (overlap fields from the reference).
+      Overlap o;
+      overlap_convex(&b.world[b.vbegin[s.bi[at]]], b.vcount[s.bi[at]], &b.world[b.vbegin[s.bj[at]]],
+                     b.vcount[s.bj[at]], o);
+      const double v[18] = {o.area,  o.centroid.x, o.centroid.y, o.chord.x, o.chord.y, o.moment,
+                            o.p1.x,  o.p1.y,      o.p2.x,      o.p2.y,    g.normal.x, g.normal.y,
+                            g.chord_normal.x, g.chord_normal.y, g.depth, g.chord, g.mid.x, g.mid.y};
+      double* dst[18] = {full->area, full->cx, full->cy, full->chx, full->chy, full->moment, full->p1x, full->p1y,
+                         full->p2x, full->p2y, full->nx, full->ny, full->cnx, full->cny, full->depth, full->chord,
+                         full->midx, full->midy};
+      for (int f = 0; f < 18; ++f) dst[f][k] = v[f];
+      full->crossings[k] = o.crossings;
+    }
+  }
 }
 
 }  // namespace
@@ -85,12 +197,20 @@ const char* simd_name(SimdLevel s) {
   return "?";
 }
 
-// Each thread takes a contiguous range of the candidates: drops bonded pairs
-// (a merge walk of two sorted lists) and pairs whose bounding circles miss
-// (the test of pair_geometry, same operations), sorts the rest by (vertex
-// count of A, of B) so that the lanes of a batch clip alike, and runs the
-// kernel. Every pair's result goes to its own slot: the bits depend neither
-// on the thread count nor on the order of evaluation.
+void narrow_pairs(const Bodies& b, const std::int32_t* i, const std::int32_t* j, std::size_t n, ContactLaw law,
+                  SimdLevel simd, NarrowOutput& out, KernelFull* full, KernelStats* stats) {
+  out.resize(n);
+  NarrowScratch s;
+  for (std::size_t k = 0; k < n; ++k)
+    if (circles_overlap(b, i[k], j[k])) s.push(i[k], j[k], static_cast<std::int64_t>(k));
+  run_pairs(b, kernel_view(b), kernels_for(resolve_simd(simd)), s, law == ContactLaw::energy_conserving, out, full,
+            stats);
+}
+
+// Each thread takes a contiguous range of the candidates, drops bonded pairs
+// (a merge walk of two sorted lists) and pairs whose bounding circles miss,
+// and runs the rest (run_pairs). Every pair's result goes to its own slot:
+// the bits depend neither on the thread count nor on the order of evaluation.
 void narrow_phase(const Bodies& b, const std::vector<std::uint64_t>& pairs,
                   const std::vector<std::uint64_t>& bonded, ContactLaw law, SimdLevel simd, int threads,
                   NarrowOutput& out) {
@@ -98,76 +218,24 @@ void narrow_phase(const Bodies& b, const std::vector<std::uint64_t>& pairs,
   out.resize(pairs.size());
   if (n == 0) return;
   const bool energy = law == ContactLaw::energy_conserving;
-  const KernelFn kernel = kernel_for(resolve_simd(simd));
-  KernelBodies kb;
-  kb.x = b.x.data();
-  kb.y = b.y.data();
-  kb.radius = b.radius.data();
-  kb.world = reinterpret_cast<const double*>(b.world.data());
-  kb.vbegin = b.vbegin.data();
-  kb.vcount = b.vcount.data();
+  const Kernels kern = kernels_for(resolve_simd(simd));
+  const KernelBodies kb = kernel_view(b);
   const int nt = std::max(1, threads);
 #pragma omp parallel num_threads(nt) if (n > 1024)
   {
     static thread_local NarrowScratch s;
     const int t = omp_get_thread_num(), tn = omp_get_num_threads();
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
-    s.i.clear();
-    s.j.clear();
-    s.slot.clear();
-    s.key.clear();
+    s.clear();
     auto bp = std::lower_bound(bonded.begin(), bonded.end(), pairs[lo]);
     for (std::int64_t k = lo; k < hi; ++k) {
       const std::uint64_t key = pairs[k];
       while (bp != bonded.end() && *bp < key) ++bp;
       if (bp != bonded.end() && *bp == key) continue;
       const auto i = static_cast<std::int32_t>(key >> 32), j = static_cast<std::int32_t>(key & 0xffffffffu);
-      const double dx = b.x[j] - b.x[i], dy = b.y[j] - b.y[i], r = b.radius[i] + b.radius[j];
-      if (dx * dx + dy * dy >= r * r) continue;
-      s.i.push_back(i);
-      s.j.push_back(j);
-      s.slot.push_back(k);
-      s.key.push_back(static_cast<std::uint16_t>(b.vcount[i] * 17 + b.vcount[j]));
+      if (circles_overlap(b, i, j)) s.push(i, j, k);
     }
-    // Counting sort by (na, nb).
-    const std::size_t m = s.i.size();
-    s.start.assign(17 * 17 + 1, 0);
-    for (const auto q : s.key) ++s.start[q + 1];
-    for (int q = 0; q < 17 * 17; ++q) s.start[q + 1] += s.start[q];
-    s.bi.resize(m);
-    s.bj.resize(m);
-    s.bslot.resize(m);
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::int32_t at = s.start[s.key[q]]++;
-      s.bi[at] = s.i[q];
-      s.bj[at] = s.j[q];
-      s.bslot[at] = s.slot[q];
-    }
-    s.fallback.resize(m);
-    KernelPairs kp;
-    kp.i = s.bi.data();
-    kp.j = s.bj.data();
-    kp.slot = s.bslot.data();
-    kp.count = m;
-    KernelOut ko;
-    ko.hit = out.hit.data();
-    ko.area = out.area.data();
-    ko.px = out.px.data();
-    ko.py = out.py.data();
-    ko.nx = out.nx.data();
-    ko.ny = out.ny.data();
-    ko.depth = out.depth.data();
-    ko.energy = energy;
-    ko.fallback = s.fallback.data();
-    if (m > 0) kernel(kb, kp, ko, nullptr);
-    // The scalar reference for the pairs the kernel handed back.
-    for (std::size_t q = 0; q < ko.fallback_count; ++q) {
-      const std::int64_t k = s.fallback[q];
-      const std::uint64_t key = pairs[k];
-      ContactGeom g;
-      if (pair_geometry(b, static_cast<std::int32_t>(key >> 32), static_cast<std::int32_t>(key & 0xffffffffu), g))
-        write_geometry(out, k, g, energy);
-    }
+    run_pairs(b, kb, kern, s, energy, out, nullptr, nullptr);
   }
 }
 

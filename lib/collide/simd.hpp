@@ -45,6 +45,19 @@ struct Scalar {
   static bool any(M m) { return m; }
   static unsigned bits(M m) { return m ? 1u : 0u; }
   static M from_bits(unsigned b) { return (b & 1u) != 0; }
+  static F min(F a, F b) { return b < a ? b : a; }  // classification only (not in the results)
+  static F max(F a, F b) { return a < b ? b : a; }
+  // 64-bit integer lanes: vertex indices.
+  using I = std::int64_t;
+  static I loadi(const std::int64_t* p) { return *p; }
+  static I set1i(std::int64_t v) { return v; }
+  static I addi(I a, I b) { return a + b; }
+  static I andi(I a, I b) { return a & b; }
+  static I srli(I a, int n) { return static_cast<I>(static_cast<std::uint64_t>(a) >> n); }
+  static M lti(I a, I b) { return a < b; }
+  static M eqi(I a, I b) { return a == b; }
+  static I selecti(M m, I a, I b) { return m ? a : b; }
+  static F gather(const double* base, I idx) { return base[idx]; }
 };
 
 #if defined(__AVX2__) && !defined(__AVX512F__)
@@ -89,6 +102,20 @@ struct Avx2 {
     const __m256i v = _mm256_and_si256(_mm256_set1_epi64x(static_cast<long long>(b)), sel);
     return {_mm256_castsi256_pd(_mm256_cmpeq_epi64(v, sel))};
   }
+  static F min(F a, F b) { return {_mm256_min_pd(a.v, b.v)}; }
+  static F max(F a, F b) { return {_mm256_max_pd(a.v, b.v)}; }
+  struct I {
+    __m256i v;
+  };
+  static I loadi(const std::int64_t* p) { return {_mm256_load_si256(reinterpret_cast<const __m256i*>(p))}; }
+  static I set1i(std::int64_t a) { return {_mm256_set1_epi64x(a)}; }
+  static I addi(I a, I b) { return {_mm256_add_epi64(a.v, b.v)}; }
+  static I andi(I a, I b) { return {_mm256_and_si256(a.v, b.v)}; }
+  static I srli(I a, int n) { return {_mm256_srlv_epi64(a.v, _mm256_set1_epi64x(n))}; }
+  static M lti(I a, I b) { return {_mm256_castsi256_pd(_mm256_cmpgt_epi64(b.v, a.v))}; }
+  static M eqi(I a, I b) { return {_mm256_castsi256_pd(_mm256_cmpeq_epi64(a.v, b.v))}; }
+  static I selecti(M m, I a, I b) { return {_mm256_castpd_si256(_mm256_blendv_pd(_mm256_castsi256_pd(b.v), _mm256_castsi256_pd(a.v), m.v))}; }
+  static F gather(const double* base, I idx) { return {_mm256_i64gather_pd(base, idx.v, 8)}; }
 };
 #endif
 
@@ -130,6 +157,20 @@ struct Avx512 {
   static bool any(M m) { return m.v != 0; }
   static unsigned bits(M m) { return m.v; }
   static M from_bits(unsigned b) { return {static_cast<__mmask8>(b)}; }
+  static F min(F a, F b) { return {_mm512_min_pd(a.v, b.v)}; }
+  static F max(F a, F b) { return {_mm512_max_pd(a.v, b.v)}; }
+  struct I {
+    __m512i v;
+  };
+  static I loadi(const std::int64_t* p) { return {_mm512_load_si512(p)}; }
+  static I set1i(std::int64_t a) { return {_mm512_set1_epi64(a)}; }
+  static I addi(I a, I b) { return {_mm512_add_epi64(a.v, b.v)}; }
+  static I andi(I a, I b) { return {_mm512_and_si512(a.v, b.v)}; }
+  static I srli(I a, int n) { return {_mm512_srlv_epi64(a.v, _mm512_set1_epi64(n))}; }
+  static M lti(I a, I b) { return {_mm512_cmplt_epi64_mask(a.v, b.v)}; }
+  static M eqi(I a, I b) { return {_mm512_cmpeq_epi64_mask(a.v, b.v)}; }
+  static I selecti(M m, I a, I b) { return {_mm512_mask_blend_epi64(m.v, b.v, a.v)}; }
+  static F gather(const double* base, I idx) { return {_mm512_i64gather_pd(idx.v, base, 8)}; }
 };
 #endif
 

@@ -36,7 +36,7 @@ void spec_fields(A& ar, BiaxialSpec& s) {
   ar(bd.wall_friction, bd.servo_alpha, bd.max_wall_speed, bd.perimeter_sectors, bd.redetect_every);
   en(ar, bd.kind);
   ar(s.compaction.sigma3, s.compaction.tolerance, s.compaction.balance, s.compaction.min_steps,
-     s.compaction.max_steps, s.shear.strain_rate, s.shear.final_strain, s.output_every);
+     s.compaction.max_steps, s.compaction.friction, s.shear.strain_rate, s.shear.final_strain, s.output_every);
 }
 
 template <class A>

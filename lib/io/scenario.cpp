@@ -189,6 +189,7 @@ void read_common(Table& root, BiaxialSpec& s) {
   s.compaction.balance = c.number("balance", s.compaction.balance, 1e-9, 1.0, "");
   s.compaction.min_steps = c.integer("min_steps", s.compaction.min_steps, 0, INT64_MAX / 2);
   s.compaction.max_steps = c.integer("max_steps", s.compaction.max_steps, 1, INT64_MAX / 2);
+  s.compaction.friction = c.number("friction", s.compaction.friction, -1.0, 10.0, "(-1: the material's mu)");
   if (s.compaction.max_steps < s.compaction.min_steps) throw ScenarioError("compaction.max_steps must be >= min_steps");
   c.finish();
   Table sh = root.sub("shear");

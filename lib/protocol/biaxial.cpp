@@ -59,6 +59,8 @@ BiaxialTest::BiaxialTest(const BiaxialSpec& spec, World world, const BiaxialStat
 void BiaxialTest::begin_compaction() {
   state_.stage = Stage::compaction;
   state_.stage_steps = 0;
+  if (spec_.compaction.friction >= 0.0)
+    for (Material& m : world_.materials) m.mu = spec_.compaction.friction;
   const double s3 = spec_.compaction.sigma3;
   if (spec_.boundary.kind == BoundaryKind::walls) {
     for (Wall& q : world_.walls) {
@@ -75,6 +77,7 @@ void BiaxialTest::begin_compaction() {
 void BiaxialTest::begin_shear() {
   state_.stage = Stage::shear;
   state_.stage_steps = 0;
+  for (Material& m : world_.materials) m.mu = spec_.material.mu;
   state_.t0 = world_.time;
   const SampleGeometry g = geometry();
   state_.h0 = g.height;

@@ -48,6 +48,9 @@ struct CompactionSpec {
   double balance = 0.01;        ///< mean unbalanced force / mean contact force to accept
   std::int64_t min_steps = 2000;
   std::int64_t max_steps = 200000;
+  /// Inter-particle friction while compacting (< 0: the material's mu). A low
+  /// value gives a dense sample; mu is restored when shearing starts.
+  double friction = -1.0;
 };
 
 struct ShearSpec {
