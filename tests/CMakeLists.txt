@@ -10,7 +10,9 @@ foreach(src ${BRECCIA_TESTS})
   target_compile_definitions(${name} PRIVATE BRECCIA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              BRECCIA_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  # Passive waiting: OpenMP threads must not spin on a 2-core machine shared
+  # with other tests.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
 # Extra tests (CLI, bindings) register themselves from tests/*.cmake.
 file(GLOB BRECCIA_TEST_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)

@@ -13,7 +13,8 @@ include(${CMAKE_SOURCE_DIR}/capi/tools/sanitizer_env.cmake)
 add_executable(test_capi_errors ${CMAKE_SOURCE_DIR}/capi/tests/test_capi_errors.c)
 set_target_properties(test_capi_errors PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(test_capi_errors PRIVATE -Werror)
-target_link_libraries(test_capi_errors PRIVATE breccia m)
+find_package(Threads REQUIRED)
+target_link_libraries(test_capi_errors PRIVATE breccia m Threads::Threads)
 add_test(NAME capi_errors COMMAND test_capi_errors ${CMAKE_SOURCE_DIR}/examples/c/small_biaxial.toml WORKING_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
 
 # ---- the C examples, as C99 against the shared library -----------------------------

@@ -23,7 +23,8 @@ namespace {
 // rotational spring kr), against an equal neighbour:
 //   omega_t^2 = 2 (2 k + kb) / m
 //   omega_r^2 = 2 (2 k r^2 + kr + kb |a|^2) / I
-// dt_crit = 2 / max(omega_t, omega_r).
+// dt_crit = 2 / sqrt(omega_t^2 + omega_r^2) (the terms are summed: the shear
+// spring at a lever arm couples translation and rotation; last test case).
 struct HandDt {
   double omega_t, omega_r, dt;
 };
@@ -33,7 +34,7 @@ HandDt hand_dt(double k, double kb, double kr, double s, double m, double inerti
   HandDt h;
   h.omega_t = std::sqrt(2.0 * (2.0 * k + kb) / m);
   h.omega_r = std::sqrt(2.0 * (2.0 * k * r * r + kr + kb * a * a) / inertia);
-  h.dt = 2.0 / std::max(h.omega_t, h.omega_r);
+  h.dt = 2.0 / std::sqrt(h.omega_t * h.omega_t + h.omega_r * h.omega_r);
   return h;
 }
 
@@ -47,24 +48,24 @@ TEST_CASE("bonds lower dt_critical; its value is the documented formula; dt abov
   const double k = std::max(mat.kn, mat.ks), kb = 4.0e7, kr = 4.0e7 * s * s / 12.0;
   CHECK(b.w.bonds.kr[0] == doctest::Approx(kr).epsilon(1e-15));
   // Hand values: omega_t^2 = 2 (4e7 + 4e7) / 25 = 6.4e6; omega_r^2 =
-  // 2 (2e5 + 3.333e4 + 1e5) / (25 x 0.01 / 6) = 1.6e7: rotation limits,
-  // omega = 4000 1/s, dt_crit = 5e-4 s.
+  // 2 (2e5 + 3.333e4 + 1e5) / (25 x 0.01 / 6) = 1.6e7 (the larger term),
+  // omega = sqrt(2.24e7) = 4733 1/s, dt_crit = 4.226e-4 s.
   const HandDt h = hand_dt(k, kb, kr, s, m, inertia);
   CHECK(h.omega_r == doctest::Approx(4000.0).epsilon(1e-12));
-  CHECK(h.dt == doctest::Approx(5e-4).epsilon(1e-12));
+  CHECK(h.dt == doctest::Approx(2.0 / std::sqrt(2.24e7)).epsilon(1e-12));
   b.w.config.dt = 1e-4;
   const TimeStepCheck c = check_time_step(b.w);
   // Same formula, different order of operations: 1e-12 relative.
   CHECK(c.dt_critical == doctest::Approx(h.dt).epsilon(1e-12));
   CHECK(c.rotational);
   CHECK(c.body == 0);  // both bodies are alike; the first one is reported
-  CHECK(c.ratio == doctest::Approx(0.2).epsilon(1e-12));
+  CHECK(c.ratio == doctest::Approx(1e-4 / h.dt).epsilon(1e-12));
   CHECK_FALSE(c.unsafe);
   CHECK_FALSE(c.warn);
   CHECK(c.message.empty());
 
-  // Without the bond (both squares alone, contacts only): omega_r^2 =
-  // 2 (2 k r^2) / I = 9.6e6, dt_crit = 6.45e-4 s: the bond lowers it.
+  // Without the bond (both squares alone, contacts only): omega_t^2 = 3.2e6,
+  // omega_r^2 = 2 (2 k r^2) / I = 9.6e6: the bond lowers dt_crit.
   World alone;
   const auto ma = add_material(alone, mat);
   add_polygon_body(alone, test::box(-s, -0.5 * s, 0.0, 0.5 * s), ma);

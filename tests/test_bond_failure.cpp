@@ -23,7 +23,7 @@ using test::BondedBar;
 
 namespace {
 
-constexpr double kS = 1.0e5;  // sigma_t, Pa: failure displacements ~ 1e-3 s, small
+constexpr double kS = 1.0e5;  // sigma_t, Pa: failure displacements ~ 2.5e-3 s, small
 
 struct Staircase {
   double applied = 0.0;  // load level when the bond broke
@@ -69,8 +69,9 @@ void check_event_bookkeeping(const BondedBar& b, BreakMode mode) {
   CHECK(e.i == 0);
   CHECK(e.j == 1);
   CHECK(e.step == b.w.step - 1);  // the step just taken
-  // time = step * dt, accumulated by repeated addition: relative 1e-12.
-  CHECK(e.time == doctest::Approx(static_cast<double>(e.step) * b.w.config.dt).epsilon(1e-12));
+  // time = step * dt, accumulated by repeated addition: relative error at
+  // most steps x eps = 3e4 x 1.1e-16 = 3.3e-12; 1e-10.
+  CHECK(e.time == doctest::Approx(static_cast<double>(e.step) * b.w.config.dt).epsilon(1e-10));
   const double lb = b.s, fn = d.fn[0], fs = d.fs[0], m = d.moment[0];
   // Same formulas, same operations: agreement to a few ulps (1e-12 relative of sigma_t).
   const double tol = 1e-12 * kS;

@@ -215,7 +215,7 @@ TEST_CASE("critical time step: two-mass spring value and the unsafe verdict") {
   // Rotation: I = m s^2 / 6, r^2 = s^2 / 2: omega_r^2 = 2 * 2 kn r^2 / I = 1.2 * 2e7 * 1e3 / ... larger.
   const double wt = std::sqrt(8.0e6), r2 = 0.005, inertia = 10.0 * 0.01 / 6.0;
   const double wr = std::sqrt(2.0 * 2.0 * 2.0e7 * r2 / inertia);
-  CHECK(ok.dt_critical == doctest::Approx(2.0 / std::max(wt, wr)).epsilon(1e-12));
+  CHECK(ok.dt_critical == doctest::Approx(2.0 / std::sqrt(wt * wt + wr * wr)).epsilon(1e-12));
   w.config.dt = 2.0 * ok.dt_critical;
   const TimeStepCheck bad = check_time_step(w);
   CHECK(bad.unsafe);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "io/protocol_calls.hpp"
 #include "io/replay.hpp"
 
 namespace breccia::cli {
@@ -13,7 +14,8 @@ namespace {
 
 /// The calls the CLI knows how to re-execute: the built-ins of io/calls.hpp.
 /// Layers that journal their own calls (the protocol) extend this.
-void apply_call(World& w, const CallChunk& c) { apply_builtin_call(w, c); }
+// Built-in calls and the biaxial protocol's stage changes.
+void apply_call(World& w, const CallChunk& c) { apply_protocol_call(w, c); }
 
 }  // namespace
 

@@ -4,8 +4,6 @@
 // force. The state is written as JSON and drawn by tools/plot/breccia_plot.py;
 // --json and --rose-csv keep that data (breccia plot reads it for the roses
 // and the grading curves).
-#include <unistd.h>
-
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -299,12 +296,21 @@ void add_snapshot(CLI::App& app, int& exit_code) {
     if (!o->rose.empty()) write_text(o->rose, rose_csv(c.world, o->bins));
     if (o->json.empty() && o->out.empty()) return;
     const std::string doc = state_json(c.world, o->file, o->bins);
-    std::string json = o->json, tmpdir;
+    // Without --json the data goes to a temporary folder, removed however this ends.
+    struct TempDir {
+      std::string path;
+      ~TempDir() {
+        std::error_code ec;
+        if (!path.empty()) fs::remove_all(path, ec);
+      }
+    } tmp;
+    std::string json = o->json;
     if (json.empty()) {
       std::string tmpl = (fs::temp_directory_path() / "breccia-snapshot-XXXXXX").string();
-      if (!mkdtemp(tmpl.data())) throw FileError("cannot create a temporary folder in " + fs::temp_directory_path().string());
-      tmpdir = tmpl;
-      json = tmpdir + "/state.json";
+      if (!mkdtemp(tmpl.data()))
+        throw FileError("cannot create a temporary folder in " + fs::temp_directory_path().string());
+      tmp.path = tmpl;
+      json = tmp.path + "/state.json";
     }
     write_text(json, doc);
     if (!o->out.empty()) {
@@ -312,10 +318,6 @@ void add_snapshot(CLI::App& app, int& exit_code) {
       if (!o->title.empty()) args.insert(args.end(), {"--title", o->title});
       if (o->no_forces) args.push_back("--no-forces");
       exit_code = run_plot_script(args, "snapshot");
-    }
-    if (!tmpdir.empty()) {
-      std::error_code ec;
-      fs::remove_all(tmpdir, ec);
     }
   });
 }

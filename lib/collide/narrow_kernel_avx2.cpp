@@ -1,5 +1,7 @@
 // The AVX2 instantiation of the narrow-phase kernel (4 lanes of double).
 // Compiled with -mavx2 -mno-fma (CMakeLists.txt): no fused multiply-add.
+// GCC 12 reports its own intrinsics' _mm512_undefined_pd() as maybe uninitialized.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "collide/narrow_kernel_impl.hpp"
 
 #if !defined(__AVX2__) || defined(__AVX512F__) || defined(__FMA__)

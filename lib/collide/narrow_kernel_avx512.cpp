@@ -1,5 +1,7 @@
 // The AVX-512 instantiation of the narrow-phase kernel (8 lanes of double).
 // Compiled with -mavx512f -mavx512dq -mavx512vl -mno-fma (CMakeLists.txt).
+// GCC 12 reports its own intrinsics' _mm512_undefined_pd() as maybe uninitialized.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "collide/narrow_kernel_impl.hpp"
 
 #if !defined(__AVX512F__) || defined(__FMA__)

@@ -47,21 +47,28 @@ struct alignas(64) KernelMeta {
   int na_max = 0, nb_max = 0, clips = 0;
 };
 
+// Flags are kept as doubles 0.0 / 1.0 (one blend to update, one compare to
+// read), which suits every width alike.
 template <class W>
 struct alignas(64) KernelBatch {
   static constexpr int N = W::N;
-  using F = typename W::F;
-  using M = typename W::M;
   // Working polygon (SoA: slot-major, lane-minor).
   alignas(64) double x[kKernelSlots + 1][N];
   alignas(64) double y[kKernelSlots + 1][N];
-  // B's vertices (classification), B[0] repeated after the last one.
+  alignas(64) double lb[kKernelSlots + 1][N];   // 1: the edge starting at the slot lies on B (else on A)
+  alignas(64) double dup[kKernelSlots + 1][N];  // 1: the slot is a copy of the next one
+  alignas(64) double dc[kKernelSlots + 1][N];   // per clip: cross(e, v - e0)
+  // B's vertices, B[0] repeated in every slot past a lane's last.
   alignas(64) double bx[kKernelMaxVertices + 1][N], by[kKernelMaxVertices + 1][N];
-  M lb[kKernelSlots + 1];   // edge starting at the slot lies on B (else on A)
-  M dup[kKernelSlots + 1];  // the slot is a copy of the next one
-  // Per-clip scratch.
-  alignas(64) double dc[kKernelSlots + 1][N];
-  M in[kKernelSlots + 1], ex[kKernelSlots + 1], en[kKernelSlots + 1];
+};
+
+template <class W>
+struct KernelResult {
+  using F = typename W::F;
+  using M = typename W::M;
+  M hit, fallback;
+  F area, cx, cy, chx, chy, moment, p1x, p1y, p2x, p2y, crossings;
+  F nx, ny, cnx, cny, depth, chord, midx, midy;
 };
 
 // Lane l of the batch holds pair first + l (the last pair again past the end).
@@ -81,12 +88,12 @@ void stage_meta(KernelMeta<W>& m, const KernelBodies& b, const KernelPairs& p, s
     m.bbase[l] = 2 * static_cast<std::int64_t>(b.vbegin[j]);
     m.na[l] = na;
     m.nb[l] = nb;
-    m.cax[l] = b.x[i];
-    m.cay[l] = b.y[i];
-    m.cbx[l] = b.x[j];
-    m.cby[l] = b.y[j];
-    m.lmin[l] = kKernelChordMinFraction * std::min(b.radius[i], b.radius[j]);
     if (clip) {
+      m.cax[l] = b.x[i];
+      m.cay[l] = b.y[i];
+      m.cbx[l] = b.x[j];
+      m.cby[l] = b.y[j];
+      m.lmin[l] = kKernelChordMinFraction * std::min(b.radius[i], b.radius[j]);
       // The edges that may cut, in order, four bits each.
       std::uint32_t c = p.cap[k];
       std::uint64_t packed = 0;
@@ -108,18 +115,29 @@ void stage_meta(KernelMeta<W>& m, const KernelBodies& b, const KernelPairs& p, s
   m.clips = clips;
 }
 
-// A's vertices into slots 0..na_max-1 (copies of A[0] past a lane's last).
+// A's vertices into slots 0..na_max-1, copies of A[0] past a lane's last;
+// B's into bx/by 0..nb_max, B[0] past a lane's last.
 template <class W>
-void gather_a(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world) {
+void load_polygons(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world) {
+  using F = typename W::F;
+  using M = typename W::M;
   using I = typename W::I;
-  const I base = W::loadi(m.abase), na = W::loadi(m.na);
+  W::load_polygons(world, m.abase, m.na, m.na_max, kb.x, kb.y);
+  W::load_polygons(world, m.bbase, m.nb, m.nb_max + 1, kb.bx, kb.by);
+  const I na = W::loadi(m.na), nb = W::loadi(m.nb);
+  const F ax = W::load(kb.x[0]), ay = W::load(kb.y[0]), bx = W::load(kb.bx[0]), by = W::load(kb.by[0]);
+  const F zero = W::set1(0.0), one = W::set1(1.0);
   for (int s = 0; s < m.na_max; ++s) {
-    const typename W::M real = W::lti(W::set1i(s), na);
-    const I idx = W::selecti(real, W::addi(base, W::set1i(2 * s)), base);
-    W::store(kb.x[s], W::gather(world, idx));
-    W::store(kb.y[s], W::gather(world + 1, idx));
-    kb.lb[s] = W::mfalse();
-    kb.dup[s] = W::mnot(real);
+    const M real = W::lti(W::set1i(s), na);
+    W::store(kb.x[s], W::select(real, W::load(kb.x[s]), ax));
+    W::store(kb.y[s], W::select(real, W::load(kb.y[s]), ay));
+    W::store(kb.lb[s], zero);
+    W::store(kb.dup[s], W::select(real, zero, one));
+  }
+  for (int s = 1; s <= m.nb_max; ++s) {
+    const M real = W::lti(W::set1i(s), nb);
+    W::store(kb.bx[s], W::select(real, W::load(kb.bx[s]), bx));
+    W::store(kb.by[s], W::select(real, W::load(kb.by[s]), by));
   }
 }
 
@@ -129,15 +147,8 @@ void classify_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* wo
                     std::uint32_t* cap) {
   using F = typename W::F;
   using M = typename W::M;
-  using I = typename W::I;
-  gather_a<W>(kb, m, world);
-  const I base = W::loadi(m.bbase), nb = W::loadi(m.nb);
-  for (int s = 0; s <= m.nb_max; ++s) {
-    const I idx = W::selecti(W::lti(W::set1i(s), nb), W::addi(base, W::set1i(2 * s)), base);
-    W::store(kb.bx[s], W::gather(world, idx));
-    W::store(kb.by[s], W::gather(world + 1, idx));
-  }
-  const F zero = W::set1(0.0), scale = W::load(m.scale);
+  load_polygons<W>(kb, m, world);
+  const F scale = W::load(m.scale);
   M sep = W::mfalse();
   unsigned keep[kKernelMaxVertices] = {};
   for (int e = 0; e < m.nb_max; ++e) {
@@ -164,65 +175,72 @@ void classify_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* wo
 }
 
 // Sutherland-Hodgman over the batch: clip the working polygon (A) by each
-// edge of B in turn. Returns the slot count C; alive: lanes whose polygon is
-// not empty; fallback: lanes left to the scalar reference.
+// edge of B that may cut it, in B's order. Returns the slot count C; alive:
+// lanes whose polygon is not empty; fallback: lanes left to the reference.
 template <class W>
 int clip_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world, typename W::M& alive,
                typename W::M& fallback, KernelStats* st) {
   using F = typename W::F;
   using M = typename W::M;
   using I = typename W::I;
-  gather_a<W>(kb, m, world);
-  const I packed = W::loadi(m.edges), ncap = W::loadi(m.ncap), nb = W::loadi(m.nb), base = W::loadi(m.bbase);
+  load_polygons<W>(kb, m, world);
+  const I packed = W::loadi(m.edges), ncap = W::loadi(m.ncap), nb = W::loadi(m.nb);
   const I zeroi = W::set1i(0), onei = W::set1i(1);
+  const F zero = W::set1(0.0), one = W::set1(1.0);
   int C = m.na_max;
   alive = W::mtrue();
   fallback = W::mfalse();
-  const F zero = W::set1(0.0);
   for (int e = 0; e < m.clips; ++e) {
-    // The lane's e-th edge that may cut (a zero-length edge past its last).
-    const typename W::M valid = W::lti(W::set1i(e), ncap);
+    // The lane's e-th edge that may cut (a zero-length edge past its last,
+    // which keeps every vertex: dc = +-0 >= 0).
+    const M valid = W::lti(W::set1i(e), ncap);
     const I k0 = W::selecti(valid, W::andi(W::srli(packed, 4 * e), W::set1i(15)), zeroi);
     I k1 = W::addi(k0, onei);
     k1 = W::selecti(W::mand(valid, W::mnot(W::eqi(k1, nb))), k1, zeroi);
-    const I i0 = W::addi(base, W::addi(k0, k0)), i1 = W::addi(base, W::addi(k1, k1));
-    const F e0x = W::gather(world, i0), e0y = W::gather(world + 1, i0);
-    const F exx = W::gather(world, i1) - e0x, exy = W::gather(world + 1, i1) - e0y;
+    F e0x = W::load(kb.bx[0]), e0y = W::load(kb.by[0]), e1x = e0x, e1y = e0y;
+    for (int s = 1; s < m.nb_max; ++s) {
+      const M a = W::eqi(k0, W::set1i(s)), c = W::eqi(k1, W::set1i(s));
+      const F vx = W::load(kb.bx[s]), vy = W::load(kb.by[s]);
+      e0x = W::select(a, vx, e0x);
+      e0y = W::select(a, vy, e0y);
+      e1x = W::select(c, vx, e1x);
+      e1y = W::select(c, vy, e1y);
+    }
+    const F exx = e1x - e0x, exy = e1y - e0y;
+    // dc = cross(e, v - e0) for every slot, and the two crossings of each
+    // lane: exit (in -> out) and entry (out -> in), on the edge (s-1, s).
+    F xcx = zero, xcy = zero, xnx = zero, xny = zero, xdc = one, xdn = -one;
+    F ncx = zero, ncy = zero, nnx = zero, nny = zero, ndc = one, ndn = -one, nlab = zero;
+    M seen = W::mfalse(), multi = W::mfalse(), r1 = W::mfalse(), exprev = W::mfalse();
     M anyin = W::mfalse(), allin = W::mtrue();
-    for (int s = 0; s < C; ++s) {
-      // dc = cross(e, v - e0)
-      const F d = exx * (W::load(kb.y[s]) - e0y) - exy * (W::load(kb.x[s]) - e0x);
-      W::store(kb.dc[s], d);
-      const M in = W::ge(d, zero);
-      kb.in[s] = in;
+    const F x0 = W::load(kb.x[0]), y0 = W::load(kb.y[0]);
+    const F d0 = exx * (y0 - e0y) - exy * (x0 - e0x);
+    W::store(kb.dc[0], d0);
+    const M in0 = W::ge(d0, zero);
+    F vx = x0, vy = y0, d = d0, lab = W::load(kb.lb[0]);
+    M in = in0;
+    for (int s = 1; s <= C; ++s) {
+      F wx, wy, dn;
+      M inn;
+      if (s < C) {
+        wx = W::load(kb.x[s]);
+        wy = W::load(kb.y[s]);
+        dn = exx * (wy - e0y) - exy * (wx - e0x);
+        W::store(kb.dc[s], dn);
+        inn = W::ge(dn, zero);
+      } else {
+        wx = x0;
+        wy = y0;
+        dn = d0;
+        inn = in0;
+      }
       anyin = W::mor(anyin, in);
       allin = W::mand(allin, in);
-    }
-    alive = W::mand(alive, anyin);  // every vertex out: the overlap is empty
-    M mixed = W::mandnot(fallback, W::mandnot(allin, alive));
-    if (st) {
-      ++st->clips;
-      st->clip_slots += C;
-    }
-    if (!W::any(mixed)) {
-      if (st) ++st->skipped_clips;
-      if (!W::any(alive)) break;
-      continue;
-    }
-    // The two crossings: exit (in -> out) and entry (out -> in) of each lane.
-    F xcx = zero, xcy = zero, xnx = zero, xny = zero, xdc = W::set1(1.0), xdn = W::set1(-1.0);
-    F ncx = zero, ncy = zero, nnx = zero, nny = zero, ndc = W::set1(1.0), ndn = W::set1(-1.0);
-    M nlab = W::mfalse(), seen = W::mfalse(), multi = W::mfalse();
-    for (int s = 0; s < C; ++s) {
-      const int sn = s + 1 == C ? 0 : s + 1;
-      const M ex = W::mandnot(kb.in[sn], kb.in[s]);
-      const M en = W::mandnot(kb.in[s], kb.in[sn]);
-      kb.ex[s] = ex;
-      kb.en[s] = en;
+      const M ex = W::mandnot(inn, in), en = W::mandnot(in, inn);
       multi = W::mor(multi, W::mand(seen, ex));
       seen = W::mor(seen, ex);
-      const F vx = W::load(kb.x[s]), vy = W::load(kb.y[s]), d = W::load(kb.dc[s]);
-      const F wx = W::load(kb.x[sn]), wy = W::load(kb.y[sn]), dn = W::load(kb.dc[sn]);
+      if (s > 1) r1 = W::mor(r1, W::mand(exprev, en));  // one out slot, not across the closing edge
+      exprev = ex;
       xcx = W::select(ex, vx, xcx);
       xcy = W::select(ex, vy, xcy);
       xdc = W::select(ex, d, xdc);
@@ -235,44 +253,75 @@ int clip_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world, 
       nnx = W::select(en, wx, nnx);
       nny = W::select(en, wy, nny);
       ndn = W::select(en, dn, ndn);
-      nlab = W::select(en, kb.lb[s], nlab);
+      nlab = W::select(en, lab, nlab);
+      vx = wx;
+      vy = wy;
+      d = dn;
+      in = inn;
+      if (s < C) lab = W::load(kb.lb[s]);
+    }
+    alive = W::mand(alive, anyin);  // every vertex out: the overlap is empty
+    M mixed = W::mandnot(fallback, W::mandnot(allin, alive));
+    if (st) {
+      ++st->clips;
+      st->clip_slots += C;
+    }
+    if (!W::any(mixed)) {
+      if (st) ++st->skipped_clips;
+      if (!W::any(alive)) break;
+      continue;
     }
     multi = W::mand(multi, mixed);
     fallback = W::mor(fallback, multi);
     mixed = W::mandnot(multi, mixed);
+    r1 = W::mand(r1, mixed);
+    const M tail = W::mand(mixed, exprev);  // exit on the closing edge: X_exit goes last
     // cur + t (nxt - cur), t = dc / (dc - dn), as clip_by_edge.
     const F tx = xdc / (xdc - xdn);
     const F Xex = xcx + tx * (xnx - xcx), Xey = xcy + tx * (xny - xcy);
     const F tn = ndc / (ndc - ndn);
     const F Xnx = ncx + tn * (nnx - ncx), Xny = ncy + tn * (nny - ncy);
-    // Rewrite the slots in one ascending pass.
-    M shifting = W::mfalse(), cL = W::mfalse(), cD = W::mfalse();
-    F cx = zero, cy = zero;  // the pre-update value of the previous slot (what a shift moves up)
+    // Rewrite the slots: out slots take X_en (copies, but for the entry slot),
+    // the first out slot X_exit.
+    M shifting = W::mfalse();
+    F cx = zero, cy = zero, cL = zero, cD = zero;  // the previous slot's new value, before a shift
+    const bool shifts = W::any(r1);
+    M inprev = W::ge(W::load(kb.dc[C - 1]), zero), incur = W::ge(W::load(kb.dc[0]), zero);
     for (int s = 0; s < C; ++s) {
-      const M out = W::mandnot(kb.in[s], mixed);
+      const M innext = W::ge(W::load(kb.dc[s + 1 == C ? 0 : s + 1]), zero);
+      const M out = W::mandnot(incur, mixed);
+      const M en = W::mandnot(incur, innext);
+      const M tgt = s == 0 ? W::mfalse() : W::mand(mixed, W::mandnot(incur, inprev));  // slot after the exit
       const F qx = W::select(out, Xnx, W::load(kb.x[s]));
       const F qy = W::select(out, Xny, W::load(kb.y[s]));
-      const M qL = W::select(out, nlab, kb.lb[s]);
-      const M qD = W::select(out, W::mnot(kb.en[s]), kb.dup[s]);
-      const M tgt = s == 0 ? W::mfalse() : W::mand(mixed, kb.ex[s - 1]);
-      W::store(kb.x[s], W::select(tgt, Xex, W::select(shifting, cx, qx)));
-      W::store(kb.y[s], W::select(tgt, Xey, W::select(shifting, cy, qy)));
-      kb.lb[s] = W::select(tgt, W::mtrue(), W::select(shifting, cL, qL));
-      kb.dup[s] = W::select(tgt, W::mfalse(), W::select(shifting, cD, qD));
-      // One out slot took X_exit: its X_en moves up, and so on until a copy.
-      shifting = W::mor(W::mand(tgt, kb.en[s]), W::mandnot(qD, shifting));
-      cx = qx;
-      cy = qy;
-      cL = qL;
-      cD = qD;
+      const F qL = W::select(out, nlab, W::load(kb.lb[s]));
+      const F qD = W::select(out, W::select(en, zero, one), W::load(kb.dup[s]));
+      if (!shifts) {
+        W::store(kb.x[s], W::select(tgt, Xex, qx));
+        W::store(kb.y[s], W::select(tgt, Xey, qy));
+        W::store(kb.lb[s], W::select(tgt, one, qL));
+        W::store(kb.dup[s], W::select(tgt, zero, qD));
+      } else {
+        W::store(kb.x[s], W::select(tgt, Xex, W::select(shifting, cx, qx)));
+        W::store(kb.y[s], W::select(tgt, Xey, W::select(shifting, cy, qy)));
+        W::store(kb.lb[s], W::select(tgt, one, W::select(shifting, cL, qL)));
+        W::store(kb.dup[s], W::select(tgt, zero, W::select(shifting, cD, qD)));
+        // One out slot took X_exit: its X_en moves up, and so on until a copy.
+        shifting = W::mor(W::mand(tgt, en), W::mandnot(W::gt(qD, zero), shifting));
+        cx = qx;
+        cy = qy;
+        cL = qL;
+        cD = qD;
+      }
+      inprev = incur;
+      incur = innext;
     }
-    const M tail = W::mand(mixed, kb.ex[C - 1]);  // exit on the closing edge: X_exit goes last
     if (W::any(W::mor(shifting, tail))) {
       const F ox = W::load(kb.x[0]), oy = W::load(kb.y[0]);
       W::store(kb.x[C], W::select(tail, Xex, W::select(shifting, cx, ox)));
       W::store(kb.y[C], W::select(tail, Xey, W::select(shifting, cy, oy)));
-      kb.lb[C] = W::select(tail, W::mtrue(), W::select(shifting, cL, kb.lb[0]));
-      kb.dup[C] = W::select(tail, W::mfalse(), W::select(shifting, cD, W::mtrue()));
+      W::store(kb.lb[C], W::select(tail, one, W::select(shifting, cL, W::load(kb.lb[0]))));
+      W::store(kb.dup[C], W::select(tail, zero, W::select(shifting, cD, one)));
       ++C;
     }
   }
@@ -318,16 +367,17 @@ KernelResult<W> finish_batch(const KernelBatch<W>& kb, const KernelMeta<W>& m, i
     const int sp = s == 0 ? C - 1 : s - 1;
     const F vx = W::load(kb.x[s]), vy = W::load(kb.y[s]);
     const F wx = W::load(kb.x[sn]), wy = W::load(kb.y[sn]);
-    const M onA = W::mnot(kb.lb[s]);
+    const F ls = W::load(kb.lb[s]);
+    const M onA = W::eq(ls, zero);
     const F ex = wx - vx, ey = wy - vy;
     chx = W::select(onA, chx + ex, chx);
     chy = W::select(onA, chy + ey, chy);
     // cross(0.5 (v[kn] + v[k]), (e.y, -e.x))
     const F mx = half * (wx + vx), my = half * (wy + vy);
     mom = W::select(onA, mom + (mx * (-ex) - my * ey), mom);
-    const M tr = W::mxor(kb.lb[sp], kb.lb[s]);
+    const M tr = W::neq(W::load(kb.lb[sp]), ls);
     cnt = W::select(tr, cnt + one, cnt);
-    const M toA = W::mandnot(kb.lb[s], tr), toB = W::mand(tr, kb.lb[s]);
+    const M toA = W::mand(tr, onA), toB = W::mandnot(onA, tr);
     p1x = W::select(toA, vx, p1x);
     p1y = W::select(toA, vy, p1y);
     p2x = W::select(toB, vx, p2x);

@@ -200,7 +200,8 @@ const char* simd_name(SimdLevel s) {
 void narrow_pairs(const Bodies& b, const std::int32_t* i, const std::int32_t* j, std::size_t n, ContactLaw law,
                   SimdLevel simd, NarrowOutput& out, KernelFull* full, KernelStats* stats) {
   out.resize(n);
-  NarrowScratch s;
+  static thread_local NarrowScratch s;
+  s.clear();
   for (std::size_t k = 0; k < n; ++k)
     if (circles_overlap(b, i[k], j[k])) s.push(i[k], j[k], static_cast<std::int64_t>(k));
   run_pairs(b, kernel_view(b), kernels_for(resolve_simd(simd)), s, law == ContactLaw::energy_conserving, out, full,

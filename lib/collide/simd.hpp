@@ -58,6 +58,17 @@ struct Scalar {
   static M eqi(I a, I b) { return a == b; }
   static I selecti(M m, I a, I b) { return m ? a : b; }
   static F gather(const double* base, I idx) { return base[idx]; }
+  /// Vertex s of each lane's polygon (x, y interleaved at src + base[l], count[l]
+  /// vertices) into x[s], y[s] for s < nslots; slots past a lane's count are
+  /// left unspecified, and nothing past its last vertex is read.
+  static void load_polygons(const double* src, const std::int64_t* base, const std::int64_t* count, int nslots,
+                            double (*x)[N], double (*y)[N]) {
+    const int n = static_cast<int>(count[0] < nslots ? count[0] : nslots);
+    for (int k = 0; k < n; ++k) {
+      x[k][0] = src[base[0] + 2 * k];
+      y[k][0] = src[base[0] + 2 * k + 1];
+    }
+  }
 };
 
 #if defined(__AVX2__) && !defined(__AVX512F__)
@@ -116,6 +127,26 @@ struct Avx2 {
   static M eqi(I a, I b) { return {_mm256_castsi256_pd(_mm256_cmpeq_epi64(a.v, b.v))}; }
   static I selecti(M m, I a, I b) { return {_mm256_castpd_si256(_mm256_blendv_pd(_mm256_castsi256_pd(b.v), _mm256_castsi256_pd(a.v), m.v))}; }
   static F gather(const double* base, I idx) { return {_mm256_i64gather_pd(base, idx.v, 8)}; }
+  // Two vertices of four lanes per step: masked loads and a 4 x 4 transpose.
+  static void load_polygons(const double* src, const std::int64_t* base, const std::int64_t* count, int nslots,
+                            double (*x)[N], double (*y)[N]) {
+    const __m256i ramp = _mm256_set_epi64x(3, 2, 1, 0);
+    for (int c = 0; 2 * c < nslots; ++c) {
+      __m256d r[4];
+      for (int l = 0; l < 4; ++l) {
+        const __m256i left = _mm256_set1_epi64x(2 * count[l] - 4 * c);  // doubles left in this lane
+        r[l] = _mm256_maskload_pd(src + base[l] + 4 * c, _mm256_cmpgt_epi64(left, ramp));
+      }
+      const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+      const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+      _mm256_store_pd(x[2 * c], _mm256_permute2f128_pd(t0, t2, 0x20));
+      _mm256_store_pd(y[2 * c], _mm256_permute2f128_pd(t1, t3, 0x20));
+      if (2 * c + 1 < nslots) {
+        _mm256_store_pd(x[2 * c + 1], _mm256_permute2f128_pd(t0, t2, 0x31));
+        _mm256_store_pd(y[2 * c + 1], _mm256_permute2f128_pd(t1, t3, 0x31));
+      }
+    }
+  }
 };
 #endif
 
@@ -171,6 +202,44 @@ struct Avx512 {
   static M eqi(I a, I b) { return {_mm512_cmpeq_epi64_mask(a.v, b.v)}; }
   static I selecti(M m, I a, I b) { return {_mm512_mask_blend_epi64(m.v, b.v, a.v)}; }
   static F gather(const double* base, I idx) { return {_mm512_i64gather_pd(idx.v, base, 8)}; }
+  // Four vertices of eight lanes per step: masked loads and an 8 x 8 transpose.
+  static void load_polygons(const double* src, const std::int64_t* base, const std::int64_t* count, int nslots,
+                            double (*x)[N], double (*y)[N]) {
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    for (int c = 0; 4 * c < nslots; ++c) {
+      __m512d r[8];
+      for (int l = 0; l < 8; ++l) {
+        const std::int64_t left = 2 * count[l] - 8 * c;  // doubles left in this lane
+        const __mmask8 m = left >= 8 ? static_cast<__mmask8>(0xff)
+                           : left <= 0 ? static_cast<__mmask8>(0) : static_cast<__mmask8>((1u << left) - 1u);
+        r[l] = _mm512_maskz_loadu_pd(m, src + base[l] + 8 * c);
+      }
+      __m512d t[8], u[8];
+      for (int q = 0; q < 4; ++q) {
+        t[2 * q] = _mm512_unpacklo_pd(r[2 * q], r[2 * q + 1]);
+        t[2 * q + 1] = _mm512_unpackhi_pd(r[2 * q], r[2 * q + 1]);
+      }
+      // u[0]: column 0 and 4 of rows 0-3 (lo) ... as (r0 r1 r2 r3 | r0 r1 r2 r3) per 256 bits
+      u[0] = _mm512_permutex2var_pd(t[0], lo, t[2]);
+      u[1] = _mm512_permutex2var_pd(t[1], lo, t[3]);
+      u[2] = _mm512_permutex2var_pd(t[0], hi, t[2]);
+      u[3] = _mm512_permutex2var_pd(t[1], hi, t[3]);
+      u[4] = _mm512_permutex2var_pd(t[4], lo, t[6]);
+      u[5] = _mm512_permutex2var_pd(t[5], lo, t[7]);
+      u[6] = _mm512_permutex2var_pd(t[4], hi, t[6]);
+      u[7] = _mm512_permutex2var_pd(t[5], hi, t[7]);
+      // column k: rows 0-3 from u[k % 4] (first or second half), rows 4-7 from u[4 + k % 4]
+      const __m512d col[8] = {
+          _mm512_shuffle_f64x2(u[0], u[4], 0x44), _mm512_shuffle_f64x2(u[1], u[5], 0x44),
+          _mm512_shuffle_f64x2(u[2], u[6], 0x44), _mm512_shuffle_f64x2(u[3], u[7], 0x44),
+          _mm512_shuffle_f64x2(u[0], u[4], 0xee), _mm512_shuffle_f64x2(u[1], u[5], 0xee),
+          _mm512_shuffle_f64x2(u[2], u[6], 0xee), _mm512_shuffle_f64x2(u[3], u[7], 0xee)};
+      for (int k = 0; k < 4 && 4 * c + k < nslots; ++k) {
+        _mm512_store_pd(x[4 * c + k], col[2 * k]);
+        _mm512_store_pd(y[4 * c + k], col[2 * k + 1]);
+      }
+    }
+  }
 };
 #endif
 

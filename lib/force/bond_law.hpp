@@ -53,7 +53,8 @@ inline BondStress bond_stress(double fn, double fs, double m, double lb) {
 inline BreakMode bond_failure(const BondStress& s, const BondStrength& k) {
   if (s.sigma_tension >= k.sigma_t) return BreakMode::tension;
   if (s.sigma_compression >= k.sigma_c) return BreakMode::compression;
-  if (s.tau >= k.cohesion + k.mu_b * s.sigma_n) return BreakMode::shear;
+  // tau > 0: an unloaded bond of zero cohesion does not fail in shear.
+  if (s.tau > 0.0 && s.tau >= k.cohesion + k.mu_b * s.sigma_n) return BreakMode::shear;
   return BreakMode::none;
 }
 

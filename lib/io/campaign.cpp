@@ -15,6 +15,8 @@
 #include "geom/polygon.hpp"
 #include "io/checkpoint.hpp"
 #include "io/protocol_blob.hpp"
+#include "io/protocol_calls.hpp"
+#include "io/record.hpp"
 #include "io/state_hash.hpp"
 #include "measure/fragments.hpp"
 #include "measure/grading.hpp"
@@ -80,7 +82,8 @@ double paper_phi_deg(char series, double s3) {
 }
 
 TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
-                    std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress) {
+                    std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress,
+                    const std::string& record_path, std::int64_t record_checkpoint_every) {
   const auto t_start = std::chrono::steady_clock::now();
   TestResult r;
   r.dir = dir;
@@ -104,7 +107,15 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   double best = -1.0, sum_res = 0.0, max_dil = 0.0, last_vol = 0.0;
   int n_res = 0;
   bool first_shear = true;
+  std::vector<std::uint8_t> peak;
   auto blob = [&] { return encode_protocol({test.spec(), test.state(), shear}); };
+  std::unique_ptr<RecordWriter> rec;
+  if (!record_path.empty()) {
+    if (s.boundary.kind == BoundaryKind::flexible)
+      throw std::invalid_argument("--record: a run record needs boundary.kind = \"walls\" (the flexible "
+                                  "boundary changes its loads every step, which the record does not journal)");
+    rec = std::make_unique<RecordWriter>(record_path, w, kRecordHashEvery, record_checkpoint_every, blob());
+  }
   while (test.state().stage != Stage::done) {
     const Stage st = test.state().stage;
     if (st == Stage::shear && !shear) break;
@@ -121,6 +132,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
         if (smp.sin_phi_boundary > best) {
           best = smp.sin_phi_boundary;
           r.axial_strain_at_peak = e;
+          peak = encode_checkpoint(w, blob());  // the state at the peak, for figures
         }
         if (e >= 0.9 * s.shear.final_strain) {
           sum_res += smp.sin_phi_boundary;
@@ -135,6 +147,11 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0)
       save_checkpoint(dir + "/checkpoint.brc", w, blob());
     test.step();
+    if (rec) {
+      // A stage change edits walls and friction outside the step: journal it.
+      if (test.state().stage != st) rec->record_call(w.step, kCallProtocolState, encode_protocol_state(w));
+      rec->after_step(w, {});
+    }
     if (st == Stage::compaction && test.state().stage != Stage::compaction) {
       r.compaction_steps = w.step;
       r.compaction_converged = test.state().compaction_converged;
@@ -158,9 +175,12 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   r.breaks = static_cast<int>(w.breaks.size());
   r.steps = w.step;
   r.state_hash = hash_hex(state_hash(w));
+  if (rec) rec->close();
   write_breaks(w, dir + "/breaks.csv");
   save_checkpoint(dir + "/final.brc", w, blob());
+  if (!peak.empty()) write_file_atomic(dir + "/peak.brc", peak);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  write_summary(r, dir + "/summary.json");
   return r;
 }
 
@@ -191,12 +211,23 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
       char name[64];
       std::snprintf(name, sizeof name, "%c_%gMPa", j.series, j.sigma3);
       try {
+        std::string record;
+        if (!opt.record_path.empty()) {
+          // One record per test: FILE itself for a single test, else FILE with
+          // the test's name before the extension.
+          record = opt.record_path;
+          if (jobs.size() > 1) {
+            const fs::path p(opt.record_path);
+            record = (p.parent_path() / (p.stem().string() + "_" + name + p.extension().string())).string();
+          }
+        }
         results[k] = run_test(spec, sc.shear, opt.out_dir + "/" + name, opt.threads,
                               opt.checkpoint_every > 0 ? opt.checkpoint_every : sc.checkpoint_every,
                               [&](Stage st, double p) {
                                 j.stage = static_cast<int>(st);
                                 j.progress = p;
-                              });
+                              },
+                              record);
       } catch (const std::exception& e) {
         results[k].error = e.what();
       }

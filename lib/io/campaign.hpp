@@ -16,7 +16,7 @@ struct CampaignOptions {
   int jobs = 0;            ///< tests at once (0: the number of cores)
   int threads = 1;         ///< OpenMP threads inside each test
   bool progress = false;   ///< a live status line on stderr
-  std::string record_path; ///< run record of the first test ("" for none)
+  std::string record_path; ///< run record FILE (one per test, the test name added; "" for none)
   std::int64_t checkpoint_every = 0;
 };
 
@@ -44,8 +44,17 @@ double paper_phi_deg(char series, double sigma3_mpa);
 
 /// Runs one test to the end, writing into `dir`. `on_progress(stage, fraction)`
 /// is called now and then (from the test's thread).
+inline constexpr std::int64_t kRecordHashEvery = 100;
+inline constexpr std::int64_t kRecordCheckpointEvery = 10000;
+
+/// With `record_path`, also writes a run record of the test (a state hash
+/// every kRecordHashEvery steps, a checkpoint every kRecordCheckpointEvery).
 TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
-                    std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress);
+                    std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress,
+                    const std::string& record_path = {},
+                    std::int64_t record_checkpoint_every = kRecordCheckpointEvery);
+
+
 
 /// Runs every test of the scenario; returns the results in (series, sigma3) order.
 std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt);

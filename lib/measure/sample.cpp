@@ -85,7 +85,8 @@ Sample measure_sample(const World& w, const SampleGeometry& g) {
   for (std::size_t k = 0; k < w.contacts.size(); ++k)
     if (w.contacts.fn[k] > 0.0) sub.emplace_back(w.contacts.i[k], w.contacts.j[k]);
   const auto fc = fragment_contacts(fr, sub);
-  const Coordination co = coordination(CoordInput{fr.count, fc});
+  // A pair of fragments touching at several sub-particles is one contact.
+  const Coordination co = coordination(CoordInput{fr.count, fc}, 2, true);
   s.z = co.z;
   s.z_no_rattlers = co.z_no_rattlers;
   s.contacts = co.contacts;

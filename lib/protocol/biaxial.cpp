@@ -54,7 +54,19 @@ BiaxialTest::BiaxialTest(const BiaxialSpec& spec) : spec_(spec), world_(build_as
 }
 
 BiaxialTest::BiaxialTest(const BiaxialSpec& spec, World world, const BiaxialState& state)
-    : spec_(spec), world_(std::move(world)), state_(state) {}
+    : spec_(spec), world_(std::move(world)), state_(state) {
+  validate_spec(spec_);
+  const auto& f = state_.flex;
+  const auto nb = static_cast<std::int32_t>(world_.bodies.size());
+  const auto nv = static_cast<std::int32_t>(world_.bodies.local.size());
+  if (f.body.size() != f.vertex.size()) throw std::invalid_argument("biaxial state: perimeter lists differ in length");
+  for (std::size_t k = 0; k < f.body.size(); ++k)
+    if (f.body[k] < 0 || f.body[k] >= nb || f.vertex[k] < 0 || f.vertex[k] >= nv)
+      throw std::invalid_argument("biaxial state: perimeter entry " + std::to_string(k) + " out of range");
+  if (spec_.boundary.kind == BoundaryKind::walls && world_.walls.size() < 4)
+    throw std::invalid_argument("biaxial state: a walls test needs its four walls");
+  if (world_.materials.empty()) throw std::invalid_argument("biaxial state: no material");
+}
 
 void BiaxialTest::begin_compaction() {
   state_.stage = Stage::compaction;

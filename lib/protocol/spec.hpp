@@ -34,7 +34,7 @@ struct BreakageSpec {
 };
 
 struct BoundarySpec {
-  BoundaryKind kind = BoundaryKind::flexible;
+  BoundaryKind kind = BoundaryKind::walls;
   double wall_friction = 0.0;   ///< rigid-wall friction (walls only)
   double servo_alpha = 0.05;    ///< fraction of the stress error closed per step
   double max_wall_speed = 2.0;  ///< m/s

@@ -29,20 +29,19 @@ TimeStepCheck check_time_step(const World& w) {
     kr[d.i[k]] += d.kr[k] + kb * ai2;
     kr[d.j[k]] += d.kr[k] + kb * aj2;
   }
+  // A bond's shear spring acts at a lever arm and couples translation with
+  // rotation; summing both terms bounds that coupled mode, which taking the
+  // larger of the two would miss (tests/test_bond_critical_dt.cpp).
   double wmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
-    const double wt = std::sqrt(2.0 * kt[i] * b.inv_mass[i]);
-    const double wr = std::sqrt(2.0 * kr[i] * b.inv_inertia[i]);
-    if (wt > wmax) {
-      wmax = wt;
+    const double wt2 = 2.0 * kt[i] * b.inv_mass[i];
+    const double wr2 = 2.0 * kr[i] * b.inv_inertia[i];
+    const double wi = std::sqrt(wt2 + wr2);
+    if (wi > wmax) {
+      wmax = wi;
       r.body = static_cast<std::int32_t>(i);
-      r.rotational = false;
-    }
-    if (wr > wmax) {
-      wmax = wr;
-      r.body = static_cast<std::int32_t>(i);
-      r.rotational = true;
+      r.rotational = wr2 > wt2;
     }
   }
   if (wmax <= 0.0) return r;

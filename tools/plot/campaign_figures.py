@@ -11,7 +11,7 @@ import tempfile
 import numpy as np
 import matplotlib.pyplot as plt
 from matplotlib.lines import Line2D
-from matplotlib.ticker import MaxNLocator, ScalarFormatter
+from matplotlib.ticker import LogLocator, MaxNLocator, NullFormatter, ScalarFormatter
 
 import plot_style as ps
 import snapshot_figure
@@ -128,7 +128,7 @@ def dump_state(breccia, brc, tmp):
     """`breccia snapshot BRC --json`: the state as a dict, or None (with a warning)."""
     out = os.path.join(tmp, f"state{len(os.listdir(tmp))}.json")
     try:
-        r = subprocess.run([breccia, "snapshot", brc, "--json", out], capture_output=True, text=True, timeout=300)
+        r = subprocess.run([breccia, "snapshot", brc, "--json", out], capture_output=True, text=True, errors="replace", timeout=300)
     except OSError as e:
         print(f"breccia plot: warning: cannot run {breccia}: {e}", file=sys.stderr)
         return None
@@ -214,8 +214,9 @@ def fig_coordination(tests, out):
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel(r"average coordination number $Z = 2 N_c / N_p$")
     fig.suptitle("Coordination number against axial strain (paper fig. 6)", fontsize=13)
-    ps.note(fig, "Over fragments, counting only unbonded contacts that carry force; rattlers (fragments "
-             "with fewer than 2 such contacts, removed until none is left) dropped for the dashed curves.")
+    ps.note(fig, "Over fragments, counting the unbonded sub-particle contacts that carry force (two fragments "
+             "touching at two points count twice); dashed: rattlers (fewer than 2 contacts, removed until none is "
+             "left) dropped.")
     return ps.save(fig, path)
 
 
@@ -288,7 +289,7 @@ def fig_breakage(tests, out):
     """Bonds broken and breaks by mode (paper fig. 5): series B, and A when it broke anything."""
     all_s3 = sorted({t.sigma3 for t in tests})
     broke = [t for t in tests if t.series == "B" or (t.curves and t.curves.get("bonds_broken_pct", np.zeros(1)).max() > 0)]
-    fig, axes = ps.figure(2, 2, sharex=True)
+    fig, axes = ps.figure(2, 2, sharex=True, sharey=True)  # one scale: (b) + (c) + (d) = (a)
     panels = (("bonds_broken_pct", "(a) bonds broken (% of all bonds)"),
               ("breaks_tension", "(b) broken in tension (% of all bonds)"),
               ("breaks_compression", "(c) broken in compression (% of all bonds)"),
@@ -311,7 +312,7 @@ def fig_breakage(tests, out):
     axes[1][1].set_xlabel(ps.STRAIN_LABEL)
     h, lab = axes[0][0].get_legend_handles_labels()
     h += [Line2D([], [], color="k", lw=1.8, label="bonds broken"),
-          Line2D([], [], color="k", lw=1.2, ls="--", label="base particles with a broken bond")]
+          Line2D([], [], color="k", lw=1.2, ls="--", label="base particles with a broken bond (%)")]
     axes[0][0].legend(handles=h, fontsize=9, loc="best")
     if not any(t.curves and np.nanmax(t.curves.get("bonds_broken_pct", np.zeros(1))) > 0 for t in broke):
         for ax in axes.flat:
@@ -418,7 +419,7 @@ def fig_grading(tests, out):
     all_s3 = sorted({t.sigma3 for t in tests})
     fig, axes = ps.figure(1, 1)
     ax = axes[0][0]
-    drawn = broken = 0
+    drawn = split = 0
     for t in (t for t in tests if t.series == "B" and t.final_state):
         g = t.final_state["grading"]
         c = ps.sigma3_colour(t.sigma3, all_s3)
@@ -432,13 +433,15 @@ def fig_grading(tests, out):
         ax.step(d0, p0, where="post", color=c, lw=5.0, alpha=0.3)
         ax.step(d1, p1, where="post", color=c, lw=1.6, label=lab)
         drawn += 1
-        broken += t.final_state["counts"]["bonds"] - t.final_state["counts"]["bonds_intact"]
-    if drawn and not broken:
-        ax.text(0.98, 0.04, "no bond broke: each curve after = before", transform=ax.transAxes, ha="right",
-                color="#666666", fontsize=12)
+        n = t.final_state["counts"]
+        split += n["fragments"] > n["base_particles"]
+    if drawn and not split:
+        ax.text(0.98, 0.04, "no base particle has split into fragments: each curve after = before",
+                transform=ax.transAxes, ha="right", color="#666666", fontsize=12)
     ax.set_xscale("log")
+    ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0)))
     ax.xaxis.set_major_formatter(ScalarFormatter())
-    ax.xaxis.set_minor_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("equivalent diameter of fragment (mm), circle of the same area")
     ax.set_ylabel("percent finer by area (= by mass in 2D) (%)")
     ax.set_ylim(0, 101)
@@ -470,10 +473,17 @@ def fig_table3(tests, table, out):
         if paper:
             ax.plot([p[0] for p in paper], [p[1] for p in paper], color=colour[s], marker=marker[s], ms=8,
                     mfc="white", lw=1.5, ls="--", label=f"paper, {ps.SERIES_NAME[s]}")
+    open_ended = 0
     for t in tests:
         r = t.table
         fail = t.failed or not r
-        rows.append([t.series, f"{t.sigma3:g}", "failed" if fail else f"{float(r['phi_peak_deg']):.1f}",
+        # The maximum at the last sample: shearing stopped before a peak, phi is a lower bound.
+        x, _ = t.shear("sin_phi_boundary")
+        at_end = (not fail and x.size > 0
+                  and 100.0 * float(r.get("axial_strain_at_peak", 0) or 0) >= x.max() - 0.11)
+        open_ended += at_end
+        rows.append([t.series, f"{t.sigma3:g}",
+                     "failed" if fail else ("≥ " if at_end else "") + f"{float(r['phi_peak_deg']):.1f}",
                      r.get("paper_phi_deg", "") if r else "",
                      "" if fail else f"{float(r['phi_peak_deg']) - float(r['paper_phi_deg']):+.1f}"
                      if r.get("paper_phi_deg") not in (None, "", "nan") else ""])
@@ -493,7 +503,10 @@ def fig_table3(tests, table, out):
         tb.auto_set_font_size(False)
         tb.set_fontsize(11)
         tb.scale(1.0, 1.6)
-    tx.set_title("Peak friction angle φ, breccia and the paper's Table 3")
+    tx.set_title("Table 3: breccia beside the paper")
+    if open_ended:
+        ps.note(fig, "≥: the largest sin φ_mob came at the end of shearing (no peak before the test stopped), so φ "
+                "is a lower bound. Failed tests are left out.")
     fig.suptitle("breccia's Table 3 beside the paper's: internal friction angle", fontsize=13)
     return ps.save(fig, os.path.join(out, "table3_friction_angle.png"))
 

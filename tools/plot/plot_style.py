@@ -60,8 +60,10 @@ def clip_to_finished(fig):
         if not hi > lo:
             continue  # flat data: keep the limits the figure chose
         pad = 0.05 * (hi - lo)
+        # Data that starts at exactly zero (percentages, counts) keeps zero as its floor.
+        bottom = lo if axis == "y" and lo == 0.0 else lo - pad
         for ax in axs:
-            (ax.set_xlim if axis == "x" else ax.set_ylim)(lo - pad, hi + pad)
+            (ax.set_xlim if axis == "x" else ax.set_ylim)(bottom, hi + pad)
 
 
 def save(fig, path):

@@ -17,6 +17,11 @@ _PALETTE = np.vstack([plt.cm.tab20(np.linspace(0, 1, 20)), plt.cm.Pastel1(np.lin
                       plt.cm.Set3(np.linspace(0, 1, 12))])
 
 
+def kilo(v):
+    """A force in kN, without an exponent."""
+    return f"{v / 1e3:.0f}" if v >= 1e5 else f"{v / 1e3:.3g}"
+
+
 def load_state(path):
     with open(path) as f:
         return json.load(f)
@@ -61,7 +66,7 @@ def draw_state(ax, st, color="base", forces=True, legend_ax=None):
         ax.add_collection(LineCollection(segs, linewidths=0.2 + 4.0 * fn[on] / fmax, colors="black", alpha=0.85,
                                          capstyle="round", zorder=3))
         handles.append(Line2D([], [], color="black", lw=2.0,
-                              label=f"force chain: centroid to\ncentroid, width ∝ normal\nforce (widest {fmax / 1e3:.3g} kN)"))
+                              label=f"force chain: centroid to\ncentroid, width ∝ normal\nforce (widest {kilo(fmax)} kN)"))
     # Broken bonds: the shared edge the bond sat on, coloured by failure mode.
     d = st["bonds"]
     mode = np.asarray(d["mode"], dtype=int)

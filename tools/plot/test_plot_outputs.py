@@ -34,7 +34,7 @@ def check(cond, what):
 
 def run(cmd, **kw):
     print("$ " + " ".join(cmd))
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, **kw)
+    r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=600, **kw)
     if r.stdout.strip():
         print(r.stdout.strip()[-3000:])
     if r.stderr.strip():

@@ -1,0 +1,113 @@
+// The performance paths change no bit (docs/determinism.md, docs/performance.md):
+// the full step gives the same final state hash for every SIMD level this CPU
+// has (scalar, avx2, avx512) and for 1 and 2 threads, with breakage on.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "collide/narrowphase.hpp"
+#include "geom/generate.hpp"
+#include "geom/rng.hpp"
+#include "io/state_hash.hpp"
+#include "protocol/assembly.hpp"
+#include "protocol/biaxial.hpp"
+#include "protocol/spec.hpp"
+#include "step/build.hpp"
+#include "step/world.hpp"
+
+using namespace breccia;
+
+namespace {
+
+std::vector<SimdLevel> levels() {
+  std::vector<SimdLevel> out{SimdLevel::scalar};
+  for (const SimdLevel l : {SimdLevel::avx2, SimdLevel::avx512}) {
+    if (resolve_simd(l) == l)
+      out.push_back(l);
+    else
+      MESSAGE("this CPU lacks " << std::string(simd_name(l)) << ": not tested");
+  }
+  return out;
+}
+
+struct Run {
+  std::uint64_t hash = 0;
+  std::size_t breaks = 0, bonds = 0, contacts = 0;
+};
+
+// A small series-B assembly (bonded sub-particles), weakened so that bonds
+// break within a few thousand steps: compaction, then the start of shearing.
+Run bonded_run(SimdLevel simd, int threads) {
+  BiaxialSpec s = paper_spec('B', 4.0e6);
+  s.generation.count = 60;
+  s.breakage.strength.sigma_t *= 0.03;
+  s.breakage.strength.sigma_c *= 0.03;
+  s.breakage.strength.cohesion *= 0.03;
+  s.compaction.min_steps = 200;
+  s.shear.strain_rate = 0.5;
+  s.step.simd = simd;
+  s.step.threads = threads;
+  BiaxialTest t(s);
+  for (int k = 0; k < 6000; ++k) t.step();
+  return {state_hash(t.world()), t.world().breaks.size(), t.world().bonds.size(), t.world().contacts.size()};
+}
+
+// A dense packing from the start (polygons on a lattice, overlapping slightly),
+// large enough that every parallel loop of the step runs on both threads.
+Run dense_run(SimdLevel simd, int threads, ContactLaw law) {
+  World w;
+  const auto mat = add_material(w, Material{});
+  Rng rng{17, 0};
+  const int n = 5000, cols = 70;
+  const double d = 0.01, pitch = 0.97 * d;
+  for (int k = 0; k < n; ++k) {
+    auto p = random_angular_polygon(rng, 5, 8, d * rng.uniform(0.95, 1.05));
+    const Vec2 c{pitch * (k % cols + 0.5 * ((k / cols) & 1)), 0.9 * pitch * (k / cols)};
+    for (Vec2& v : p) v = v + c;
+    add_polygon_body(w, p, mat);
+  }
+  w.config.dt = 1.0e-5;
+  w.config.damp_t = w.config.damp_r = 50.0;
+  w.config.law = law;
+  w.config.simd = simd;
+  w.config.threads = threads;
+  step_world(w, 100);
+  return {state_hash(w), 0, 0, w.contacts.size()};
+}
+
+}  // namespace
+
+TEST_CASE("bonded assembly with breakage: one hash for every SIMD level and 1 or 2 threads") {
+  const Run ref = bonded_run(SimdLevel::scalar, 1);
+  CHECK(ref.breaks >= 10);  // bonds do break in this run
+  CHECK(ref.bonds > 100);
+  MESSAGE("bonds " << ref.bonds << ", broken " << ref.breaks << ", contacts " << ref.contacts);
+  for (const SimdLevel l : levels())
+    for (int threads : {1, 2}) {
+      if (l == SimdLevel::scalar && threads == 1) continue;
+      const std::string level_name = simd_name(l);
+      CAPTURE(level_name);
+      CAPTURE(threads);
+      const Run r = bonded_run(l, threads);
+      CHECK(r.hash == ref.hash);
+      CHECK(r.breaks == ref.breaks);
+    }
+}
+
+TEST_CASE("dense packing, both contact laws: one hash for every SIMD level and 1 or 2 threads") {
+  for (const ContactLaw law : {ContactLaw::area_depth, ContactLaw::energy_conserving}) {
+    const Run ref = dense_run(SimdLevel::scalar, 1, law);
+    CHECK(ref.contacts > 4000);
+    for (const SimdLevel l : levels())
+      for (int threads : {1, 2}) {
+        if (l == SimdLevel::scalar && threads == 1) continue;
+        if (law == ContactLaw::energy_conserving && threads == 1) continue;  // (time: the area law covers it)
+        const std::string level_name = simd_name(l);
+        CAPTURE(level_name);
+        CAPTURE(threads);
+        CHECK(dense_run(l, threads, law).hash == ref.hash);
+      }
+  }
+}
