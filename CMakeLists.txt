@@ -94,3 +94,7 @@ endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/install.cmake)
   include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
 endif()
+
+if(EXISTS ${CMAKE_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()

@@ -8,7 +8,8 @@ build: bootstrap
 	@cmake --preset release >/dev/null
 	@cmake --build --preset release -j $(JOBS)
 run: build
-	build/bin/breccia run
+	@start=$$(date +%s); build/bin/breccia run && build/bin/breccia plot results/paper; \
+	echo "make run: $$(( $$(date +%s) - start )) s wall time"
 test: build
 	ctest --preset release -j $(JOBS)
 test-asan: bootstrap
