@@ -42,7 +42,12 @@ list(FILTER BRECCIA_CORE_SOURCES EXCLUDE REGEX "_(avx2|avx512)\\.cpp$")
 file(GLOB_RECURSE BRECCIA_AVX2_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*_avx2.cpp)
 file(GLOB_RECURSE BRECCIA_AVX512_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*_avx512.cpp)
 set_source_files_properties(${BRECCIA_AVX2_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
-set_source_files_properties(${BRECCIA_AVX512_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma")
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # clang's AVX-512F implies FMA; -ffp-contract=off keeps it unused.
+  set_source_files_properties(${BRECCIA_AVX512_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl")
+else()
+  set_source_files_properties(${BRECCIA_AVX512_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma")
+endif()
 # The paper's campaign is embedded in the library from examples/paper.toml.
 file(READ ${CMAKE_SOURCE_DIR}/examples/paper.toml BRECCIA_PAPER_TOML)
 configure_file(${CMAKE_SOURCE_DIR}/lib/io/paper_toml.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_toml.cpp @ONLY)

@@ -4,8 +4,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "collide/narrow_kernel_impl.hpp"
 
-#if !defined(__AVX512F__) || defined(__FMA__)
-#error "narrow_kernel_avx512.cpp must be compiled with -mavx512f -mno-fma"
+// clang ties AVX-512F to FMA (-mno-fma would switch AVX-512 off), so under
+// clang FMA stays available: -ffp-contract=off still forbids contraction and
+// the kernel calls no FMA intrinsic, so no fused operation can appear.
+#if !defined(__AVX512F__) || (defined(__FMA__) && !defined(__clang__))
+#error "narrow_kernel_avx512.cpp must be compiled with -mavx512f (and -mno-fma under GCC)"
 #endif
 
 namespace breccia {

@@ -214,11 +214,11 @@ void read_common(Table& root, BiaxialSpec& s) {
 
 }  // namespace
 
-BiaxialSpec Scenario::test_spec(char series, double sigma3) const {
-  BiaxialSpec s = (series == 'B') ? series_b : series_a;
+BiaxialSpec Scenario::test_spec(char which, double sigma3) const {
+  BiaxialSpec s = (which == 'B') ? series_b : series_a;
   s.compaction.sigma3 = sigma3 * 1e6;
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%c_%gMPa", series, sigma3);
+  std::snprintf(buf, sizeof buf, "%c_%gMPa", which, sigma3);
   s.name = buf;
   return s;
 }
