@@ -2,7 +2,16 @@
 // template as the AVX2 and AVX-512 units, compiled for the baseline ISA.
 #include "collide/narrow_kernel_impl.hpp"
 
+#include "collide/contact_geometry.hpp"
+#include "geom/clip.hpp"
+#include "geom/polygon.hpp"
+
 namespace breccia {
+
+// The kernel's copies of the model's constants (the ISA units see no model header).
+static_assert(kKernelMaxVertices == kMaxVertices);
+static_assert(kKernelSlots == kMaxOverlapVertices);
+static_assert(kKernelChordMinFraction == kChordMinFraction);
 
 void narrow_classify_scalar(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
   run_classify<simd::Scalar>(b, p, cap);

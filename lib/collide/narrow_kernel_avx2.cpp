@@ -1,7 +1,9 @@
 // The AVX2 instantiation of the narrow-phase kernel (4 lanes of double).
 // Compiled with -mavx2 -mno-fma (CMakeLists.txt): no fused multiply-add.
-// GCC 12 reports its own intrinsics' _mm512_undefined_pd() as maybe uninitialized.
+// GCC 12 reports its own intrinsics' _mm*_undefined_pd() as maybe uninitialized.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include "collide/narrow_kernel_impl.hpp"
 
 #if !defined(__AVX2__) || defined(__AVX512F__) || defined(__FMA__)

@@ -1,7 +1,9 @@
 // The AVX-512 instantiation of the narrow-phase kernel (8 lanes of double).
 // Compiled with -mavx512f -mavx512dq -mavx512vl -mno-fma (CMakeLists.txt).
-// GCC 12 reports its own intrinsics' _mm512_undefined_pd() as maybe uninitialized.
+// GCC 12 reports its own intrinsics' _mm*_undefined_pd() as maybe uninitialized.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include "collide/narrow_kernel_impl.hpp"
 
 // clang ties AVX-512F to FMA (-mno-fma would switch AVX-512 off), so under

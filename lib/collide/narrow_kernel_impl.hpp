@@ -21,6 +21,9 @@
 // * The sums (area, centroid, chord, moment) run over the slots in order: a
 //   run of copies adds exact zeros (x - x = +0, 0 * y = +-0, and a sum that
 //   starts at +0 is never -0), so they equal the scalar sums bit for bit.
+// * Only the edges of B that may cut A are clipped by (narrow_classify, with a
+//   margin that makes skipping an edge exact); a lane with fewer such edges
+//   than its batch clips by a zero-length edge, which keeps every vertex.
 #pragma once
 #include <algorithm>
 #include <cmath>

@@ -104,7 +104,9 @@ inline bool circles_overlap(const Bodies& b, std::int32_t i, std::int32_t j) {
 // The pairs in s (bounding circles overlap): classify, drop the separated
 // ones, sort the rest by (vertices of A, edges that may cut) so that the lanes
 // of a batch do the same number of clips on the same number of slots, run the
-// kernel, and the scalar reference for what it hands back.
+// kernel, and the scalar reference for what it hands back. The sort is done
+// within windows of consecutive candidates (which touch nearby bodies), so
+// that a window's polygons stay in cache however large the world.
 void run_pairs(const Bodies& b, const KernelBodies& kb, const Kernels& kern, NarrowScratch& s, bool energy,
                NarrowOutput& out, KernelFull* full, KernelStats* stats) {
   const std::size_t m = s.i.size();
@@ -117,62 +119,67 @@ void run_pairs(const Bodies& b, const KernelBodies& kb, const Kernels& kern, Nar
   kp.count = m;
   kern.classify(kb, kp, s.cap.data());
   constexpr int kKeys = 17 * 17;
-  s.start.assign(kKeys + 1, 0);
+  constexpr std::size_t kWindow = 4096;
   auto key = [&](std::size_t q) { return b.vcount[s.i[q]] * 17 + popcount16(s.cap[q]); };
-  for (std::size_t q = 0; q < m; ++q)
-    if (s.cap[q] != kSeparated) ++s.start[key(q) + 1];
-  for (int q = 0; q < kKeys; ++q) s.start[q + 1] += s.start[q];
-  const std::size_t live = static_cast<std::size_t>(s.start[kKeys]);
-  s.bi.resize(live);
-  s.bj.resize(live);
-  s.bslot.resize(live);
-  s.bcap.resize(live);
-  for (std::size_t q = 0; q < m; ++q) {
-    if (s.cap[q] == kSeparated) continue;
-    const std::int32_t at = s.start[key(q)]++;
-    s.bi[at] = s.i[q];
-    s.bj[at] = s.j[q];
-    s.bslot[at] = s.slot[q];
-    s.bcap[at] = s.cap[q];
-  }
-  if (live == 0) return;
-  s.fallback.resize(live);
-  kp.i = s.bi.data();
-  kp.j = s.bj.data();
-  kp.slot = s.bslot.data();
-  kp.cap = s.bcap.data();
-  kp.count = live;
-  KernelOut ko;
-  ko.hit = out.hit.data();
-  ko.area = out.area.data();
-  ko.px = out.px.data();
-  ko.py = out.py.data();
-  ko.nx = out.nx.data();
-  ko.ny = out.ny.data();
-  ko.depth = out.depth.data();
-  ko.energy = energy;
-  ko.fallback = s.fallback.data();
-  ko.full = full;
-  kern.clip(kb, kp, ko, stats);
-  for (std::size_t q = 0; q < ko.fallback_count; ++q) {
-    const auto at = static_cast<std::size_t>(s.fallback[q]);
-    const std::int64_t k = s.bslot[at];
-    ContactGeom g;
-    if (!pair_geometry(b, s.bi[at], s.bj[at], g)) continue;
-    write_geometry(out, k, g, energy);
-    if (full) {
-      // The fallback's fields for the tests (overlap fields from the reference).
-      Overlap o;
-      overlap_convex(&b.world[b.vbegin[s.bi[at]]], b.vcount[s.bi[at]], &b.world[b.vbegin[s.bj[at]]],
-                     b.vcount[s.bj[at]], o);
-      const double v[18] = {o.area,  o.centroid.x, o.centroid.y, o.chord.x, o.chord.y, o.moment,
-                            o.p1.x,  o.p1.y,      o.p2.x,      o.p2.y,    g.normal.x, g.normal.y,
-                            g.chord_normal.x, g.chord_normal.y, g.depth, g.chord, g.mid.x, g.mid.y};
-      double* dst[18] = {full->area, full->cx, full->cy, full->chx, full->chy, full->moment, full->p1x, full->p1y,
-                         full->p2x, full->p2y, full->nx, full->ny, full->cnx, full->cny, full->depth, full->chord,
-                         full->midx, full->midy};
-      for (int f = 0; f < 18; ++f) dst[f][k] = v[f];
-      full->crossings[k] = o.crossings;
+  const std::size_t wmax = std::min(m, kWindow);
+  s.bi.resize(wmax);
+  s.bj.resize(wmax);
+  s.bslot.resize(wmax);
+  s.bcap.resize(wmax);
+  s.fallback.resize(wmax);
+  for (std::size_t w0 = 0; w0 < m; w0 += kWindow) {
+    const std::size_t w1 = std::min(m, w0 + kWindow);
+    s.start.assign(kKeys + 1, 0);
+    for (std::size_t q = w0; q < w1; ++q)
+      if (s.cap[q] != kSeparated) ++s.start[key(q) + 1];
+    for (int q = 0; q < kKeys; ++q) s.start[q + 1] += s.start[q];
+    const auto live = static_cast<std::size_t>(s.start[kKeys]);
+    if (live == 0) continue;
+    for (std::size_t q = w0; q < w1; ++q) {
+      if (s.cap[q] == kSeparated) continue;
+      const std::int32_t at = s.start[key(q)]++;
+      s.bi[at] = s.i[q];
+      s.bj[at] = s.j[q];
+      s.bslot[at] = s.slot[q];
+      s.bcap[at] = s.cap[q];
+    }
+    kp.i = s.bi.data();
+    kp.j = s.bj.data();
+    kp.slot = s.bslot.data();
+    kp.cap = s.bcap.data();
+    kp.count = live;
+    KernelOut ko;
+    ko.hit = out.hit.data();
+    ko.area = out.area.data();
+    ko.px = out.px.data();
+    ko.py = out.py.data();
+    ko.nx = out.nx.data();
+    ko.ny = out.ny.data();
+    ko.depth = out.depth.data();
+    ko.energy = energy;
+    ko.fallback = s.fallback.data();
+    ko.full = full;
+    kern.clip(kb, kp, ko, stats);
+    for (std::size_t q = 0; q < ko.fallback_count; ++q) {
+      const auto at = static_cast<std::size_t>(s.fallback[q]);
+      const std::int64_t k = s.bslot[at];
+      ContactGeom g;
+      if (!pair_geometry(b, s.bi[at], s.bj[at], g)) continue;
+      write_geometry(out, k, g, energy);
+      if (full) {
+        // The fallback's fields for the tests (overlap fields from the reference).
+        Overlap o;
+        overlap_convex(&b.world[b.vbegin[s.bi[at]]], b.vcount[s.bi[at]], &b.world[b.vbegin[s.bj[at]]],
+                       b.vcount[s.bj[at]], o);
+        const double v[18] = {o.area,  o.centroid.x, o.centroid.y, o.chord.x, o.chord.y, o.moment,
+                              o.p1.x,  o.p1.y,      o.p2.x,      o.p2.y,    g.normal.x, g.normal.y,
+                              g.chord_normal.x, g.chord_normal.y, g.depth, g.chord, g.mid.x, g.mid.y};
+        double* dst[18] = {full->area, full->cx, full->cy, full->chx, full->chy, full->moment, full->p1x,
+                           full->p1y, full->p2x, full->p2y, full->nx, full->ny, full->cnx, full->cny,
+                           full->depth, full->chord, full->midx, full->midy};
+        for (int f = 0; f < 18; ++f) dst[f][k] = v[f];
+        full->crossings[k] = o.crossings;
+      }
     }
   }
 }

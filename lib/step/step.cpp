@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <omp.h>
+
 #include "collide/broadphase.hpp"
 #include "collide/narrowphase.hpp"
 #include "force/bond_law.hpp"
@@ -54,28 +56,52 @@ void merge_contacts(World& w) {
   const auto& pairs = w.broad.pairs;
   Contacts& old = w.contacts;
   Contacts nc;
-  std::size_t count = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k) count += g.hit[k];
-  nc.resize(count);
-  std::size_t m = 0, o = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (!g.hit[k]) continue;
-    const std::uint64_t key = pairs[k];
-    while (o < old.size() && old.key[o] < key) ++o;
-    nc.key[m] = key;
-    nc.i[m] = static_cast<std::int32_t>(key >> 32);
-    nc.j[m] = static_cast<std::int32_t>(key & 0xffffffffu);
-    nc.ft[m] = (o < old.size() && old.key[o] == key) ? old.ft[o] : 0.0;
-    nc.area[m] = g.area[k];
-    nc.px[m] = g.px[k];
-    nc.py[m] = g.py[k];
-    nc.nx[m] = g.nx[k];
-    nc.ny[m] = g.ny[k];
-    nc.depth[m] = g.depth[k];
-    ++m;
+  // Each thread copies a contiguous range of the candidates to its place in
+  // the list (a count, a prefix, a copy): the same list for any thread count.
+  const auto np = static_cast<i64>(pairs.size());
+  const int nt = np > 1024 ? w.config.threads : 1;
+  std::vector<std::size_t> first(static_cast<std::size_t>(nt) + 1, 0);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    const int t = omp_get_thread_num(), tn = omp_get_num_threads();
+    const i64 lo = np * t / tn, hi = np * (t + 1) / tn;
+    std::size_t cnt = 0;
+    for (i64 k = lo; k < hi; ++k) cnt += g.hit[k];
+    first[t + 1] = cnt;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int q = 0; q < tn; ++q) first[q + 1] += first[q];
+      nc.resize(first[tn]);
+    }
+    std::size_t m = first[t];
+    std::size_t o = lo < np ? static_cast<std::size_t>(std::lower_bound(old.key.begin(), old.key.end(), pairs[lo]) -
+                                                       old.key.begin())
+                            : old.size();
+    for (i64 k = lo; k < hi; ++k) {
+      if (!g.hit[k]) continue;
+      const std::uint64_t key = pairs[k];
+      while (o < old.size() && old.key[o] < key) ++o;
+      nc.key[m] = key;
+      nc.i[m] = static_cast<std::int32_t>(key >> 32);
+      nc.j[m] = static_cast<std::int32_t>(key & 0xffffffffu);
+      nc.ft[m] = (o < old.size() && old.key[o] == key) ? old.ft[o] : 0.0;
+      nc.area[m] = g.area[k];
+      nc.px[m] = g.px[k];
+      nc.py[m] = g.py[k];
+      nc.nx[m] = g.nx[k];
+      nc.ny[m] = g.ny[k];
+      nc.depth[m] = g.depth[k];
+      ++m;
+    }
   }
   w.contacts = std::move(nc);
 }
+
+// Depth / equivalent diameter of each contact, computed in the parallel
+// contact-force loop and summed in contact order by overlap_stats. Per calling
+// thread (a campaign steps several worlds at once), not state.
+thread_local std::vector<double> t_depth_rel;
 
 // ---- stage: contact forces ----------------------------------------------------
 void contact_forces(World& w) {
@@ -83,9 +109,12 @@ void contact_forces(World& w) {
   const Bodies& b = w.bodies;
   const double dt = w.config.dt;
   const auto n = static_cast<i64>(c.size());
+  t_depth_rel.resize(c.size());
+  double* rel = t_depth_rel.data();
 #pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
   for (i64 k = 0; k < n; ++k) {
     const std::int32_t i = c.i[k], j = c.j[k];
+    rel[k] = c.depth[k] / equivalent_diameter(std::min(b.area[i], b.area[j]));  // for overlap_stats
     const PairMaterial pm = combine(w.materials[b.material[i]], w.materials[b.material[j]]);
     const Vec2 nrm{c.nx[k], c.ny[k]}, p{c.px[k], c.py[k]};
     const Vec2 vi = point_velocity({b.vx[i], b.vy[i]}, b.w[i], {b.x[i], b.y[i]}, p);
@@ -246,8 +275,38 @@ void bond_forces(World& w) {
   w.stats.bonds_broken_this_step = broke;
 }
 
-// ---- stage: per-body gather -----------------------------------------------------
-void gather_forces(World& w) {
+// Integration of one body (used by gather_and_integrate).
+struct Integrator {
+  double dt, at, bt, ar, br;
+  explicit Integrator(const StepConfig& c)
+      : dt(c.dt),
+        at(1.0 - 0.5 * c.damp_t * c.dt),
+        bt(1.0 / (1.0 + 0.5 * c.damp_t * c.dt)),
+        ar(1.0 - 0.5 * c.damp_r * c.dt),
+        br(1.0 / (1.0 + 0.5 * c.damp_r * c.dt)) {}
+  void operator()(Bodies& b, i64 i) const {
+    if (b.inv_mass[i] == 0.0) return;  // fixed body
+    b.vx[i] = (at * b.vx[i] + dt * b.fx[i] * b.inv_mass[i]) * bt;
+    b.vy[i] = (at * b.vy[i] + dt * b.fy[i] * b.inv_mass[i]) * bt;
+    b.w[i] = (ar * b.w[i] + dt * b.tq[i] * b.inv_inertia[i]) * br;
+    b.x[i] += dt * b.vx[i];
+    b.y[i] += dt * b.vy[i];
+    const double da = dt * b.w[i];
+    b.theta[i] += da;
+    const double c = b.qc[i] - da * b.qs[i], s = b.qs[i] + da * b.qc[i];
+    const double inv = 1.0 / std::sqrt(c * c + s * s);
+    b.qc[i] = c * inv;
+    b.qs[i] = s * inv;
+  }
+};
+
+// ---- stages: per-body gather, then integration --------------------------------
+// Leapfrog with semi-implicit mass-proportional damping (docs/model.md section 4):
+// v+ = ((1 - c dt/2) v- + dt F/m) / (1 + c dt/2). The orientation advances as a
+// unit complex number, renormalised with sqrt: no trigonometry in the step.
+// One loop over the bodies: body i's gather reads no other body's state, and
+// its integration writes only body i, so the two share a parallel loop.
+void gather_and_integrate(World& w) {
   Bodies& b = w.bodies;
   const Contacts& c = w.contacts;
   auto& s = w.scratch;
@@ -278,6 +337,7 @@ void gather_forces(World& w) {
   }
   const Vec2 g = w.config.gravity;
   const Bonds& bd = w.bonds;
+  const Integrator advance(w.config);
 #pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
   for (i64 i = 0; i < n; ++i) {
     const Vec2 xi{b.x[i], b.y[i]};
@@ -320,33 +380,7 @@ void gather_forces(World& w) {
     b.fx[i] = fx;
     b.fy[i] = fy;
     b.tq[i] = tq;
-  }
-}
-
-// ---- stage: integration -----------------------------------------------------------
-// Leapfrog with semi-implicit mass-proportional damping (docs/model.md section 4):
-// v+ = ((1 - c dt/2) v- + dt F/m) / (1 + c dt/2). The orientation advances as a
-// unit complex number, renormalised with sqrt: no trigonometry in the step.
-void integrate(World& w) {
-  Bodies& b = w.bodies;
-  const double dt = w.config.dt;
-  const double at = 1.0 - 0.5 * w.config.damp_t * dt, bt = 1.0 / (1.0 + 0.5 * w.config.damp_t * dt);
-  const double ar = 1.0 - 0.5 * w.config.damp_r * dt, br = 1.0 / (1.0 + 0.5 * w.config.damp_r * dt);
-  const auto n = static_cast<i64>(b.size());
-#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
-  for (i64 i = 0; i < n; ++i) {
-    if (b.inv_mass[i] == 0.0) continue;  // fixed body
-    b.vx[i] = (at * b.vx[i] + dt * b.fx[i] * b.inv_mass[i]) * bt;
-    b.vy[i] = (at * b.vy[i] + dt * b.fy[i] * b.inv_mass[i]) * bt;
-    b.w[i] = (ar * b.w[i] + dt * b.tq[i] * b.inv_inertia[i]) * br;
-    b.x[i] += dt * b.vx[i];
-    b.y[i] += dt * b.vy[i];
-    const double da = dt * b.w[i];
-    b.theta[i] += da;
-    const double c = b.qc[i] - da * b.qs[i], s = b.qs[i] + da * b.qc[i];
-    const double inv = 1.0 / std::sqrt(c * c + s * s);
-    b.qc[i] = c * inv;
-    b.qs[i] = s * inv;
+    advance(b, i);
   }
 }
 
@@ -365,13 +399,15 @@ void overlap_stats(World& w) {
   const Contacts& c = w.contacts;
   const Bodies& b = w.bodies;
   double mx = 0.0, sum = 0.0, mxr = 0.0, sumr = 0.0;
+  // In contact order (the sums' bits depend on it); d / dia from contact_forces.
+  const double* rel = t_depth_rel.data();
+  (void)b;
   for (std::size_t k = 0; k < c.size(); ++k) {
     const double d = c.depth[k];
-    const double dia = equivalent_diameter(std::min(b.area[c.i[k]], b.area[c.j[k]]));
     mx = std::max(mx, d);
     sum += d;
-    mxr = std::max(mxr, d / dia);
-    sumr += d / dia;
+    mxr = std::max(mxr, rel[k]);
+    sumr += rel[k];
   }
   const double nc = c.size() > 0 ? static_cast<double>(c.size()) : 1.0;
   w.stats.max_depth = mx;
@@ -416,10 +452,8 @@ void step_world(World& w) {
   wall_contacts(w);
   // 8. bonds: forces, failure, break events
   bond_forces(w);
-  // 9. per-body gather in a fixed order
-  gather_forces(w);
-  // 10. integration
-  integrate(w);
+  // 9. per-body gather in a fixed order, 10. integration (one loop)
+  gather_and_integrate(w);
   check_finite(w);
   // 11. walls: stresses, servo, motion
   update_walls(w);

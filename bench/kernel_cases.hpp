@@ -1,0 +1,107 @@
+// Batches of candidate pairs for the narrow-phase benchmarks: bodies set up
+// directly in the arrays the kernel reads, pairs (2k, 2k+1).
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "collide/narrow_kernel.hpp"
+#include "collide/narrowphase.hpp"
+#include "geom/generate.hpp"
+#include "geom/polygon.hpp"
+#include "geom/rng.hpp"
+#include "geom/trig.hpp"
+#include "state/bodies.hpp"
+
+namespace breccia::bench {
+
+struct PairSet {
+  Bodies bodies;
+  std::vector<std::int32_t> i, j;
+  std::vector<std::int64_t> slot;
+  KernelBodies view() const {
+    KernelBodies k;
+    k.x = bodies.x.data();
+    k.y = bodies.y.data();
+    k.radius = bodies.radius.data();
+    k.world = reinterpret_cast<const double*>(bodies.world.data());
+    k.vbegin = bodies.vbegin.data();
+    k.vcount = bodies.vcount.data();
+    return k;
+  }
+  KernelPairs pairs() const {
+    KernelPairs p;
+    p.i = i.data();
+    p.j = j.data();
+    p.slot = slot.data();
+    p.count = i.size();
+    return p;
+  }
+};
+
+inline void add_body(Bodies& b, const std::vector<Vec2>& world) {
+  const MassProps mp = mass_properties(world);
+  std::vector<Vec2> local;
+  for (const Vec2 v : world) local.push_back(v - mp.centroid);
+  b.x.push_back(mp.centroid.x);
+  b.y.push_back(mp.centroid.y);
+  b.radius.push_back(bounding_radius(local, Vec2{0.0, 0.0}));
+  b.vbegin.push_back(static_cast<std::int32_t>(b.world.size()));
+  b.vcount.push_back(static_cast<std::int32_t>(world.size()));
+  for (const Vec2 v : world) {
+    b.world.push_back(v);
+    b.local.push_back(v - mp.centroid);
+  }
+}
+
+/// n pairs of angular polygons (min..max vertices, diameter ~1 m, +-10 %) in
+/// a dense-packing mix: B's centre at a random direction from A's and at a
+/// distance (0.72 .. 0.95) x (r_A + r_B), so the bounding circles overlap and
+/// most pairs overlap by a few per cent of a diameter; about a quarter are
+/// near misses, as among the candidates of the settled pile (74 % overlap).
+inline PairSet polygon_pairs(int n, int min_v, int max_v, std::uint64_t seed = 5) {
+  PairSet s;
+  Rng rng{seed, 0};
+  for (int k = 0; k < n; ++k) {
+    auto a = random_angular_polygon(rng, min_v, max_v, rng.uniform(0.9, 1.1));
+    auto b = random_angular_polygon(rng, min_v, max_v, rng.uniform(0.9, 1.1));
+    const double ra = bounding_radius(a, {0.0, 0.0}), rb = bounding_radius(b, {0.0, 0.0});
+    const double ang = rng.uniform(0.0, 2.0 * trig_detail::kPiHi);
+    const double d = (ra + rb) * rng.uniform(0.72, 0.95);
+    const Vec2 ca{10.0 * (k % 64), 10.0 * (k / 64)};  // pairs far apart, coordinates ~ 100 m
+    const Vec2 cb = ca + Vec2{d * det_cos(ang), d * det_sin(ang)};
+    for (Vec2& v : a) v = v + ca;
+    for (Vec2& v : b) v = v + cb;
+    add_body(s.bodies, a);
+    add_body(s.bodies, b);
+    s.i.push_back(2 * k);
+    s.j.push_back(2 * k + 1);
+    s.slot.push_back(k);
+  }
+  return s;
+}
+
+/// Output arrays for n slots.
+struct OutSet {
+  NarrowOutput o;
+  std::vector<std::int64_t> fallback;
+  explicit OutSet(std::size_t n) {
+    o.resize(n);
+    fallback.resize(n);
+  }
+  KernelOut view(bool energy = false) {
+    KernelOut k;
+    k.hit = o.hit.data();
+    k.area = o.area.data();
+    k.px = o.px.data();
+    k.py = o.py.data();
+    k.nx = o.nx.data();
+    k.ny = o.ny.data();
+    k.depth = o.depth.data();
+    k.energy = energy;
+    k.fallback = fallback.data();
+    return k;
+  }
+};
+
+}  // namespace breccia::bench

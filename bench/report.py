@@ -1,0 +1,174 @@
+#!/usr/bin/python3
+"""Runs the benchmark programs and turns their JSON into the tables of
+docs/performance.md and the scaling plot (docs/scaling.png).
+
+    /usr/bin/python3 bench/report.py [BUILD_DIR] [--out DIR] [--reuse] [--plot PNG]
+
+BUILD_DIR (default build) holds bin/bench_*; each program writes DIR/NAME.json
+(default BUILD_DIR/bench-report); --reuse reads those files instead of running
+again. Times are medians of the repetitions each benchmark declares (CPU time
+for the single-thread kernels and the scaling runs, wall time where threads
+are compared). The machine is shared: run it alone if you can.
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+PROGRAMS = ["bench_narrow", "bench_step", "bench_scaling", "bench_bonds", "bench_determinism"]
+
+
+def run(build, out, name, reuse):
+    path = os.path.join(out, name + ".json")
+    if not (reuse and os.path.exists(path)):
+        exe = os.path.join(build, "bin", name)
+        if not os.path.exists(exe):
+            print(f"report.py: {exe} missing (build the bench targets)", file=sys.stderr)
+            return None
+        subprocess.run([exe, f"--benchmark_out={path}", "--benchmark_out_format=json"], check=True,
+                       stdout=subprocess.DEVNULL)
+    return json.load(open(path))
+
+
+def key_of(run_name):
+    """BM_x/1/0/repeats:5/real_time -> BM_x/1/0"""
+    skip = ("repeats:", "iterations:", "min_time:", "real_time", "process_time", "manual_time")
+    return "/".join(p for p in run_name.split("/") if not p.startswith(skip))
+
+
+def medians(data):
+    rows = {}
+    for b in data["benchmarks"]:
+        k = key_of(b["run_name"])
+        if b.get("aggregate_name") == "median":
+            rows[k] = b
+        elif "aggregate_name" not in b and k not in rows:
+            rows[k] = b
+    return rows
+
+
+def fmt(x, digits=3):
+    if x == 0:
+        return "0"
+    return f"{x:.{digits}g}"
+
+
+def narrow_table(data):
+    rows = medians(data)
+    print("| case | path | pairs/s | vs reference | vs kernel scalar | flops/pair | GFLOP/s | roofline pairs/s | fraction of roofline |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for case in ["hexagons", "mix5to8", "pile1500"]:
+        ref = rows.get(f"BM_reference/{case}")
+        sca = rows.get(f"BM_kernel/{case}_scalar")
+        for label, key in [("reference (pair_geometry)", f"BM_reference/{case}"),
+                           ("kernel, scalar", f"BM_kernel/{case}_scalar"),
+                           ("kernel, AVX2", f"BM_kernel/{case}_avx2"),
+                           ("kernel, AVX-512", f"BM_kernel/{case}_avx512")]:
+            b = rows.get(key)
+            if b is None or b.get("error_occurred"):
+                continue
+            ps = b["items_per_second"]
+            print(f"| {case} (hits {b['hit_fraction']:.0%}) | {label} | {fmt(ps)} | {ps / ref['items_per_second']:.2f} | "
+                  f"{ps / sca['items_per_second']:.2f} | {b['flops_per_pair']:.0f} | {b['GFLOPs']:.2f} | "
+                  f"{fmt(b['roofline_pairs_per_s'])} | {b['roofline_fraction']:.1%} |")
+
+
+def step_table(data):
+    rows = medians(data)
+    print("| assembly | threads | SIMD | steps/s | body-steps/s | contacts | speed-up | efficiency |")
+    print("|---|---|---|---|---|---|---|---|")
+    names = {0: "auto", 1: "scalar", 2: "avx2", 3: "avx512"}
+    for prefix, label in [("BM_step_pile1500", "settled pile, 1500 polygons"),
+                          ("BM_step_bonded1500", "series B, 500 grains / ~1500 sub-particles, bonded")]:
+        base = None
+        for key, b in rows.items():
+            if not key.startswith(prefix):
+                continue
+            parts = key.split("/")
+            th = int(b["threads"])
+            simd = names.get(int(parts[2]), "?") if len(parts) > 2 else "auto"
+            sps = b["items_per_second"]
+            if th == 1 and simd == "auto":
+                base = sps
+            speed = f"{sps / base:.2f}" if base and simd == "auto" else ""
+            eff = f"{sps / base / th:.0%}" if base and simd == "auto" else ""
+            print(f"| {label} | {th} | {simd} | {sps:.0f} | {fmt(b['body_steps_per_s'])} | {b['contacts']:.0f} | {speed} | {eff} |")
+
+
+def scaling(data, png):
+    rows = medians(data)
+    pts = sorted((b["N"], b) for b in rows.values() if "N" in b)
+    print("| N | ms/step | ns per body-step | contacts/body | candidates/body | rebuilds/step | state B/body | contact B/contact | candidate B/body | RSS B/body |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    xs, ys = [], []
+    for n, b in pts:
+        ms = b["cpu_time"]  # the benchmark's unit is ms
+        xs.append(math.log10(n))
+        ys.append(math.log10(ms))
+        print(f"| {n:.0e} | {ms:.3g} | {b['ns_per_body_step']:.0f} | {b['contacts_per_body']:.2f} | "
+              f"{b['candidates_per_body']:.2f} | {b['rebuilds_per_step']:.2f} | {b['body_bytes_per_body']:.0f} | "
+              f"{b['contact_bytes_per_contact']:.0f} | {b['candidate_bytes_per_body']:.0f} | {b['rss_bytes_per_body']:.0f} |")
+    if len(xs) < 2:
+        return
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    print(f"\nlog-log slope (least squares over N = {', '.join(f'{10**x:.0e}' for x in xs)}): {slope:.3f}")
+    if png:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        ns = [10 ** x for x in xs]
+        ms = [10 ** y for y in ys]
+        fig, ax = plt.subplots(figsize=(5.5, 4.0), dpi=120)
+        ax.loglog(ns, ms, "o-", label=f"breccia, 1 thread (slope {slope:.2f})")
+        ref = [ms[0] * n / ns[0] for n in ns]
+        ax.loglog(ns, ref, "--", color="grey", label="linear in N")
+        ax.set_xlabel("bodies N")
+        ax.set_ylabel("time per step (ms, CPU)")
+        ax.set_title("Dense packing, time per step against N")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(png)
+        print(f"plot: {png}")
+
+
+def simple(data, title):
+    rows = medians(data)
+    print(f"| {title} | items/s | time (median) |")
+    print("|---|---|---|")
+    for key, b in rows.items():
+        print(f"| {key} | {fmt(b.get('items_per_second', 0))} | {fmt(b['real_time'])} {b['time_unit']} |")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build", nargs="?", default="build")
+    ap.add_argument("--out")
+    ap.add_argument("--reuse", action="store_true")
+    ap.add_argument("--plot", default=os.path.join(os.path.dirname(__file__), "..", "docs", "scaling.png"))
+    args = ap.parse_args()
+    out = args.out or os.path.join(args.build, "bench-report")
+    os.makedirs(out, exist_ok=True)
+    data = {p: run(args.build, out, p, args.reuse) for p in PROGRAMS}
+    if data["bench_narrow"]:
+        print("\n### Narrow phase\n")
+        narrow_table(data["bench_narrow"])
+    if data["bench_step"]:
+        print("\n### Full step\n")
+        step_table(data["bench_step"])
+    if data["bench_scaling"]:
+        print("\n### Scaling\n")
+        scaling(data["bench_scaling"], args.plot)
+    if data["bench_bonds"]:
+        print("\n### Bonds\n")
+        simple(data["bench_bonds"], "bond force + failure")
+    if data["bench_determinism"]:
+        print("\n### Determinism cost\n")
+        simple(data["bench_determinism"], "benchmark")
+
+
+if __name__ == "__main__":
+    main()
