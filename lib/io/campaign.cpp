@@ -107,7 +107,10 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   double best = -1.0, sum_res = 0.0, max_dil = 0.0, last_vol = 0.0;
   int n_res = 0;
   bool first_shear = true;
-  std::vector<std::uint8_t> peak;
+  // The state at the peak, for the figures: copied (cheap) at each new
+  // maximum, compressed once at the end.
+  std::unique_ptr<World> peak_world;
+  std::string peak_blob;
   auto blob = [&] { return encode_protocol({test.spec(), test.state(), shear}); };
   std::unique_ptr<RecordWriter> rec;
   if (!record_path.empty()) {
@@ -132,7 +135,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
         if (smp.sin_phi_boundary > best) {
           best = smp.sin_phi_boundary;
           r.axial_strain_at_peak = e;
-          peak = encode_checkpoint(w, blob());  // the state at the peak, for figures
+          peak_world = std::make_unique<World>(w);
+          peak_blob = blob();
         }
         if (e >= 0.9 * s.shear.final_strain) {
           sum_res += smp.sin_phi_boundary;
@@ -178,7 +182,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   if (rec) rec->close();
   write_breaks(w, dir + "/breaks.csv");
   save_checkpoint(dir + "/final.brc", w, blob());
-  if (!peak.empty()) write_file_atomic(dir + "/peak.brc", peak);
+  if (peak_world) save_checkpoint(dir + "/peak.brc", *peak_world, peak_blob);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   write_summary(r, dir + "/summary.json");
   return r;

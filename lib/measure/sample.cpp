@@ -27,8 +27,6 @@ std::vector<ContactSample> fragment_contact_samples(const World& w, const Fragme
   return out;
 }
 
-namespace {
-
 Tensor2 internal_stress(const World& w, double area) {
   std::vector<ForceBranch> fb;
   const Bodies& b = w.bodies;
@@ -59,7 +57,6 @@ Tensor2 internal_stress(const World& w, double area) {
   return average_stress(fb, area);
 }
 
-}  // namespace
 
 Sample measure_sample(const World& w, const SampleGeometry& g) {
   Sample s;

@@ -50,6 +50,10 @@ Fragments world_fragments(const World& w);
 /// fragments (the contacts a fabric measure should see).
 std::vector<ContactSample> fragment_contact_samples(const World& w, const Fragments& fr);
 
+/// Average stress over `area` from contacts, bonds and walls (docs/model.md
+/// section 6), Pa, compression +.
+Tensor2 internal_stress(const World& w, double area);
+
 Sample measure_sample(const World& w, const SampleGeometry& g);
 
 /// curves.csv: header with units, and one row per sample.

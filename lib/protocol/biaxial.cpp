@@ -174,8 +174,9 @@ SampleGeometry BiaxialTest::geometry() const {
       // Under the platens: the axial stress from the internal stress tensor,
       // scaled so that its lateral part is the applied sigma3 (the ratio does
       // not depend on the area the tensor is averaged over).
-      const Sample s = measure_sample(world_, g);
-      g.syy_boundary = s.stress.xx > 0.0 ? state_.flex.sxx * s.stress.yy / s.stress.xx : 0.0;
+      // Only the stress tensor: a full sample (fragments, fabric) is not needed.
+      const Tensor2 t = internal_stress(world_, g.stress_area > 0.0 ? g.stress_area : g.area);
+      g.syy_boundary = t.xx > 0.0 ? state_.flex.sxx * t.yy / t.xx : 0.0;
     }
   }
   if (state_.stage != Stage::compaction && state_.h0 > 0.0) {
