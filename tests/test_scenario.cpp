@@ -53,6 +53,9 @@ TEST_CASE("bad scenarios are rejected with a message naming file, key and range"
   CHECK(e.find("t.toml:1") != std::string::npos);
   e = error_of("[series.C]\ndt = 1.0\n");
   CHECK(e.find("unknown key 'series.C'") != std::string::npos);
+  // A float where an integer belongs, far out of int64 range (a fuzzer find).
+  e = error_of("[compaction]\nmin_steps = 2.0e96\n");
+  CHECK(e.find("compaction.min_steps must be an integer") != std::string::npos);
   e = error_of("[shear]\nfinal_strain = 0.9\n");
   CHECK(e.find("[1e-06, 0.5]") != std::string::npos);
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -34,8 +35,10 @@ class Table {
   std::int64_t integer(const char* key, std::int64_t def, std::int64_t lo, std::int64_t hi) {
     const toml::node* n = find(key);
     if (!n) return def;
-    auto v = n->value<std::int64_t>();
-    if (!v || !n->is_integer()) fail(key, "must be an integer", *n);
+    // Check the type first: toml++'s value<int64_t>() on a float converts it,
+    // which is undefined for values out of range (found by fuzz_scenario).
+    if (!n->is_integer()) fail(key, "must be an integer", *n);
+    const std::optional<std::int64_t> v = n->as_integer()->get();
     if (*v < lo || *v > hi)
       fail(key, "= " + std::to_string(*v) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", *n);
     return *v;
