@@ -30,6 +30,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(cereal REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
@@ -48,17 +49,21 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 else()
   set_source_files_properties(${BRECCIA_AVX512_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma")
 endif()
-# The paper's campaign is embedded in the library from examples/paper.toml.
+# The paper's campaigns are embedded in the library: examples/paper.toml (the
+# calibrated reproduction) and examples/paper_literal.toml (Tables 1-2 as printed).
 file(READ ${CMAKE_SOURCE_DIR}/examples/paper.toml BRECCIA_PAPER_TOML)
+file(READ ${CMAKE_SOURCE_DIR}/examples/paper_literal.toml BRECCIA_PAPER_LITERAL_TOML)
 configure_file(${CMAKE_SOURCE_DIR}/lib/io/paper_toml.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_toml.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml
+             ${CMAKE_SOURCE_DIR}/examples/paper_literal.toml)
 add_library(breccia_core STATIC ${BRECCIA_CORE_SOURCES} ${BRECCIA_AVX2_SOURCES} ${BRECCIA_AVX512_SOURCES}
             ${CMAKE_BINARY_DIR}/generated/paper_toml.cpp)
 target_include_directories(breccia_core PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(breccia_core PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden)
 target_compile_definitions(breccia_core PUBLIC BRECCIA_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(breccia_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen cereal::cereal
-                      tomlplusplus::tomlplusplus PkgConfig::ZSTD PkgConfig::XXHASH)
+                      tomlplusplus::tomlplusplus PkgConfig::ZSTD PkgConfig::XXHASH
+                      nlohmann_json::nlohmann_json)
 
 # ---- the C API: the shared library with only brc_ symbols ---------------------
 file(GLOB BRECCIA_CAPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/capi/*.cpp)

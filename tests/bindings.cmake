@@ -88,7 +88,7 @@ if(BRECCIA_HAVE_PYTHON)
   string(APPEND _biax "|${_py_cmd} ${_src}/capi/python/examples/biaxial.py ${_scenario}")
 endif()
 if(TARGET breccia_cli)
-  string(APPEND _biax "|$<TARGET_FILE:breccia_cli> run ${_scenario} --out ${BRECCIA_CAPI_TEST_DIR}/cli-small")
+  string(APPEND _biax "|$<TARGET_FILE:breccia_cli> run ${_scenario} --force --out ${BRECCIA_CAPI_TEST_DIR}/cli-small")
 endif()
 add_test(NAME bindings_same_hash_box COMMAND ${CMAKE_COMMAND} "-DCOMMANDS=${_box}"
          -P ${_src}/capi/tools/compare_hashes.cmake)

@@ -36,7 +36,7 @@ int column(const std::vector<std::string>& header, const std::string& name) {
 }  // namespace
 
 TEST_CASE("quick campaign: compaction reaches sigma3, B breaks bonds, A does not, table3 has 8 rows") {
-  const Scenario sc = quick_scenario(paper_scenario());
+  const Scenario sc = quick_scenario(paper_literal_scenario());
   CampaignOptions opt;
   opt.out_dir = std::string(BRECCIA_BINARY_DIR) + "/test-quick-campaign";
   opt.jobs = 2;
@@ -78,12 +78,15 @@ TEST_CASE("quick campaign: compaction reaches sigma3, B breaks bonds, A does not
   CHECK(md.good());
 }
 
-TEST_CASE("the embedded campaign is examples/paper.toml, byte for byte") {
-  std::ifstream f(std::string(BRECCIA_SOURCE_DIR) + "/examples/paper.toml", std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  CHECK(ss.str() == std::string(paper_scenario_toml()));
-  const Scenario sc = paper_scenario();
+TEST_CASE("the embedded campaigns are examples/paper.toml and paper_literal.toml, byte for byte") {
+  for (const auto& [file, text] : {std::pair{"paper.toml", paper_scenario_toml()},
+                                   std::pair{"paper_literal.toml", paper_literal_scenario_toml()}}) {
+    std::ifstream f(std::string(BRECCIA_SOURCE_DIR) + "/examples/" + file, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    CHECK(ss.str() == std::string(text));
+  }
+  const Scenario sc = paper_literal_scenario();
   CHECK(sc.series.size() == 2);
   CHECK(sc.sigma3_mpa.size() == 4);
   CHECK(sc.series_a.step.dt == 3.2e-4);
@@ -91,4 +94,38 @@ TEST_CASE("the embedded campaign is examples/paper.toml, byte for byte") {
   CHECK(sc.series_b.breakage.enabled);
   CHECK_FALSE(sc.series_a.breakage.enabled);
   CHECK(sc.series_b.breakage.strength.sigma_t == 35e6);
+}
+
+TEST_CASE("the calibrated campaign derives dt and damping from s_k, and B-inf never breaks") {
+  const Scenario lit = paper_literal_scenario();
+  const Scenario sc = paper_scenario();
+  const double sk = sc.stiffness_scale;
+  REQUIRE(sk > 1.0);
+  const double r = std::sqrt(sk);
+  for (const char se : {'A', 'B', 'I'}) {
+    const BiaxialSpec& c = sc.series_spec(se);
+    const BiaxialSpec& l = lit.series_spec(se == 'I' ? 'B' : se);
+    INFO("series " << series_name(se));
+    // Derived, never fitted: kn, ks x s_k; dt / sqrt(s_k); c x sqrt(s_k), so
+    // that c dt (the damping per step) is the paper's. Relative 1e-15: one
+    // multiplication and one division of doubles.
+    CHECK(c.material.kn == doctest::Approx(l.material.kn * sk).epsilon(1e-15));
+    CHECK(c.material.ks == doctest::Approx(l.material.ks * sk).epsilon(1e-15));
+    CHECK(c.step.dt == doctest::Approx(l.step.dt / r).epsilon(1e-15));
+    CHECK(c.step.damp_t * c.step.dt == doctest::Approx(l.step.damp_t * l.step.dt).epsilon(1e-14));
+    CHECK(c.step.damp_r * c.step.dt == doctest::Approx(l.step.damp_r * l.step.dt).epsilon(1e-14));
+    CHECK(c.stiffness_scale == sk);
+  }
+  const auto& b = sc.series_b.breakage;
+  const auto& lb = lit.series_b.breakage;
+  CHECK(b.strength.sigma_t == doctest::Approx(lb.strength.sigma_t / b.strength_scale).epsilon(1e-15));
+  CHECK(b.strength.sigma_c == doctest::Approx(lb.strength.sigma_c / b.strength_scale).epsilon(1e-15));
+  CHECK(b.strength.cohesion == doctest::Approx(lb.strength.cohesion / b.strength_scale).epsilon(1e-15));
+  CHECK(b.strength.mu_b == lb.strength.mu_b);
+  CHECK(sc.series_binf.breakage.enabled);
+  CHECK(sc.series_binf.breakage.unbreakable);
+  CHECK(sc.series_binf.breakage.strength.sigma_t >= 1e30);
+  // The literal campaign is untouched by the calibration keys.
+  CHECK(lit.stiffness_scale == 1.0);
+  CHECK(lit.series_a.boundary.servo_integral == 0.0);
 }

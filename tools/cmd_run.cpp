@@ -1,6 +1,8 @@
 // breccia run [SCENARIO.toml]: a campaign of biaxial tests; with no scenario,
-// the paper's campaign embedded in the program.
+// the paper's calibrated campaign embedded in the program (--literal: the
+// paper's tables read literally).
 #include <cstdio>
+#include <filesystem>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -12,36 +14,53 @@ namespace breccia::cli {
 void add_run(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("run", "run a scenario (default: the paper's campaign)");
   struct Opts {
-    std::string scenario, out = "results/paper", record, simd = "auto";
+    std::string scenario, out, record, simd = "auto";
     int threads = 1, jobs = 0;
     std::vector<std::string> series;
     std::vector<double> sigma3;
-    bool quick = false;
+    bool quick = false, literal = false, force = false;
+    int seeds = 0;
     std::int64_t checkpoint_every = 0;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("scenario", o->scenario, "scenario TOML file (default: embedded examples/paper.toml)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", o->out, "output folder")->capture_default_str();
+  cmd->add_option("--out", o->out, "output folder (default: results/<scenario name>)");
+  cmd->add_flag("--force", o->force, "write into an output folder that already holds results");
   cmd->add_option("--threads", o->threads, "OpenMP threads per test")->check(CLI::Range(1, 256));
   cmd->add_option("--jobs", o->jobs, "tests run at once (default: cores)")->check(CLI::Range(0, 256));
-  cmd->add_option("--series", o->series, "series to run: A, B (repeatable)")->check(CLI::IsMember({"A", "B"}));
+  cmd->add_option("--series", o->series, "series to run: A, B, B-inf (repeatable)")
+      ->check(CLI::IsMember({"A", "B", "B-inf"}));
+  cmd->add_option("--seeds", o->seeds, "independent samples per test (mean and sd in table3.md)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_flag("--literal", o->literal, "the paper's Tables 1-2 read literally (examples/paper_literal.toml)");
   cmd->add_option("--sigma3", o->sigma3, "confining pressure in MPa (repeatable)")->check(CLI::PositiveNumber);
   cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign (~30 s)");
   cmd->add_option("--record", o->record, "write a run record of the run");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints")->check(CLI::NonNegativeNumber);
   cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
   cmd->callback([o, &exit_code] {
-    Scenario sc = o->scenario.empty() ? paper_scenario() : load_scenario(o->scenario);
+    if (o->literal && !o->scenario.empty())
+      throw CLI::ValidationError("--literal", "runs the embedded literal campaign: give no scenario with it");
+    Scenario sc = !o->scenario.empty() ? load_scenario(o->scenario)
+                : o->literal           ? paper_literal_scenario()
+                                       : paper_scenario();
     if (o->quick) sc = quick_scenario(sc);
     if (!o->series.empty()) {
       sc.series.clear();
-      for (const auto& s : o->series) sc.series.push_back(s[0]);
+      for (const auto& s : o->series) sc.series.push_back(series_code(s));
     }
+    if (o->seeds > 0) sc.seeds = o->seeds;
+    // Each scenario gets its own folder, so that one run never overwrites another's.
+    if (o->out.empty()) o->out = "results/" + sc.name;
+    std::error_code ec;
+    if (!o->force && std::filesystem::exists(o->out + "/table3.csv", ec))
+      throw CLI::ValidationError("--out", o->out + " already holds a campaign's results (table3.csv): choose "
+                                 "another --out, or add --force to write over them");
     if (!o->sigma3.empty()) sc.sigma3_mpa = o->sigma3;
     const SimdLevel simd = o->simd == "scalar" ? SimdLevel::scalar : o->simd == "avx2" ? SimdLevel::avx2
                          : o->simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
-    sc.series_a.step.simd = sc.series_b.step.simd = simd;
+    sc.series_a.step.simd = sc.series_b.step.simd = sc.series_binf.step.simd = simd;
     CampaignOptions opt;
     opt.out_dir = o->out;
     opt.jobs = o->jobs;
@@ -53,17 +72,17 @@ void add_run(CLI::App& app, int& exit_code) {
     int failed = 0;
     for (const auto& r : res) {
       if (!r.error.empty()) {
-        std::fprintf(stderr, "breccia: test %c %g MPa failed: %s\n", r.series, r.sigma3_mpa, r.error.c_str());
+        std::fprintf(stderr, "breccia: test %s failed: %s\n", r.name.c_str(), r.error.c_str());
         ++failed;
         continue;
       }
       if (!r.warning.empty()) std::fprintf(stderr, "breccia: warning: %s\n", r.warning.c_str());
       if (!r.compaction_converged)
-        std::fprintf(stderr, "breccia: warning: test %c %g MPa: compaction stopped at max_steps before reaching "
-                     "sigma3 within tolerance (raise compaction.max_steps)\n", r.series, r.sigma3_mpa);
-      std::printf("%c_%gMPa: phi_peak=%.2f deg (paper %.1f) at strain %.4f, bonds broken %.2f %%, %lld steps, %.1f s, "
+        std::fprintf(stderr, "breccia: warning: test %s: compaction stopped at max_steps before reaching "
+                     "sigma3 within tolerance (raise compaction.max_steps)\n", r.name.c_str());
+      std::printf("%s: phi_peak=%.2f deg (paper %.1f) at strain %.4f, bonds broken %.2f %%, %lld steps, %.1f s, "
                   "state_hash=%s\n",
-                  r.series, r.sigma3_mpa, r.phi_peak_deg, paper_phi_deg(r.series, r.sigma3_mpa),
+                  r.name.c_str(), r.phi_peak_deg, paper_phi_deg(r.series, r.sigma3_mpa),
                   r.axial_strain_at_peak, r.bonds_broken_pct, static_cast<long long>(r.steps), r.wall_seconds,
                   r.state_hash.c_str());
     }

@@ -13,5 +13,6 @@ void add_diff(CLI::App& app, int& exit_code);     // cmd_diff.cpp
 void add_export(CLI::App& app, int& exit_code);   // cmd_export.cpp
 void add_plot(CLI::App& app, int& exit_code);     // cmd_plot.cpp
 void add_snapshot(CLI::App& app, int& exit_code); // cmd_snapshot.cpp
+void add_calibrate(CLI::App& app, int& exit_code); // cmd_calibrate.cpp
 
 }  // namespace breccia::cli

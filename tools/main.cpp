@@ -15,6 +15,7 @@ BRECCIA_WEAK_CMD(add_diff)
 BRECCIA_WEAK_CMD(add_export)
 BRECCIA_WEAK_CMD(add_plot)
 BRECCIA_WEAK_CMD(add_snapshot)
+BRECCIA_WEAK_CMD(add_calibrate)
 #undef BRECCIA_WEAK_CMD
 }  // namespace breccia::cli
 
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   int code = 0;
   c::add_run(app, code);
   for (auto* f : {&c::add_resume, &c::add_inspect, &c::add_replay, &c::add_diff, &c::add_export, &c::add_plot,
-                  &c::add_snapshot})
+                  &c::add_snapshot, &c::add_calibrate})
     if (*f) (*f)(app, code);
   try {
     app.parse(argc, argv);

@@ -21,6 +21,8 @@
 #include "measure/fragments.hpp"
 #include "measure/grading.hpp"
 
+#include <nlohmann/json.hpp>
+
 namespace fs = std::filesystem;
 
 namespace breccia {
@@ -50,24 +52,53 @@ void write_breaks(const World& w, const std::string& path) {
   }
 }
 
+// JSON numbers cannot be NaN or infinite: those are written as null.
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
 void write_summary(const TestResult& r, const std::string& path) {
+  nlohmann::json j;
+  j["name"] = r.name;
+  j["series"] = series_name(r.series);
+  j["sigma3_mpa"] = num(r.sigma3_mpa);
+  j["seed_index"] = r.seed_index;
+  j["seed"] = r.seed;
+  j["phi_peak_deg"] = num(r.phi_peak_deg);
+  j["axial_strain_at_peak"] = num(r.axial_strain_at_peak);
+  j["phi_residual_deg"] = num(r.phi_residual_deg);
+  j["paper_phi_deg"] = num(paper_phi_deg(r.series, r.sigma3_mpa));
+  j["bonds_broken_pct"] = num(r.bonds_broken_pct);
+  j["bonds_broken_pct_at_third_of_strain"] = num(r.bonds_broken_pct_third);
+  j["particles_broken_pct"] = num(r.particles_broken_pct);
+  j["breaks"] = {{"tension", r.breaks_tension}, {"compression", r.breaks_compression}, {"shear", r.breaks_shear}};
+  j["volumetric_strain_final"] = num(r.volumetric_strain_final);
+  j["max_dilation"] = num(r.max_dilation);
+  j["z_initial"] = num(r.z_initial);
+  j["z_final"] = num(r.z_final);
+  j["marsal_bg_pct"] = num(r.marsal_bg);
+  j["hardin_br"] = num(r.hardin_br);
+  j["max_overlap_rel"] = num(r.max_overlap_rel);
+  j["lateral_stress_error"] = {{"max", num(r.lateral_error_max)},
+                               {"mean", num(r.lateral_error_mean)},
+                               {"at_peak", num(r.lateral_error_at_peak)}};
+  j["calibration"] = {{"contact_stiffness_scale", num(r.stiffness_scale)},
+                      {"strength_scale", num(r.strength_scale)},
+                      {"dt_s", num(r.dt)},
+                      {"damping_translational_per_s", num(r.damp_t)},
+                      {"damping_rotational_per_s", num(r.damp_r)},
+                      {"damping_stress_over_sigma3", num(r.damping_stress_ratio)}};
+  j["bodies"] = r.bodies;
+  j["bonds"] = r.bonds;
+  j["breaks_total"] = r.breaks;
+  j["steps"] = r.steps;
+  j["compaction_steps"] = r.compaction_steps;
+  j["compaction_converged"] = r.compaction_converged;
+  j["wall_seconds"] = num(r.wall_seconds);
+  j["state_hash"] = r.state_hash;
+  j["warning"] = r.warning;
+  j["error"] = r.error;
   std::ofstream f(path);
-  char buf[2048];
-  std::snprintf(buf, sizeof buf,
-                "{\n  \"series\": \"%c\",\n  \"sigma3_mpa\": %g,\n  \"phi_peak_deg\": %.6g,\n"
-                "  \"axial_strain_at_peak\": %.6g,\n  \"phi_residual_deg\": %.6g,\n  \"paper_phi_deg\": %.6g,\n"
-                "  \"bonds_broken_pct\": %.6g,\n  \"particles_broken_pct\": %.6g,\n"
-                "  \"volumetric_strain_final\": %.6g,\n  \"max_dilation\": %.6g,\n  \"z_initial\": %.6g,\n"
-                "  \"z_final\": %.6g,\n  \"marsal_bg_pct\": %.6g,\n  \"hardin_br\": %.6g,\n"
-                "  \"max_overlap_rel\": %.6g,\n  \"bodies\": %d,\n  \"bonds\": %d,\n  \"breaks\": %d,\n"
-                "  \"steps\": %lld,\n  \"compaction_steps\": %lld,\n  \"compaction_converged\": %s,\n  \"wall_seconds\": %.3f,\n"
-                "  \"state_hash\": \"%s\",\n  \"error\": \"%s\"\n}\n",
-                r.series, r.sigma3_mpa, r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg,
-                paper_phi_deg(r.series, r.sigma3_mpa), r.bonds_broken_pct, r.particles_broken_pct,
-                r.volumetric_strain_final, r.max_dilation, r.z_initial, r.z_final, r.marsal_bg, r.hardin_br,
-                r.max_overlap_rel, r.bodies, r.bonds, r.breaks, static_cast<long long>(r.steps),
-                static_cast<long long>(r.compaction_steps), r.compaction_converged ? "true" : "false", r.wall_seconds, r.state_hash.c_str(), r.error.c_str());
-  f << buf;
+  f << j.dump(2) << "\n";
+  if (!f.flush()) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace
@@ -77,7 +108,7 @@ double paper_phi_deg(char series, double s3) {
   static const double a[4] = {37.6, 36.2, 34.8, 33.4};
   static const double b[4] = {35.0, 27.4, 26.7, 26.1};
   for (int k = 0; k < 4; ++k)
-    if (std::fabs(s3 - p[k]) < 1e-9) return series == 'B' ? b[k] : a[k];
+    if (std::fabs(s3 - p[k]) < 1e-9) return series == 'B' ? b[k] : series == 'A' ? a[k] : std::nan("");
   return std::nan("");
 }
 
@@ -87,6 +118,15 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   const auto t_start = std::chrono::steady_clock::now();
   TestResult r;
   r.dir = dir;
+  r.name = spec.name;
+  r.series = !spec.breakage.enabled ? 'A' : spec.breakage.unbreakable ? 'I' : 'B';
+  r.sigma3_mpa = spec.compaction.sigma3 / 1e6;
+  r.seed = spec.generation.seed;
+  r.stiffness_scale = spec.stiffness_scale;
+  r.strength_scale = spec.breakage.enabled ? spec.breakage.strength_scale : 1.0;
+  r.dt = spec.step.dt;
+  r.damp_t = spec.step.damp_t;
+  r.damp_r = spec.step.damp_r;
   fs::create_directories(dir);
   BiaxialSpec s = spec;
   s.step.threads = threads;
@@ -106,7 +146,10 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   const GradingCurve before = fragment_grading(w, sieves);
   double best = -1.0, sum_res = 0.0, max_dil = 0.0, last_vol = 0.0;
   int n_res = 0;
-  bool first_shear = true;
+  bool first_shear = true, first_row_done = false;
+  double lat_sum = 0.0;
+  int lat_n = 0;
+  const double s3 = s.compaction.sigma3;
   // The state at the peak, for the figures: copied (cheap) at each new
   // maximum, compressed once at the end.
   std::unique_ptr<World> peak_world;
@@ -132,8 +175,23 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
           first_shear = false;
         }
         const double e = smp.geom.axial_strain;
-        if (smp.sin_phi_boundary > best) {
+        const double lat = std::fabs(smp.geom.sxx_boundary - s3) / s3;
+        if (first_row_done) {
+          r.lateral_error_max = std::max(r.lateral_error_max, lat);
+          lat_sum += lat;
+          ++lat_n;
+        } else {
+          // Height at the start of shearing, for the damping-stress estimate.
+          r.damping_stress_ratio =
+              s.material.density * s.step.damp_t * s.shear.strain_rate * smp.geom.height * smp.geom.height / 8.0 / s3;
+          first_row_done = true;
+        }
+        if (e <= s.shear.final_strain / 3.0) r.bonds_broken_pct_third = smp.bonds_broken_pct;
+        // Compression peaks only: with stiff contacts the first samples of
+        // shearing can have the lateral stress above the axial one.
+        if (smp.geom.syy_boundary > smp.geom.sxx_boundary && smp.sin_phi_boundary > best) {
           best = smp.sin_phi_boundary;
+          r.lateral_error_at_peak = lat;
           r.axial_strain_at_peak = e;
           peak_world = std::make_unique<World>(w);
           peak_blob = blob();
@@ -175,8 +233,14 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   r.phi_peak_deg = best >= 0.0 ? deg(best) : 0.0;
   r.phi_residual_deg = n_res ? deg(sum_res / n_res) : r.phi_peak_deg;
   r.volumetric_strain_final = last_vol;
+  r.lateral_error_mean = lat_n ? lat_sum / lat_n : 0.0;
   r.max_dilation = max_dil;
   r.breaks = static_cast<int>(w.breaks.size());
+  for (const auto& e : w.breaks) {
+    if (e.mode == BreakMode::tension) ++r.breaks_tension;
+    else if (e.mode == BreakMode::compression) ++r.breaks_compression;
+    else if (e.mode == BreakMode::shear) ++r.breaks_shear;
+  }
   r.steps = w.step;
   r.state_hash = hash_hex(state_hash(w));
   if (rec) rec->close();
@@ -192,18 +256,21 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   struct Job {
     char series;
     double sigma3;
+    int seed = 0;
     std::atomic<int> stage{0};
     std::atomic<double> progress{0.0};
     std::atomic<bool> done{false};
   };
   std::vector<std::unique_ptr<Job>> jobs;
   for (const char se : sc.series)
-    for (const double s3 : sc.sigma3_mpa) {
-      auto j = std::make_unique<Job>();
-      j->series = se;
-      j->sigma3 = s3;
-      jobs.push_back(std::move(j));
-    }
+    for (const double s3 : sc.sigma3_mpa)
+      for (int k = 0; k < sc.seeds; ++k) {
+        auto j = std::make_unique<Job>();
+        j->series = se;
+        j->sigma3 = s3;
+        j->seed = k;
+        jobs.push_back(std::move(j));
+      }
   std::vector<TestResult> results(jobs.size());
   fs::create_directories(opt.out_dir);
   std::atomic<std::size_t> next{0};
@@ -211,9 +278,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   auto worker = [&] {
     for (std::size_t k; (k = next++) < jobs.size();) {
       Job& j = *jobs[k];
-      const BiaxialSpec spec = sc.test_spec(j.series, j.sigma3);
-      char name[64];
-      std::snprintf(name, sizeof name, "%c_%gMPa", j.series, j.sigma3);
+      const BiaxialSpec spec = sc.test_spec(j.series, j.sigma3, j.seed);
+      const std::string name = spec.name;
       try {
         std::string record;
         if (!opt.record_path.empty()) {
@@ -237,6 +303,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
       }
       results[k].series = j.series;
       results[k].sigma3_mpa = j.sigma3;
+      results[k].seed_index = j.seed;
+      results[k].name = spec.name;
       j.done = true;
     }
   };
@@ -257,8 +325,9 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
         done += j->done ? 1 : 0;
         if (!j->done && (j->stage > 0 || j->progress > 0)) {
           char b[64];
-          std::snprintf(b, sizeof b, " %c_%g:%s %.0f%%", j->series, j->sigma3, j->stage == 1 ? "shear" : "compact",
-                        100.0 * j->progress);
+          std::snprintf(b, sizeof b, " %s_%g%s:%s %.0f%%", series_name(j->series), j->sigma3,
+                        sc.seeds > 1 ? ("s" + std::to_string(j->seed + 1)).c_str() : "",
+                        j->stage == 1 ? "shear" : "compact", 100.0 * j->progress);
           line += b;
         }
       }
@@ -277,32 +346,99 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   return results;
 }
 
-void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick) {
+std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results) {
+  std::vector<SeedStats> out;
+  for (const auto& r : results) {
+    if (!r.error.empty()) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const SeedStats& s) {
+      return s.series == r.series && s.sigma3_mpa == r.sigma3_mpa;
+    });
+    if (it == out.end()) {
+      out.push_back({r.series, r.sigma3_mpa});
+      it = out.end() - 1;
+    }
+    ++it->n;
+    it->phi_mean += r.phi_peak_deg;
+    it->strain_mean += r.axial_strain_at_peak;
+    it->broken_mean += r.bonds_broken_pct;
+    it->vol_final_mean += r.volumetric_strain_final;
+    it->dilation_mean += r.max_dilation;
+  }
+  for (auto& s : out) {
+    const double n = s.n;
+    s.phi_mean /= n;
+    s.strain_mean /= n;
+    s.broken_mean /= n;
+    s.vol_final_mean /= n;
+    s.dilation_mean /= n;
+    double v = 0.0, vb = 0.0;
+    for (const auto& r : results)
+      if (r.error.empty() && r.series == s.series && r.sigma3_mpa == s.sigma3_mpa) {
+        v += (r.phi_peak_deg - s.phi_mean) * (r.phi_peak_deg - s.phi_mean);
+        vb += (r.bonds_broken_pct - s.broken_mean) * (r.bonds_broken_pct - s.broken_mean);
+      }
+    s.phi_sd = s.n > 1 ? std::sqrt(v / (n - 1.0)) : 0.0;
+    s.broken_sd = s.n > 1 ? std::sqrt(vb / (n - 1.0)) : 0.0;
+  }
+  return out;
+}
+
+void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick,
+                  const std::string& note) {
   std::ofstream csv(out_dir + "/table3.csv");
-  csv << "series,sigma3_mpa,phi_peak_deg,axial_strain_at_peak,phi_residual_deg,paper_phi_deg,bonds_broken_pct,"
-         "particles_broken_pct,volumetric_strain_final,max_overlap_rel,state_hash\n";
+  csv << "series,sigma3_mpa,seed_index,seed,phi_peak_deg,axial_strain_at_peak,phi_residual_deg,paper_phi_deg,"
+         "bonds_broken_pct,particles_broken_pct,volumetric_strain_final,max_overlap_rel,contact_stiffness_scale,"
+         "strength_scale,lateral_stress_error_mean,lateral_stress_error_at_peak,state_hash\n";
   std::ofstream md(out_dir + "/table3.md");
   md << "# Table 3: internal friction angle, breccia beside the paper\n\n"
-        "Peak friction angle phi = asin(max sin(phi_mob)) from the boundary stresses during shearing;\n"
-        "residual = mean over the last 10 % of the axial strain. Paper: seed/paper.txt, Table 3.\n\n";
+        "Peak friction angle phi = asin(max sin(phi_mob)) over the compression peaks of shearing, from\n"
+        "the boundary stresses; residual = mean over the last 10 % of the axial strain. Paper: Seyedi\n"
+        "Hosseininia and Mirghasemi, \"Effect of confining pressure on particle breakage of assemblies of\n"
+        "simulated angular particles using DEM\", Table 3 (docs/references.md).\n\n";
+  if (!note.empty()) md << note << "\n\n";
   if (quick)
     md << "> **--quick run**: at most 60 grains, 4x the strain rate, 5 % axial strain, bond strengths x 0.05.\n"
           "> A smoke test of the pipeline, not the paper's numbers.\n\n";
-  md << 
-        "| series | sigma_3 (MPa) | phi peak (deg) | paper (deg) | difference (deg) | strain at peak | "
-        "phi residual (deg) | bonds broken (%) |\n|---|---|---|---|---|---|---|---|\n";
-  char buf[512];
+  const auto stats = seed_stats(results);
+  const bool seeds = std::any_of(stats.begin(), stats.end(), [](const SeedStats& s) { return s.n > 1; });
+  md << "| series | sigma_3 (MPa) | phi peak (deg) | paper (deg) | difference (deg) | strain at peak | "
+        "bonds broken (%) | samples |\n|---|---|---|---|---|---|---|---|\n";
+  char buf[640];
+  auto fmt_pm = [&](double m, double sd, int n, const char* f) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, m);
+    std::string t = b;
+    if (n > 1) {
+      std::snprintf(b, sizeof b, f, sd);
+      t += std::string(" +- ") + b;
+    }
+    return t;
+  };
+  for (const auto& s : stats) {
+    const double p = paper_phi_deg(s.series, s.sigma3_mpa);
+    char pp[32] = "-", dd[32] = "-";
+    if (std::isfinite(p)) {
+      std::snprintf(pp, sizeof pp, "%.1f", p);
+      std::snprintf(dd, sizeof dd, "%+.1f", s.phi_mean - p);
+    }
+    std::snprintf(buf, sizeof buf, "| %s | %g | %s | %s | %s | %.3f | %s | %d |\n", series_name(s.series),
+                  s.sigma3_mpa, fmt_pm(s.phi_mean, s.phi_sd, s.n, "%.1f").c_str(), pp, dd, s.strain_mean,
+                  s.series == 'A' ? "-" : fmt_pm(s.broken_mean, s.broken_sd, s.n, "%.2f").c_str(), s.n);
+    md << buf;
+  }
+  if (seeds) md << "\nMean +- sample standard deviation over the samples (independently generated assemblies).\n";
   for (const auto& r : results) {
     const double p = paper_phi_deg(r.series, r.sigma3_mpa);
-    std::snprintf(buf, sizeof buf, "%c,%g,%.3f,%.5f,%.3f,%.1f,%.3f,%.3f,%.6f,%.4f,%s\n", r.series, r.sigma3_mpa,
-                  r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg, p, r.bonds_broken_pct,
-                  r.particles_broken_pct, r.volumetric_strain_final, r.max_overlap_rel, r.state_hash.c_str());
-    csv << buf;
-    std::snprintf(buf, sizeof buf, "| %c | %g | %.1f | %.1f | %+.1f | %.3f | %.1f | %.2f |\n", r.series,
-                  r.sigma3_mpa, r.phi_peak_deg, p, r.phi_peak_deg - p, r.axial_strain_at_peak, r.phi_residual_deg,
-                  r.bonds_broken_pct);
-    md << buf;
-    if (!r.error.empty()) md << "\n> test " << r.series << " " << r.sigma3_mpa << " MPa failed: " << r.error << "\n";
+    char pcol[32] = "";
+    if (std::isfinite(p)) std::snprintf(pcol, sizeof pcol, "%.1f", p);
+    std::snprintf(buf, sizeof buf, "%s,%g,%d,%llu,%.3f,%.5f,%.3f,%s,%.3f,%.3f,%.6f,%.4f,%g,%g,%.5f,%.5f,%s\n",
+                  series_name(r.series), r.sigma3_mpa, r.seed_index, static_cast<unsigned long long>(r.seed),
+                  r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg,
+                  pcol, r.bonds_broken_pct,
+                  r.particles_broken_pct, r.volumetric_strain_final, r.max_overlap_rel, r.stiffness_scale,
+                  r.strength_scale, r.lateral_error_mean, r.lateral_error_at_peak, r.state_hash.c_str());
+    if (r.error.empty()) csv << buf;
+    else md << "\n> test " << r.name << " failed: " << r.error << "\n";
   }
 }
 

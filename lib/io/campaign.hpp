@@ -21,8 +21,24 @@ struct CampaignOptions {
 };
 
 struct TestResult {
-  char series = 'A';
+  char series = 'A';           ///< 'A', 'B' or 'I' (B-inf): series_name()
   double sigma3_mpa = 0.0;
+  int seed_index = 0;          ///< 0-based sample index (generation.seed + it)
+  std::uint64_t seed = 0;      ///< the generation seed used
+  std::string name;            ///< e.g. "B_1MPa" or "B_1MPa_s2"
+  // The calibration as applied (docs/model.md section 8).
+  double stiffness_scale = 1.0, strength_scale = 1.0;
+  double dt = 0.0, damp_t = 0.0, damp_r = 0.0;
+  /// Mass-proportional damping resists the affine shearing flow: the platen
+  /// stress it adds is about rho c_t rate H^2 / 8 (H the sample height); this
+  /// is that estimate over sigma3.
+  double damping_stress_ratio = 0.0;
+  /// |lateral stress - sigma3| / sigma3 over shearing (the servo): largest
+  /// (spikes at slip events), mean over the samples, and at the peak.
+  double lateral_error_max = 0.0, lateral_error_mean = 0.0, lateral_error_at_peak = 0.0;
+  /// Bonds broken by a third of the final strain, % of all bonds.
+  double bonds_broken_pct_third = 0.0;
+  int breaks_tension = 0, breaks_compression = 0, breaks_shear = 0;
   double phi_peak_deg = 0.0, axial_strain_at_peak = 0.0, phi_residual_deg = 0.0;
   double bonds_broken_pct = 0.0, particles_broken_pct = 0.0;
   double volumetric_strain_final = 0.0, max_dilation = 0.0;
@@ -39,8 +55,19 @@ struct TestResult {
   std::string warning;  ///< e.g. a time step above the safe fraction
 };
 
-/// The paper's friction angle (Table 3), deg, or NaN when it has none.
+/// The paper's friction angle (Table 3), deg, or NaN when it has none (B-inf
+/// has none: it is our control).
 double paper_phi_deg(char series, double sigma3_mpa);
+
+/// Mean and sample standard deviation of phi_peak over the seeds of one test.
+struct SeedStats {
+  char series = 'A';
+  double sigma3_mpa = 0.0;
+  int n = 0;
+  double phi_mean = 0.0, phi_sd = 0.0, strain_mean = 0.0, broken_mean = 0.0, broken_sd = 0.0;
+  double vol_final_mean = 0.0, dilation_mean = 0.0;
+};
+std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results);
 
 /// Runs one test to the end, writing into `dir`. `on_progress(stage, fraction)`
 /// is called now and then (from the test's thread).
@@ -59,7 +86,9 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 /// Runs every test of the scenario; returns the results in (series, sigma3) order.
 std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt);
 
-/// table3.csv and table3.md.
-void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick = false);
+/// table3.csv (one row per test and seed) and table3.md (mean +- sd over the
+/// seeds beside the paper). `note` is printed under the title.
+void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick = false,
+                  const std::string& note = {});
 
 }  // namespace breccia

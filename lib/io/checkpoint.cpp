@@ -131,6 +131,8 @@ std::string validate_world(const World& w) {
     const Wall& q = w.walls[k];
     if (static_cast<std::uint8_t>(q.mode) > 1) return "walls" + at(k) + ".mode is not a wall mode";
     if (q.material < 0 || q.material >= nmat) return "walls" + at(k) + ".material out of range";
+    if (!std::isfinite(q.servo_integral) || q.servo_integral < 0.0)
+      return "walls" + at(k) + ".servo_integral must be finite and >= 0 (1/s)";
     const auto nwi = static_cast<std::int32_t>(nw);
     if (q.span_a < -1 || q.span_a >= nwi || q.span_b < -1 || q.span_b >= nwi)
       return "walls" + at(k) + ".span_a/span_b out of range";
@@ -164,6 +166,7 @@ std::vector<std::uint8_t> encode_checkpoint(const World& w, std::string_view pro
     ar(w);
     ar(cereal::make_size_tag(static_cast<cereal::size_type>(protocol_blob.size())));
     if (!protocol_blob.empty()) ar(cereal::binary_data(protocol_blob.data(), protocol_blob.size()));
+    for (const Wall& q : w.walls) ar(q.servo_integral);  // format version 2
   }
   const std::vector<std::uint8_t>& payload = image.data;
 
@@ -300,6 +303,8 @@ LoadedCheckpoint decode_checkpoint(std::span<const std::uint8_t> bytes, std::uin
     cereal::size_type n = ser::load_count(ar, 1, "protocol blob");
     out.protocol_blob.resize(static_cast<std::size_t>(n));
     if (n) ar(cereal::binary_data(out.protocol_blob.data(), static_cast<std::size_t>(n)));
+    if (info.format_version >= 2)
+      for (Wall& q : out.world.walls) ar(q.servo_integral);
   } catch (const cereal::Exception& e) {
     throw FileError(std::string("corrupt state image at byte ") + std::to_string(buf.position()) +
                         " of the decompressed payload: " + e.what(),

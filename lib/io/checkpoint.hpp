@@ -18,7 +18,8 @@
 namespace breccia {
 
 /// Checkpoint format version written by this library; it reads 1..this.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+/// Version 2 appends each wall's servo_integral after the protocol blob.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
 inline constexpr std::size_t kCheckpointHeaderSize = 128;
 /// Limits on sizes read from a header, checked before anything is allocated.
 inline constexpr std::uint64_t kMaxCheckpointPayload = std::uint64_t{1} << 34;     // 16 GiB uncompressed

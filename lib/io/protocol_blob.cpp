@@ -18,7 +18,7 @@ void en(A& ar, E& e) {
 }
 
 template <class A>
-void spec_fields(A& ar, BiaxialSpec& s) {
+void spec_fields(A& ar, BiaxialSpec& s, std::uint32_t version) {
   ar(s.name);
   ar(s.material.density, s.material.kn, s.material.ks, s.material.mu);
   auto& c = s.step;
@@ -37,6 +37,8 @@ void spec_fields(A& ar, BiaxialSpec& s) {
   en(ar, bd.kind);
   ar(s.compaction.sigma3, s.compaction.tolerance, s.compaction.balance, s.compaction.min_steps,
      s.compaction.max_steps, s.compaction.friction, s.shear.strain_rate, s.shear.final_strain, s.output_every);
+  if (version >= 2)
+    ar(s.stiffness_scale, b.strength_scale, b.unbreakable, b.width, bd.servo_integral);
 }
 
 template <class A>
@@ -58,7 +60,7 @@ std::string encode_protocol(const ProtocolImage& p) {
     ProtocolImage q = p;
     std::uint32_t v = kProtocolBlobVersion;
     ar(v, q.shear);
-    spec_fields(ar, q.spec);
+    spec_fields(ar, q.spec, v);
     state_fields(ar, q.state);
     const std::uint64_t n = q.state.flex.vertex.size();
     ar(n);
@@ -80,7 +82,7 @@ ProtocolImage decode_protocol(std::string_view blob) {
       throw FileError("protocol blob: version " + std::to_string(v) + " not supported (this library reads 1.." +
                       std::to_string(kProtocolBlobVersion) + ")");
     ar(p.shear);
-    spec_fields(ar, p.spec);
+    spec_fields(ar, p.spec, v);
     state_fields(ar, p.state);
     std::uint64_t n = 0;
     ar(n);

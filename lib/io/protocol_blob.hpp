@@ -9,7 +9,8 @@
 
 namespace breccia {
 
-inline constexpr std::uint32_t kProtocolBlobVersion = 1;
+/// Version 2 adds the calibration scales, B-inf and the servo's integral gain.
+inline constexpr std::uint32_t kProtocolBlobVersion = 2;
 
 struct ProtocolImage {
   BiaxialSpec spec;

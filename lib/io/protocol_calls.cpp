@@ -56,6 +56,9 @@ void apply_protocol_state(World& w, std::string_view args) {
         q.span_b >= nwalls || static_cast<std::uint8_t>(q.mode) > 1 || !std::isfinite(q.offset))
       throw FileError("protocol_state: a wall refers to a material or wall that does not exist");
   }
+  // The servo's integral gain is set when the walls are made and no stage
+  // changes it: keep the world's.
+  for (std::size_t k = 0; k < walls.size() && k < w.walls.size(); ++k) walls[k].servo_integral = w.walls[k].servo_integral;
   w.walls = std::move(walls);
   w.materials = std::move(mats);
   invalidate_caches(w);

@@ -147,19 +147,24 @@ void read_series(Table t, BiaxialSpec& s) {
   if (b.k_min > b.k_max) throw ScenarioError("subparticles must be [min, max] with min <= max");
   b.lambda = t.number("lambda", b.lambda, 1e-3, 1e3, "(bond / contact stiffness)");
   b.min_edge_fraction = t.number("min_bond_edge_fraction", b.min_edge_fraction, 0.0, 0.5, "");
+  b.width = t.number("bond_width", b.width, 1e-4, 1.0, "(fraction of the shared edge)");
   b.strength.sigma_t = 1e6 * t.number("sigma_t_mpa", b.strength.sigma_t / 1e6, 1e-6, 1e6, "MPa");
   b.strength.sigma_c = 1e6 * t.number("sigma_c_mpa", b.strength.sigma_c / 1e6, 1e-6, 1e6, "MPa");
   b.strength.cohesion = 1e6 * t.number("cohesion_mpa", b.strength.cohesion / 1e6, 0.0, 1e6, "MPa");
   b.strength.mu_b = t.number("mu_b", b.strength.mu_b, 0.0, 100.0, "");
+  const double alpha = t.number("strength_scale", 1.0, 1e-3, 1e6, "(Table 2 strengths divided by it)");
+  if (alpha != 1.0) apply_strength_scale(s, alpha);
   t.finish();
 }
 
-void read_common(Table& root, BiaxialSpec& s) {
+void read_common(Table& root, BiaxialSpec& s, bool& scale_bonds) {
   Table m = root.sub("material");
   s.material.density = m.number("density", s.material.density, 1e-3, 1e6, "kg/m^3");
   s.material.kn = m.number("kn", s.material.kn, 1.0, 1e15, "N/m");
   s.material.ks = m.number("ks", s.material.ks, 0.0, 1e15, "N/m");
   s.material.mu = m.number("mu", s.material.mu, 0.0, 10.0, "");
+  s.stiffness_scale = m.number("contact_stiffness_scale", 1.0, 1e-3, 1e6, "(s_k: kn, ks x s_k)");
+  scale_bonds = m.boolean("scale_bond_stiffness", true);
   m.finish();
   Table g = root.sub("generation");
   auto& gen = s.generation;
@@ -183,6 +188,7 @@ void read_common(Table& root, BiaxialSpec& s) {
                 ? BoundaryKind::flexible : BoundaryKind::walls;
   bd.wall_friction = b.number("wall_friction", bd.wall_friction, 0.0, 10.0, "");
   bd.servo_alpha = b.number("servo_alpha", bd.servo_alpha, 1e-6, 1.0, "");
+  bd.servo_integral = b.number("servo_integral", bd.servo_integral, 0.0, 1e6, "1/s");
   bd.max_wall_speed = b.number("max_wall_speed", bd.max_wall_speed, 1e-9, 1e3, "m/s");
   bd.perimeter_sectors = static_cast<int>(b.integer("perimeter_sectors", bd.perimeter_sectors, 0, 1000000));
   bd.redetect_every = static_cast<int>(b.integer("redetect_every", bd.redetect_every, 0, 1000000000));
@@ -217,11 +223,20 @@ void read_common(Table& root, BiaxialSpec& s) {
 
 }  // namespace
 
-BiaxialSpec Scenario::test_spec(char which, double sigma3) const {
-  BiaxialSpec s = (which == 'B') ? series_b : series_a;
+const BiaxialSpec& Scenario::series_spec(char which) const {
+  return which == 'B' ? series_b : which == 'I' ? series_binf : series_a;
+}
+BiaxialSpec& Scenario::series_spec(char which) {
+  return which == 'B' ? series_b : which == 'I' ? series_binf : series_a;
+}
+
+BiaxialSpec Scenario::test_spec(char which, double sigma3, int seed_index) const {
+  BiaxialSpec s = series_spec(which);
   s.compaction.sigma3 = sigma3 * 1e6;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%c_%gMPa", which, sigma3);
+  s.generation.seed += static_cast<std::uint64_t>(seed_index);
+  char buf[96];
+  if (seeds > 1) std::snprintf(buf, sizeof buf, "%s_%gMPa_s%d", series_name(which), sigma3, seed_index + 1);
+  else std::snprintf(buf, sizeof buf, "%s_%gMPa", series_name(which), sigma3);
   s.name = buf;
   return s;
 }
@@ -240,17 +255,18 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   sc.name = r.string("name", sc.name);
   Table camp = r.sub("campaign");
   std::vector<std::string> ser;
-  for (char c : sc.series) ser.emplace_back(1, c);
-  ser = camp.strings("series", ser, {"A", "B"});
+  for (char c : sc.series) ser.emplace_back(series_name(c));
+  ser = camp.strings("series", ser, {"A", "B", "B-inf"});
   sc.series.clear();
-  for (const auto& x : ser) sc.series.push_back(x[0]);
+  for (const auto& x : ser) sc.series.push_back(series_code(x));
+  sc.seeds = static_cast<int>(camp.integer("seeds", 1, 1, 1000));
   sc.sigma3_mpa = camp.numbers("sigma3_mpa", sc.sigma3_mpa, 1, 64, 1e-6, 1e4, "MPa");
   const auto st = camp.strings("stages", {"compaction", "shear"}, {"compaction", "shear"});
   sc.shear = st.size() == 2 || (st.size() == 1 && st[0] == "shear");
   sc.checkpoint_every = camp.integer("checkpoint_every", 0, 0, INT64_MAX / 2);
   camp.finish();
   BiaxialSpec base;
-  read_common(r, base);
+  read_common(r, base, sc.scale_bonds);
   sc.series_a = base;
   sc.series_b = paper_spec('B', 1e6);
   {
@@ -266,8 +282,19 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   Table series = r.sub("series");
   read_series(series.sub("A"), sc.series_a);
   read_series(series.sub("B"), sc.series_b);
+  // B-inf is B (its own keys on top) with bonds that never break.
+  sc.series_binf = sc.series_b;
+  read_series(series.sub("B-inf"), sc.series_binf);
+  make_unbreakable(sc.series_binf);
   series.finish();
   r.finish();
+  // The stiffness scale acts on the values as tabled (dt and damping of each
+  // series included), so it is applied once everything is read.
+  sc.stiffness_scale = base.stiffness_scale;
+  for (BiaxialSpec* s : {&sc.series_a, &sc.series_b, &sc.series_binf}) {
+    s->stiffness_scale = 1.0;
+    if (sc.stiffness_scale != 1.0) apply_stiffness_scale(*s, sc.stiffness_scale, sc.scale_bonds);
+  }
   return sc;
 }
 
@@ -280,11 +307,14 @@ Scenario load_scenario(const std::string& path) {
 }
 
 Scenario paper_scenario() { return parse_scenario(paper_scenario_toml(), "<embedded paper.toml>"); }
+Scenario paper_literal_scenario() {
+  return parse_scenario(paper_literal_scenario_toml(), "<embedded paper_literal.toml>");
+}
 
 Scenario quick_scenario(const Scenario& full) {
   Scenario q = full;
   q.name = full.name + "-quick";
-  for (BiaxialSpec* s : {&q.series_a, &q.series_b}) {
+  for (BiaxialSpec* s : {&q.series_a, &q.series_b, &q.series_binf}) {
     s->generation.count = std::min(s->generation.count, 60);
     s->shear.strain_rate *= 4.0;  // still slow against the sample's ~1 s relaxation
     s->shear.final_strain = std::min(s->shear.final_strain, 0.05);
@@ -294,9 +324,11 @@ Scenario quick_scenario(const Scenario& full) {
     s->compaction.balance = std::max(s->compaction.balance, 0.05);
     // Weaker bonds so that a 5 % strain smoke test exercises breakage at all;
     // the full campaign keeps Table 2's strengths (docs/validation.md).
-    s->breakage.strength.sigma_t *= 0.05;
-    s->breakage.strength.sigma_c *= 0.05;
-    s->breakage.strength.cohesion *= 0.05;
+    if (!s->breakage.unbreakable) {
+      s->breakage.strength.sigma_t *= 0.05;
+      s->breakage.strength.sigma_c *= 0.05;
+      s->breakage.strength.cohesion *= 0.05;
+    }
   }
   q.quick = true;
   return q;

@@ -18,19 +18,30 @@ struct ScenarioError : std::runtime_error {
 
 struct Scenario {
   std::string name = "paper";
-  std::vector<char> series{'A', 'B'};
+  std::vector<char> series{'A', 'B'};  ///< series codes: 'A', 'B', 'I' (B-inf), protocol/spec.hpp
   std::vector<double> sigma3_mpa{0.5, 1.0, 2.0, 4.0};
   bool shear = true;           ///< false: stop after compaction
   BiaxialSpec series_a, series_b;  ///< the spec of each series (sigma3 set per test)
+  BiaxialSpec series_binf;         ///< B with bonds that never break (the control)
+  int seeds = 1;                   ///< independent samples per test (generation.seed + k)
+  double stiffness_scale = 1.0;    ///< s_k (material.contact_stiffness_scale), applied
+  bool scale_bonds = true;         ///< material.scale_bond_stiffness: bonds follow s_k
   std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: final only)
   bool quick = false;                 ///< made by quick_scenario (a smoke test)
 
-  /// The spec of one test.
-  BiaxialSpec test_spec(char series, double sigma3_mpa) const;
+  /// The spec of one test: series code, sigma3 and seed index (0-based).
+  BiaxialSpec test_spec(char series, double sigma3_mpa, int seed_index = 0) const;
+  /// The series' spec before sigma3 and the seed are set.
+  const BiaxialSpec& series_spec(char series) const;
+  BiaxialSpec& series_spec(char series);
 };
 
-/// The paper's campaign, as examples/paper.toml spells it out.
+/// The paper's campaign, calibrated, as examples/paper.toml spells it out
+/// (docs/model.md section 8, docs/validation.md).
 Scenario paper_scenario();
+/// The paper's campaign read literally (Tables 1 and 2 as printed):
+/// examples/paper_literal.toml.
+Scenario paper_literal_scenario();
 /// The same campaign made small and short for a first look and for tests:
 /// at most 60 grains, 4x the strain rate, 5 % strain, bond strengths x 0.05.
 Scenario quick_scenario(const Scenario& full);
@@ -39,7 +50,9 @@ Scenario quick_scenario(const Scenario& full);
 Scenario parse_scenario(std::string_view toml_text, const std::string& origin);
 Scenario load_scenario(const std::string& path);
 
-/// The embedded paper campaign as TOML text (examples/paper.toml).
+/// The embedded paper campaigns as TOML text (examples/paper.toml,
+/// examples/paper_literal.toml).
 std::string_view paper_scenario_toml();
+std::string_view paper_literal_scenario_toml();
 
 }  // namespace breccia

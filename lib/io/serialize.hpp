@@ -29,7 +29,7 @@ static_assert(sizeof(Bonds) == 21 * sizeof(std::vector<double>), "Bonds changed:
 static_assert(sizeof(Contacts) == 11 * sizeof(std::vector<double>), "Contacts changed: update io/serialize.hpp");
 static_assert(sizeof(WallContacts) == 11 * sizeof(std::vector<double>),
               "WallContacts changed: update io/serialize.hpp");
-static_assert(sizeof(Wall) == 128, "Wall changed: update io/serialize.hpp");
+static_assert(sizeof(Wall) == 136, "Wall changed: update io/serialize.hpp");
 static_assert(sizeof(BreakEvent) == 72, "BreakEvent changed: update io/serialize.hpp");
 static_assert(sizeof(Material) == 32 && sizeof(BondStrength) == 32, "materials changed: update io/serialize.hpp");
 static_assert(sizeof(Rng) == 16, "Rng changed: update io/serialize.hpp");

@@ -119,6 +119,10 @@ StateArrays state_arrays(const World& w) {
                                q.target_stress, q.servo_alpha, q.max_speed, static_cast<double>(q.material), q.mu,
                                static_cast<double>(q.span_a), static_cast<double>(q.span_b), q.length,
                                q.force_n, q.force_t, static_cast<double>(q.contacts), q.stress});
+  // Hashed when set, so that runs without integral action keep the hashes
+  // they had before the field existed.
+  for (const auto& q : w.walls)
+    if (q.servo_integral != 0.0) walls.push_back(q.servo_integral);
   s.scalars_f64.push_back(std::move(walls));
   a.push_back(view("walls", s.scalars_f64.back()));
 

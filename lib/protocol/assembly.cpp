@@ -65,9 +65,12 @@ void validate_spec(const BiaxialSpec& s) {
   if (b.enabled) {
     require(b.k_min >= 1 && b.k_max <= 16 && b.k_min <= b.k_max, "breakage.subparticles must be in [1, 16]");
     require(b.lambda > 0.0 && std::isfinite(b.lambda), "breakage.lambda must be > 0");
+    require(b.width > 0.0 && b.width <= 1.0, "breakage.bond_width must be in (0, 1]");
   }
   require(s.boundary.servo_alpha > 0.0 && s.boundary.servo_alpha <= 1.0, "boundary.servo_alpha must be in (0, 1]");
   require(s.boundary.max_wall_speed > 0.0, "boundary.max_wall_speed must be > 0 (m/s)");
+  require(s.boundary.servo_integral >= 0.0 && std::isfinite(s.boundary.servo_integral),
+          "boundary.servo_integral must be finite and >= 0 (1/s)");
 }
 
 World build_assembly(const BiaxialSpec& s) {
@@ -95,6 +98,7 @@ World build_assembly(const BiaxialSpec& s) {
   bs.strength = strength;
   bs.lambda = s.breakage.lambda;
   bs.min_edge_fraction = s.breakage.min_edge_fraction;
+  bs.width = s.breakage.width;
   for (int k = 0; k < g.count; ++k) {
     std::vector<Vec2> p = shapes[k];
     for (Vec2& v : p) v = v + sites[k];
@@ -123,6 +127,7 @@ World build_assembly(const BiaxialSpec& s) {
     for (Wall& q : w.walls) {
       q.mu = s.boundary.wall_friction;
       q.servo_alpha = s.boundary.servo_alpha;
+      q.servo_integral = s.boundary.servo_integral;
       q.max_speed = s.boundary.max_wall_speed;
     }
   }

@@ -29,14 +29,26 @@ struct BreakageSpec {
   SplitMethod method = SplitMethod::voronoi;
   int k_min = 2, k_max = 4;     ///< sub-particles per base particle, uniform (mean 3)
   double lambda = 2.0;          ///< bond stiffness Kn Lb = lambda kn (docs/model.md section 3)
+  /// Bond width / shared edge (PFC's radius multiplier): stiffness x width,
+  /// stresses over width Lb (step/build.hpp). 1: the paper's whole edge.
+  double width = 1.0;
   double min_edge_fraction = 0.05;
-  BondStrength strength;        ///< Table 2 of the paper
+  BondStrength strength;        ///< Table 2 of the paper, divided by strength_scale
+  /// Calibration (docs/model.md section 8): Table 2's sigma_t, sigma_c and c
+  /// were divided by this (mu_b unchanged); reported, already applied.
+  double strength_scale = 1.0;
+  /// The control series B-inf: bonded grains whose bonds never break.
+  bool unbreakable = false;
 };
 
 struct BoundarySpec {
   BoundaryKind kind = BoundaryKind::walls;
   double wall_friction = 0.0;   ///< rigid-wall friction (walls only)
   double servo_alpha = 0.05;    ///< fraction of the stress error closed per step
+  /// Integral action of the wall servo, 1/s (0: proportional only, the
+  /// literal campaign). With it a wall that must keep moving (a dilating
+  /// sample) holds its stress without a steady error.
+  double servo_integral = 0.0;
   double max_wall_speed = 2.0;  ///< m/s
   int perimeter_sectors = 0;    ///< flexible: angular sectors (0: from the particle count)
   int redetect_every = 0;       ///< flexible: steps between perimeter detections (0: 50 in compaction, 200 in shear)
@@ -60,7 +72,10 @@ struct ShearSpec {
 
 struct BiaxialSpec {
   std::string name = "test";
-  Material material;            ///< kn = ks = 2e7 N/m, mu = 0.5, rho = 2500
+  Material material;            ///< kn = ks = 2e7 N/m, mu = 0.5, rho = 2500 (kn, ks x stiffness_scale)
+  /// Calibration (docs/model.md section 8): the contact stiffness scale s_k,
+  /// already applied: kn, ks x s_k, dt / sqrt(s_k), damping x sqrt(s_k).
+  double stiffness_scale = 1.0;
   StepConfig step;              ///< dt and damping; series A by default
   GenerationSpec generation;
   BreakageSpec breakage;
@@ -74,5 +89,21 @@ struct BiaxialSpec {
 
 /// The paper's series: 'A' (no breakage, Table 1) or 'B' (breakage, Table 2).
 BiaxialSpec paper_spec(char series, double sigma3_pa);
+
+/// Applies the contact stiffness scale s_k to a spec holding the paper's
+/// (unscaled) values: kn, ks x s_k; dt / sqrt(s_k); damping x sqrt(s_k), so
+/// that c dt, the damping per step, stays what the paper used.
+/// With `bonds` false the bond stiffness keeps the tabled kn (lambda / s_k):
+/// the scale then stiffens the contacts only, not the grains.
+void apply_stiffness_scale(BiaxialSpec& s, double s_k, bool bonds = true);
+/// Divides the bond strengths sigma_t, sigma_c and c by alpha (mu_b kept).
+void apply_strength_scale(BiaxialSpec& s, double alpha);
+/// Makes bonds that never break (the control series B-inf).
+void make_unbreakable(BiaxialSpec& s);
+
+/// Series codes: 'A', 'B', and 'I' for B-inf (bonds that never break).
+const char* series_name(char code);
+/// The code of "A", "B" or "B-inf"; 0 when none.
+char series_code(const std::string& name);
 
 }  // namespace breccia

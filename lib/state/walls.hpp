@@ -20,6 +20,10 @@ struct Wall {
   /// Servo: each step the wall aims to close this fraction of the stress
   /// error, from the stiffness of the contacts it touches (step/walls.cpp).
   double servo_alpha = 0.1;
+  /// Integral action, 1/s (0: proportional only). With it the servo runs in
+  /// incremental form, v += g (e - e_prev) + g servo_integral dt e, so a wall
+  /// that must keep moving holds its stress with no steady error.
+  double servo_integral = 0.0;
   double max_speed = 1.0;      ///< servo speed limit, m/s
   /// The wall's length for its stress: the gap between walls span_a and span_b
   /// (parallel, facing each other), or `length` when span_a < 0.

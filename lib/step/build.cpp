@@ -117,10 +117,22 @@ std::int32_t add_base_particle(World& w, const std::vector<std::vector<Vec2>>& p
   const double size = equivalent_diameter(area);
   const auto first = static_cast<std::int32_t>(w.bodies.size());
   for (const auto& p : parts) add_polygon_body(w, p, material, first);
-  const double kb = spec.lambda * w.materials[material].kn;
-  const double ksb = spec.lambda * w.materials[material].ks;
-  for (const SharedEdge& e : shared_edges(parts, spec.min_edge_fraction * size))
-    add_bond(w, first + e.a, first + e.b, e.p0, e.p1, kb, ksb, spec.strength);
+  if (!(spec.width > 0.0 && spec.width <= 1.0)) throw std::invalid_argument("bond width fraction must be in (0, 1]");
+  double kb = spec.lambda * w.materials[material].kn;
+  double ksb = spec.lambda * w.materials[material].ks;
+  if (spec.width != 1.0) {
+    kb *= spec.width;
+    ksb *= spec.width;
+  }
+  for (const SharedEdge& e : shared_edges(parts, spec.min_edge_fraction * size)) {
+    if (spec.width == 1.0) {
+      add_bond(w, first + e.a, first + e.b, e.p0, e.p1, kb, ksb, spec.strength);
+      continue;
+    }
+    // The bond spans the middle `width` of the edge: same midpoint and normal.
+    const Vec2 m = 0.5 * (e.p0 + e.p1), h = (0.5 * spec.width) * (e.p1 - e.p0);
+    add_bond(w, first + e.a, first + e.b, m - h, m + h, kb, ksb, spec.strength);
+  }
   return first;
 }
 

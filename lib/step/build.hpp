@@ -23,6 +23,11 @@ struct BondSpec {
   std::int32_t strength = 0;  ///< index into World::bond_strengths
   double lambda = 2.0;        ///< bond-to-contact stiffness ratio
   double min_edge_fraction = 0.05;  ///< shared edges shorter than this x base size get no bond
+  /// Bond width as a fraction of the shared edge (PFC's parallel-bond radius
+  /// multiplier): a bond of width w = width Lb at the edge's midpoint has
+  /// normal and shear stiffness lambda kn width, Ktheta = (its kn) w^2 / 12,
+  /// and its stresses are over w (docs/model.md section 3). 1: the whole edge.
+  double width = 1.0;
 };
 
 /// Adds a base particle tiled by `parts` (world frame, each convex CCW, tiling

@@ -20,6 +20,7 @@ void update_walls(World& w) {
     Wall& q = w.walls[k];
     const double len = wall_length(w, k);
     q.contacts = touching[k];
+    const double previous = q.stress;
     q.stress = len > 0.0 ? q.force_n / len : 0.0;
     if (q.mode == WallMode::stress) {
       // Close servo_alpha of the error in one step: a wall displacement dx
@@ -27,7 +28,15 @@ void update_walls(World& w) {
       const double kn = w.materials[q.material].kn;
       const double c = std::max<std::int32_t>(q.contacts, 1);
       const double gain = q.servo_alpha * len / (kn * c * dt);
-      q.velocity = std::clamp(gain * (q.target_stress - q.stress), -q.max_speed, q.max_speed);
+      const double e = q.target_stress - q.stress;
+      if (q.servo_integral > 0.0) {
+        // Incremental PI: the velocity carries the integral; clamping it is
+        // the anti-windup.
+        const double de = e - (q.target_stress - previous);
+        q.velocity = std::clamp(q.velocity + gain * (de + q.servo_integral * dt * e), -q.max_speed, q.max_speed);
+      } else {
+        q.velocity = std::clamp(gain * e, -q.max_speed, q.max_speed);
+      }
     }
   }
   for (Wall& q : w.walls) q.offset += q.velocity * dt;

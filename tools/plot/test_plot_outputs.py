@@ -77,7 +77,7 @@ def do_run(a):
     d = campaign_dir(a.work)
     shutil.rmtree(d, ignore_errors=True)
     os.makedirs(a.work, exist_ok=True)
-    r = run([a.breccia, "run", "--quick", "--out", d, "--jobs", "2"])
+    r = run([a.breccia, "run", "--quick", "--literal", "--force", "--out", d, "--jobs", "2"])
     # A test that fails (diverges) is the physics tests' business; what the
     # figures need is the campaign's files. Exit 1 means "some test failed".
     check(r.returncode in (0, 1), f"breccia run --quick exits 0 or 1 (got {r.returncode})")

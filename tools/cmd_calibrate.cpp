@@ -1,0 +1,85 @@
+// breccia calibrate [SCENARIO.toml]: fits s_k on series A and then the bond width on
+// series B (lib/io/calibrate.hpp), writes calibration.json and calibrated.toml.
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "io/calibrate.hpp"
+#include "io/scenario.hpp"
+
+namespace breccia::cli {
+
+void add_calibrate(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("calibrate", "fit the contact stiffness scale on series A, then the bond "
+                                              "width on series B (docs/validation.md)");
+  struct Opts {
+    std::string scenario, out;
+    int jobs = 0, threads = 1, max_evals = 8;
+    bool quick = false, only_sk = false, only_width = false;
+    std::vector<double> sk_bracket, width_bracket;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("scenario", o->scenario, "scenario TOML file (default: the embedded examples/paper.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "output folder (default: results/calibration, or results/calibration-quick)");
+  cmd->add_option("--jobs", o->jobs, "tests run at once (default: cores)")->check(CLI::Range(0, 256));
+  cmd->add_option("--threads", o->threads, "OpenMP threads per test")->check(CLI::Range(1, 256));
+  cmd->add_option("--max-evals", o->max_evals, "evaluations per parameter, bracket ends included")
+      ->check(CLI::Range(2, 100));
+  cmd->add_flag("--quick", o->quick, "small samples, 4x rate, 5 % strain: a check of the machinery (minutes)");
+  cmd->add_flag("--only-sk", o->only_sk, "fit the contact stiffness scale only");
+  cmd->add_flag("--only-width", o->only_width, "fit the bond width only (s_k as in the scenario)");
+  cmd->add_option("--sk-bracket", o->sk_bracket, "bracket of s_k: LO HI")->expected(2);
+  cmd->add_option("--width-bracket", o->width_bracket, "bracket of the bond width: LO HI")->expected(2);
+  cmd->callback([o, &exit_code] {
+    std::string text, origin;
+    if (o->scenario.empty()) {
+      text = std::string(paper_scenario_toml());
+      origin = "<embedded paper.toml>";
+    } else {
+      std::ifstream f(o->scenario, std::ios::binary);
+      std::stringstream ss;
+      ss << f.rdbuf();
+      text = ss.str();
+      origin = o->scenario;
+    }
+    parse_scenario(text, origin);  // a bad scenario fails here, before any run
+    CalibrationOptions opt;
+    opt.out_dir = !o->out.empty() ? o->out : o->quick ? "results/calibration-quick" : "results/calibration";
+    opt.jobs = o->jobs;
+    opt.threads = o->threads;
+    opt.max_evals = o->max_evals;
+    opt.progress = isatty(STDERR_FILENO);
+    opt.stages = default_calibration_stages();
+    if (o->only_sk) opt.stages[1].run = false;
+    if (o->only_width) opt.stages[0].run = false;
+    for (auto [b, st] : {std::pair{&o->sk_bracket, &opt.stages[0]}, std::pair{&o->width_bracket, &opt.stages[1]}})
+      if (!b->empty()) {
+        if (!((*b)[0] > 0.0 && (*b)[1] > (*b)[0]))
+          throw CLI::ValidationError("bracket", "must be two numbers 0 < LO < HI");
+        st->lo = (*b)[0];
+        st->hi = (*b)[1];
+      }
+    opt.log = [](const std::string& s) {
+      std::fprintf(stderr, "\r\033[Kcalibrate: %s\n", s.c_str());
+      std::fflush(stderr);
+    };
+    const CalibrationReport rep = calibrate(text, origin, o->quick, opt);
+    int unmet = 0;
+    for (const auto& out : rep.outcomes) {
+      std::printf("%s = %.6g: response %.2f deg, target %.2f +- %.2f deg: %s (%s)\n", out.parameter.c_str(),
+                  out.value, out.response, out.target, out.tolerance, out.converged ? "fitted" : "NOT fitted",
+                  out.note.c_str());
+      unmet += out.converged ? 0 : 1;
+    }
+    std::printf("calibration: %s/calibration.json, %s/calibrated.toml (%zu evaluations)\n", opt.out_dir.c_str(),
+                opt.out_dir.c_str(), rep.evals.size());
+    // Not fitting is a result (the gap is reported), not a failure of the command.
+    exit_code = 0;
+    (void)unmet;
+  });
+}
+
+}  // namespace breccia::cli
