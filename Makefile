@@ -8,7 +8,10 @@ build: bootstrap
 	@cmake --preset release >/dev/null
 	@cmake --build --preset release -j $(JOBS)
 run: build
-	@start=$$(date +%s); build/bin/breccia run && build/bin/breccia plot results/paper; \
+	@start=$$(date +%s); \
+	build/bin/breccia run --literal --force && build/bin/breccia run --force && \
+	build/bin/breccia table3 --literal results/paper-literal --calibrated results/paper && \
+	build/bin/breccia plot results/paper-literal && build/bin/breccia plot results/paper; \
 	echo "make run: $$(( $$(date +%s) - start )) s wall time"
 test: build
 	ctest --preset release -j $(JOBS)

@@ -62,7 +62,18 @@ Scenario parse_or_fail(const std::string& text, const std::string& origin) {
 }
 
 std::int64_t test_count(const Scenario& sc) {
-  return static_cast<std::int64_t>(sc.series.size()) * static_cast<std::int64_t>(sc.sigma3_mpa.size());
+  return static_cast<std::int64_t>(sc.series.size()) * static_cast<std::int64_t>(sc.sigma3_mpa.size()) * sc.seeds;
+}
+
+// Test `index` in the CLI's order: series, then sigma3, then sample.
+struct TestIndex {
+  char series;
+  double sigma3_mpa;
+  int seed;
+};
+TestIndex test_index(const Scenario& sc, std::int32_t index) {
+  const auto k = static_cast<std::size_t>(index), ns = sc.sigma3_mpa.size(), nk = static_cast<std::size_t>(sc.seeds);
+  return {sc.series[k / (ns * nk)], sc.sigma3_mpa[(k / nk) % ns], static_cast<int>(k % nk)};
 }
 
 BiaxialTest& protocol(const brc_world* h) {
@@ -158,9 +169,9 @@ brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t index, in
   return guarded(api, [&] {
     const brc_scenario* p = live_scenario(scenario);
     id_ok(index, test_count(p->sc), "test index");
-    const std::size_t ns = p->sc.sigma3_mpa.size();
-    if (out_series) *out_series = p->sc.series[static_cast<std::size_t>(index) / ns];
-    if (out_sigma3) *out_sigma3 = 1.0e6 * p->sc.sigma3_mpa[static_cast<std::size_t>(index) % ns];
+    const TestIndex t = test_index(p->sc, index);
+    if (out_series) *out_series = t.series;
+    if (out_sigma3) *out_sigma3 = 1.0e6 * t.sigma3_mpa;
   });
 }
 
@@ -174,9 +185,8 @@ brc_status brc_world_create_test(const brc_scenario* scenario, int32_t index, in
     id_ok(index, test_count(p->sc), "test index");
     if (threads < 1 || threads > 1024)
       fail(BRC_INVALID_ARGUMENT, "threads must be in 1..1024 (got " + std::to_string(threads) + ")");
-    const std::size_t ns = p->sc.sigma3_mpa.size();
-    BiaxialSpec spec = p->sc.test_spec(p->sc.series[static_cast<std::size_t>(index) / ns],
-                                       p->sc.sigma3_mpa[static_cast<std::size_t>(index) % ns]);
+    const TestIndex ti = test_index(p->sc, index);
+    BiaxialSpec spec = p->sc.test_spec(ti.series, ti.sigma3_mpa, ti.seed);
     spec.step.threads = threads;  // as run_test does
     auto h = std::make_unique<brc_world>();
     h->test = std::make_unique<BiaxialTest>(spec);
@@ -195,7 +205,7 @@ brc_status brc_world_get_protocol_status(const brc_world* world, brc_protocol_st
     brc_protocol_status r;
     std::memset(&r, 0, sizeof r);
     r.stage = static_cast<std::int32_t>(t.state().stage);
-    r.series = t.spec().breakage.enabled ? 'B' : 'A';
+    r.series = !t.spec().breakage.enabled ? 'A' : t.spec().breakage.unbreakable ? 'I' : 'B';
     r.shear = h->shear ? 1 : 0;
     r.stage_steps = t.state().stage_steps;
     r.sigma3 = t.spec().compaction.sigma3;

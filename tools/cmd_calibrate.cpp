@@ -1,4 +1,4 @@
-// breccia calibrate [SCENARIO.toml]: fits s_k on series A and then the bond width on
+// breccia calibrate [SCENARIO.toml]: fits s_k on series A and then lambda on
 // series B (lib/io/calibrate.hpp), writes calibration.json and calibrated.toml.
 #include <cstdio>
 #include <fstream>
@@ -13,12 +13,12 @@ namespace breccia::cli {
 
 void add_calibrate(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("calibrate", "fit the contact stiffness scale on series A, then the bond "
-                                              "width on series B (docs/validation.md)");
+                                              "stiffness ratio lambda on series B (docs/validation.md)");
   struct Opts {
     std::string scenario, out;
-    int jobs = 0, threads = 1, max_evals = 8;
-    bool quick = false, only_sk = false, only_width = false;
-    std::vector<double> sk_bracket, width_bracket;
+    int jobs = 0, threads = 1, max_evals = 8, seeds = 0;
+    bool quick = false, only_sk = false, only_lambda = false;
+    std::vector<double> sk_bracket, lambda_bracket;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("scenario", o->scenario, "scenario TOML file (default: the embedded examples/paper.toml)")
@@ -28,11 +28,12 @@ void add_calibrate(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", o->threads, "OpenMP threads per test")->check(CLI::Range(1, 256));
   cmd->add_option("--max-evals", o->max_evals, "evaluations per parameter, bracket ends included")
       ->check(CLI::Range(2, 100));
+  cmd->add_option("--seeds", o->seeds, "samples per test, averaged (default: the scenario's)")->check(CLI::Range(1, 100));
   cmd->add_flag("--quick", o->quick, "small samples, 4x rate, 5 % strain: a check of the machinery (minutes)");
   cmd->add_flag("--only-sk", o->only_sk, "fit the contact stiffness scale only");
-  cmd->add_flag("--only-width", o->only_width, "fit the bond width only (s_k as in the scenario)");
+  cmd->add_flag("--only-lambda", o->only_lambda, "fit lambda only (s_k as in the scenario)");
   cmd->add_option("--sk-bracket", o->sk_bracket, "bracket of s_k: LO HI")->expected(2);
-  cmd->add_option("--width-bracket", o->width_bracket, "bracket of the bond width: LO HI")->expected(2);
+  cmd->add_option("--lambda-bracket", o->lambda_bracket, "bracket of lambda: LO HI")->expected(2);
   cmd->callback([o, &exit_code] {
     std::string text, origin;
     if (o->scenario.empty()) {
@@ -51,11 +52,12 @@ void add_calibrate(CLI::App& app, int& exit_code) {
     opt.jobs = o->jobs;
     opt.threads = o->threads;
     opt.max_evals = o->max_evals;
+    opt.seeds = o->seeds;
     opt.progress = isatty(STDERR_FILENO);
     opt.stages = default_calibration_stages();
     if (o->only_sk) opt.stages[1].run = false;
-    if (o->only_width) opt.stages[0].run = false;
-    for (auto [b, st] : {std::pair{&o->sk_bracket, &opt.stages[0]}, std::pair{&o->width_bracket, &opt.stages[1]}})
+    if (o->only_lambda) opt.stages[0].run = false;
+    for (auto [b, st] : {std::pair{&o->sk_bracket, &opt.stages[0]}, std::pair{&o->lambda_bracket, &opt.stages[1]}})
       if (!b->empty()) {
         if (!((*b)[0] > 0.0 && (*b)[1] > (*b)[0]))
           throw CLI::ValidationError("bracket", "must be two numbers 0 < LO < HI");

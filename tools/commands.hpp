@@ -14,5 +14,6 @@ void add_export(CLI::App& app, int& exit_code);   // cmd_export.cpp
 void add_plot(CLI::App& app, int& exit_code);     // cmd_plot.cpp
 void add_snapshot(CLI::App& app, int& exit_code); // cmd_snapshot.cpp
 void add_calibrate(CLI::App& app, int& exit_code); // cmd_calibrate.cpp
+void add_table3(CLI::App& app, int& exit_code);    // cmd_table3.cpp
 
 }  // namespace breccia::cli

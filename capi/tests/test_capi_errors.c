@@ -806,7 +806,7 @@ static void test_protocol(const char* scenario_path) {
   EXPECT(BRC_INVALID_ARGUMENT, brc_scenario_paper(1, NULL));
   EXPECT(BRC_OK, brc_scenario_paper(0, &sc));
   EXPECT(BRC_OK, brc_scenario_get_info(sc, &info));
-  TRUE_(info.tests == 8 && info.shear == 1 && strcmp(info.name, "paper") == 0);
+  TRUE_(info.tests == 12 && info.shear == 1 && strcmp(info.name, "paper") == 0);
   EXPECT(BRC_OK, brc_scenario_destroy(sc));
   dead = sc;
   EXPECT(BRC_INVALID_HANDLE, brc_scenario_destroy(dead));

@@ -303,7 +303,7 @@ typedef struct brc_scenario_info {
 /** Where a protocol world stands. */
 typedef struct brc_protocol_status {
   int32_t stage;         /**< BRC_STAGE_* */
-  int32_t series;        /**< 'A' or 'B' (an ASCII code) */
+  int32_t series;        /**< 'A', 'B' or 'I' (B-inf): an ASCII code */
   int32_t shear;         /**< 1: the test goes on past compaction (else it ends there) */
   int32_t reserved;
   int64_t stage_steps;   /**< steps taken in the current stage */
@@ -691,8 +691,10 @@ BRC_API brc_status brc_scenario_load_file(const char* path, brc_scenario** out_s
 /// As brc_scenario_load_file, from NUL-terminated TOML text.
 BRC_API brc_status brc_scenario_load_string(const char* toml, brc_scenario** out_scenario);
 
-/// The paper's campaign embedded in the library (examples/paper.toml); with
-/// quick = 1 the small, short version `breccia run --quick` runs.
+/// The paper's calibrated campaign embedded in the library (examples/paper.toml:
+/// series A, B and the control B-inf; docs/model.md section 8); with quick = 1
+/// the small, short version `breccia run --quick` runs. The literal reading
+/// (examples/paper_literal.toml) loads with brc_scenario_load_file.
 /// BRC_OK; BRC_INVALID_ARGUMENT (NULL, quick not 0 or 1).
 BRC_API brc_status brc_scenario_paper(int32_t quick, brc_scenario** out_scenario);
 
@@ -703,9 +705,10 @@ BRC_API brc_status brc_scenario_destroy(brc_scenario* scenario);
 /// The scenario's campaign. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT (NULL).
 BRC_API brc_status brc_scenario_get_info(const brc_scenario* scenario, brc_scenario_info* out);
 
-/// Test `index` of the campaign (0..tests-1, series-major as the CLI runs
-/// them): its series ('A' or 'B', may be NULL) and confining pressure (Pa, may
-/// be NULL). BRC_OK; BRC_INVALID_HANDLE; BRC_OUT_OF_RANGE.
+/// Test `index` of the campaign (0..tests-1: series, then pressure, then
+/// sample, as the CLI runs them): its series ('A', 'B', or 'I' for B-inf, may
+/// be NULL) and confining pressure (Pa, may be NULL). BRC_OK;
+/// BRC_INVALID_HANDLE; BRC_OUT_OF_RANGE.
 BRC_API brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t index, int32_t* out_series,
                                          double* out_sigma3);
 

@@ -160,15 +160,16 @@ std::vector<CalibrationStage> default_calibration_stages() {
   sk.lo = 2.0;
   sk.hi = 128.0;
   // The study (docs/validation.md) found B's weakening controlled by the
-  // bond width, not by a strength scale: it is the second fitted number.
+  // grains' stiffness (lambda), not by how many bonds break: lambda is the
+  // second fitted number.
   CalibrationStage al;
-  al.parameter = "bond_width";
+  al.parameter = "lambda";
   al.table = "series.B";
   al.response = "series B at 1 MPa: phi, deg";
   al.target = 27.4;
   al.tolerance = 1.0;
-  al.lo = 0.02;
-  al.hi = 1.0;
+  al.lo = 0.1;
+  al.hi = 4.0;
   return {sk, al};
 }
 
@@ -188,7 +189,8 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
     json j;
     j["scenario"] = origin;
     j["quick"] = quick;
-    j["method"] = "bisection in log(parameter) on a bracket whose ends straddle the target";
+    j["seeds"] = opt.seeds;
+    j["method"] = "Illinois false position in log(parameter) on a bracket whose ends straddle the target";
     json st = json::array();
     for (const auto& o : rep.outcomes)
       st.push_back({{"parameter", o.parameter}, {"value", o.value}, {"response_deg", o.response},
@@ -237,6 +239,7 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
         }
       Scenario sc = parse_scenario(trial, origin + " with " + stage.parameter + " = " + vt);
       if (quick) sc = quick_scenario(sc);
+      if (opt.seeds > 0) sc.seeds = opt.seeds;
       double lo3 = *std::min_element(sc.sigma3_mpa.begin(), sc.sigma3_mpa.end());
       double hi3 = *std::max_element(sc.sigma3_mpa.begin(), sc.sigma3_mpa.end());
       if (stage.table == "material") {
@@ -278,9 +281,16 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
                  value_text(lo) + " and " + std::to_string(fhi + stage.target) + " deg at " + value_text(hi) +
                  ", both on one side of the target; the parameter cannot reach it in this bracket";
     } else {
-      double f_lo = flo;
+      // Illinois false position in log(parameter): the secant point of the
+      // bracket, kept 10 % inside it; an end kept twice has its residual
+      // halved, so the bracket shrinks from both sides.
+      double f_lo = flo, f_hi = fhi;
+      int kept = 0;
       while (std::fabs(best_f) > stage.tolerance && evals < opt.max_evals) {
-        const double mid = std::sqrt(lo * hi);
+        const double a = std::log(lo), b = std::log(hi);
+        double x = a - f_lo * (b - a) / (f_hi - f_lo);
+        x = std::clamp(x, a + 0.1 * (b - a), b - 0.1 * (b - a));
+        const double mid = std::exp(x);
         const double fm = evaluate(mid) - stage.target;
         ++evals;
         if (std::fabs(fm) < std::fabs(best_f)) {
@@ -290,8 +300,13 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
         if ((fm <= 0.0) == (f_lo <= 0.0)) {
           lo = mid;
           f_lo = fm;
+          if (kept == 1) f_hi *= 0.5;
+          kept = 1;
         } else {
           hi = mid;
+          f_hi = fm;
+          if (kept == -1) f_lo *= 0.5;
+          kept = -1;
         }
       }
       out.converged = std::fabs(best_f) <= stage.tolerance;

@@ -1,10 +1,10 @@
 // `breccia calibrate`: fits the two scale parameters of the reproduction
-// (docs/model.md section 8), each on one published number, by bisection on a
-// bracket in log space:
+// (docs/model.md section 8), each on one published number, by false position
+// (Illinois) on a bracket in log space:
 //   1. s_k (material.contact_stiffness_scale) on series A alone: the fall of
 //      phi from the lowest to the highest sigma3 (paper: 37.6 - 33.4 = 4.2 deg);
-//   2. with s_k frozen, the bond width (series.B.bond_width, the fraction of
-//      the shared edge a bond spans) on series B at 1 MPa (paper: 27.4 deg).
+//   2. with s_k frozen, the bond stiffness ratio lambda (series.B.lambda:
+//      Kn Lb = lambda kn) on series B at 1 MPa (paper: 27.4 deg).
 // Every evaluation is a set of ordinary campaign tests run in parallel; their
 // results and hashes go to calibration.json after each one, so a stopped
 // calibration resumes where it was (same scenario text: same runs reused).
@@ -23,7 +23,7 @@ std::string set_scenario_key(const std::string& toml, const std::string& table, 
                              const std::string& value);
 
 struct CalibrationStage {
-  std::string parameter;   ///< "contact_stiffness_scale" or "bond_width"
+  std::string parameter;   ///< "contact_stiffness_scale" or "lambda"
   std::string table;       ///< its TOML table: "material" or "series.B"
   std::string response;    ///< what is matched, in words
   double target = 0.0;     ///< deg
@@ -54,6 +54,7 @@ struct CalibrationOptions {
   std::string out_dir = "results/calibration";
   int jobs = 0, threads = 1;
   int max_evals = 8;        ///< per stage, bracket ends included
+  int seeds = 0;            ///< samples per test (0: the scenario's)
   bool progress = false;
   std::vector<CalibrationStage> stages;  ///< empty: the two stages above with their defaults
   std::function<void(const std::string&)> log;  ///< one line per evaluation

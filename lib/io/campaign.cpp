@@ -18,6 +18,7 @@
 #include "io/protocol_calls.hpp"
 #include "io/record.hpp"
 #include "io/state_hash.hpp"
+#include "io/table3.hpp"
 #include "measure/fragments.hpp"
 #include "measure/grading.hpp"
 
@@ -344,102 +345,6 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   for (auto& t : pool) t.join();
   write_table3(results, opt.out_dir, sc.quick);
   return results;
-}
-
-std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results) {
-  std::vector<SeedStats> out;
-  for (const auto& r : results) {
-    if (!r.error.empty()) continue;
-    auto it = std::find_if(out.begin(), out.end(), [&](const SeedStats& s) {
-      return s.series == r.series && s.sigma3_mpa == r.sigma3_mpa;
-    });
-    if (it == out.end()) {
-      out.push_back({r.series, r.sigma3_mpa});
-      it = out.end() - 1;
-    }
-    ++it->n;
-    it->phi_mean += r.phi_peak_deg;
-    it->strain_mean += r.axial_strain_at_peak;
-    it->broken_mean += r.bonds_broken_pct;
-    it->vol_final_mean += r.volumetric_strain_final;
-    it->dilation_mean += r.max_dilation;
-  }
-  for (auto& s : out) {
-    const double n = s.n;
-    s.phi_mean /= n;
-    s.strain_mean /= n;
-    s.broken_mean /= n;
-    s.vol_final_mean /= n;
-    s.dilation_mean /= n;
-    double v = 0.0, vb = 0.0;
-    for (const auto& r : results)
-      if (r.error.empty() && r.series == s.series && r.sigma3_mpa == s.sigma3_mpa) {
-        v += (r.phi_peak_deg - s.phi_mean) * (r.phi_peak_deg - s.phi_mean);
-        vb += (r.bonds_broken_pct - s.broken_mean) * (r.bonds_broken_pct - s.broken_mean);
-      }
-    s.phi_sd = s.n > 1 ? std::sqrt(v / (n - 1.0)) : 0.0;
-    s.broken_sd = s.n > 1 ? std::sqrt(vb / (n - 1.0)) : 0.0;
-  }
-  return out;
-}
-
-void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick,
-                  const std::string& note) {
-  std::ofstream csv(out_dir + "/table3.csv");
-  csv << "series,sigma3_mpa,seed_index,seed,phi_peak_deg,axial_strain_at_peak,phi_residual_deg,paper_phi_deg,"
-         "bonds_broken_pct,particles_broken_pct,volumetric_strain_final,max_overlap_rel,contact_stiffness_scale,"
-         "strength_scale,lateral_stress_error_mean,lateral_stress_error_at_peak,state_hash\n";
-  std::ofstream md(out_dir + "/table3.md");
-  md << "# Table 3: internal friction angle, breccia beside the paper\n\n"
-        "Peak friction angle phi = asin(max sin(phi_mob)) over the compression peaks of shearing, from\n"
-        "the boundary stresses; residual = mean over the last 10 % of the axial strain. Paper: Seyedi\n"
-        "Hosseininia and Mirghasemi, \"Effect of confining pressure on particle breakage of assemblies of\n"
-        "simulated angular particles using DEM\", Table 3 (docs/references.md).\n\n";
-  if (!note.empty()) md << note << "\n\n";
-  if (quick)
-    md << "> **--quick run**: at most 60 grains, 4x the strain rate, 5 % axial strain, bond strengths x 0.05.\n"
-          "> A smoke test of the pipeline, not the paper's numbers.\n\n";
-  const auto stats = seed_stats(results);
-  const bool seeds = std::any_of(stats.begin(), stats.end(), [](const SeedStats& s) { return s.n > 1; });
-  md << "| series | sigma_3 (MPa) | phi peak (deg) | paper (deg) | difference (deg) | strain at peak | "
-        "bonds broken (%) | samples |\n|---|---|---|---|---|---|---|---|\n";
-  char buf[640];
-  auto fmt_pm = [&](double m, double sd, int n, const char* f) {
-    char b[64];
-    std::snprintf(b, sizeof b, f, m);
-    std::string t = b;
-    if (n > 1) {
-      std::snprintf(b, sizeof b, f, sd);
-      t += std::string(" +- ") + b;
-    }
-    return t;
-  };
-  for (const auto& s : stats) {
-    const double p = paper_phi_deg(s.series, s.sigma3_mpa);
-    char pp[32] = "-", dd[32] = "-";
-    if (std::isfinite(p)) {
-      std::snprintf(pp, sizeof pp, "%.1f", p);
-      std::snprintf(dd, sizeof dd, "%+.1f", s.phi_mean - p);
-    }
-    std::snprintf(buf, sizeof buf, "| %s | %g | %s | %s | %s | %.3f | %s | %d |\n", series_name(s.series),
-                  s.sigma3_mpa, fmt_pm(s.phi_mean, s.phi_sd, s.n, "%.1f").c_str(), pp, dd, s.strain_mean,
-                  s.series == 'A' ? "-" : fmt_pm(s.broken_mean, s.broken_sd, s.n, "%.2f").c_str(), s.n);
-    md << buf;
-  }
-  if (seeds) md << "\nMean +- sample standard deviation over the samples (independently generated assemblies).\n";
-  for (const auto& r : results) {
-    const double p = paper_phi_deg(r.series, r.sigma3_mpa);
-    char pcol[32] = "";
-    if (std::isfinite(p)) std::snprintf(pcol, sizeof pcol, "%.1f", p);
-    std::snprintf(buf, sizeof buf, "%s,%g,%d,%llu,%.3f,%.5f,%.3f,%s,%.3f,%.3f,%.6f,%.4f,%g,%g,%.5f,%.5f,%s\n",
-                  series_name(r.series), r.sigma3_mpa, r.seed_index, static_cast<unsigned long long>(r.seed),
-                  r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg,
-                  pcol, r.bonds_broken_pct,
-                  r.particles_broken_pct, r.volumetric_strain_final, r.max_overlap_rel, r.stiffness_scale,
-                  r.strength_scale, r.lateral_error_mean, r.lateral_error_at_peak, r.state_hash.c_str());
-    if (r.error.empty()) csv << buf;
-    else md << "\n> test " << r.name << " failed: " << r.error << "\n";
-  }
 }
 
 }  // namespace breccia

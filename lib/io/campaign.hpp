@@ -59,15 +59,7 @@ struct TestResult {
 /// has none: it is our control).
 double paper_phi_deg(char series, double sigma3_mpa);
 
-/// Mean and sample standard deviation of phi_peak over the seeds of one test.
-struct SeedStats {
-  char series = 'A';
-  double sigma3_mpa = 0.0;
-  int n = 0;
-  double phi_mean = 0.0, phi_sd = 0.0, strain_mean = 0.0, broken_mean = 0.0, broken_sd = 0.0;
-  double vol_final_mean = 0.0, dilation_mean = 0.0;
-};
-std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results);
+
 
 /// Runs one test to the end, writing into `dir`. `on_progress(stage, fraction)`
 /// is called now and then (from the test's thread).
@@ -86,9 +78,6 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 /// Runs every test of the scenario; returns the results in (series, sigma3) order.
 std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt);
 
-/// table3.csv (one row per test and seed) and table3.md (mean +- sd over the
-/// seeds beside the paper). `note` is printed under the title.
-void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick = false,
-                  const std::string& note = {});
+
 
 }  // namespace breccia

@@ -16,7 +16,9 @@ from matplotlib.ticker import LogLocator, MaxNLocator, NullFormatter, ScalarForm
 import plot_style as ps
 import snapshot_figure
 
-TEST_DIR = re.compile(r"^([AB])_([0-9]+(?:\.[0-9]+)?)MPa$")
+# <series>_<sigma3>MPa, with _s<k> when a campaign ran several samples (seeds);
+# the curves drawn are the first sample's, Table 3 takes the mean of all.
+TEST_DIR = re.compile(r"^(A|B|B-inf)_([0-9]+(?:\.[0-9]+)?)MPa(?:_s([0-9]+))?$")
 
 
 class NotACampaign(Exception):
@@ -82,12 +84,21 @@ def read_curves(path):
 
 def read_table3(path):
     out = {}
+    # One row per test and sample: the first sample's row stands for the test,
+    # with phi_peak_deg replaced by the mean over the samples.
+    phis = {}
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
             try:
-                out[(r["series"], float(r["sigma3_mpa"]))] = r
+                key = (r["series"], float(r["sigma3_mpa"]))
+                phis.setdefault(key, []).append(float(r["phi_peak_deg"]))
+                if key not in out:
+                    out[key] = dict(r)
             except (KeyError, ValueError):
                 continue
+    for key, v in phis.items():
+        out[key]["phi_peak_deg"] = f"{sum(v) / len(v):.3f}"
+        out[key]["samples"] = len(v)
     return out
 
 
@@ -99,7 +110,7 @@ def load_campaign(folder):
     for entry in sorted(os.listdir(folder)):
         m = TEST_DIR.match(entry)
         p = os.path.join(folder, entry)
-        if m and os.path.isfile(os.path.join(p, "curves.csv")):
+        if m and (m.group(3) in (None, "1")) and os.path.isfile(os.path.join(p, "curves.csv")):
             tests.append(Test(m.group(1), float(m.group(2)), p))
     if not tests:
         raise NotACampaign(
@@ -142,7 +153,7 @@ def dump_state(breccia, brc, tmp):
 # ---- curves against axial strain ------------------------------------------------
 
 def series_of(tests):
-    return [s for s in ("A", "B") if any(t.series == s for t in tests)]
+    return [s for s in ("A", "B", "B-inf") if any(t.series == s for t in tests)]
 
 
 def curves_by_series(tests, col, ylabel, title, path, transform=None, extra=None, note=None):
@@ -458,10 +469,10 @@ def fig_grading(tests, out):
 def fig_table3(tests, table, out):
     fig, axes = ps.figure(1, 2, gridspec_kw={"width_ratios": [3, 2]})
     ax, tx = axes[0]
-    colour = {"A": "#1f4fa0", "B": "#c03020"}
-    marker = {"A": "o", "B": "s"}
+    colour = {"A": "#1f4fa0", "B": "#c03020", "B-inf": "#808080"}
+    marker = {"A": "o", "B": "s", "B-inf": "^"}
     rows = []
-    for s in ("A", "B"):
+    for s in series_of(tests):
         ok = [t for t in tests if t.series == s and not t.failed and t.table]
         s3 = [t.sigma3 for t in ok]
         phi = [float(t.table["phi_peak_deg"]) for t in ok]

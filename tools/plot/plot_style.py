@@ -6,7 +6,8 @@ DPI = 150
 FIGSIZE = (12.0, 8.0)  # inches: 1800 x 1200 px at DPI
 PIXELS = (int(FIGSIZE[0] * DPI), int(FIGSIZE[1] * DPI))
 
-SERIES_NAME = {"A": "Series A: breakage disabled", "B": "Series B: breakage enabled"}
+SERIES_NAME = {"A": "Series A: breakage disabled", "B": "Series B: breakage enabled",
+               "B-inf": "Control B-inf: bonds never break"}
 # The paper's four pressures get fixed colours, so a pressure looks the same
 # in every figure; others take colours from a sequential map.
 _FIXED = {0.5: "#1f77b4", 1.0: "#2ca02c", 2.0: "#ff7f0e", 4.0: "#d62728"}

@@ -220,7 +220,7 @@ class Protocol(unittest.TestCase):
 
     def test_paper(self):
         with breccia.Scenario.paper(quick=True) as sc:
-            self.assertEqual(len(sc.tests()), 8)
+            self.assertEqual(len(sc.tests()), 12)
 
 
 if __name__ == "__main__":
