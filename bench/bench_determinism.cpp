@@ -1,5 +1,5 @@
 // What determinism costs (docs/performance.md): each feature that has a faster
-// non-deterministic alternative, timed both ways on the settled PEERS.md pile.
+// non-deterministic alternative, timed both ways on the settled peer pile.
 //
 // 1. Per-body gather in canonical order (a CSR of each body's contacts, then
 //    fixed-order sums: step.cpp) against a scatter-add of each contact's force

@@ -3,7 +3,7 @@
 // the roofline beside them (docs/performance.md).
 //
 //   flops per pair: counted on the same pairs by bench/flop_count.hpp;
-//   peak without FMA (one Zen 5 core, /work/shared/PEERS.md): 118 GFLOP/s for
+//   peak without FMA (one Zen 5 core, docs/performance.md): 118 GFLOP/s for
 //   512-bit add+mul, 58.5 for 256-bit, 14.8 scalar.
 #include <benchmark/benchmark.h>
 
@@ -74,7 +74,7 @@ Case& mix_case() {
   return c;
 }
 
-// The candidates of the settled PEERS.md pile that pass the bounding circles.
+// The candidates of the settled peer pile that pass the bounding circles.
 Case& pile_case() {
   static Case c = [] {
     Case x;

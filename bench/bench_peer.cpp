@@ -1,4 +1,4 @@
-// breccia on the PEERS.md scene (bench/scenes.hpp peer_world: 1500 polygons,
+// breccia on the peer scene (bench/scenes.hpp peer_world: 1500 polygons,
 // 5..8 vertices, 0.8..1.6 m, density 2500, friction 0.5, closed box, gravity),
 // settled, then timed: body-steps per second on 1 and 2 threads.
 //

@@ -1,4 +1,4 @@
-// The full step on 1 and 2 threads (docs/performance.md): the dense PEERS.md
+// The full step on 1 and 2 threads (docs/performance.md): the dense peer
 // pile (1500 polygons, settled) and the paper's series-B assembly (500 grains
 // split into ~1500 bonded sub-particles, compacted at 1 MPa, then sheared).
 // Wall-clock time (threads), median of 5 repetitions; steps/s is

@@ -3,7 +3,7 @@
 // lib/collide/contact_geometry.hpp), for the roofline in docs/performance.md.
 // A transcription of the two over a counting number type; bench_narrow checks
 // that it reproduces the reference's bits, so the count is of the same work.
-// Compares are not counted (as in /work/shared/PEERS.md).
+// Compares are not counted (as in docs/performance.md).
 #pragma once
 #include <cmath>
 #include <cstdint>

@@ -17,7 +17,7 @@
 
 namespace breccia::bench {
 
-/// The polygons of the peer scene (/work/shared/PEERS.md): n convex polygons,
+/// The polygons of the peer scene (docs/performance.md): n convex polygons,
 /// 5..8 vertices, equivalent diameter uniform in [0.8, 1.6] x scale, about the
 /// origin. The Box2D program in bench/peers/ reads the same list.
 inline std::vector<std::vector<Vec2>> peer_polygons(int n, double scale, std::uint64_t seed = 7) {
@@ -56,7 +56,7 @@ inline PeerLayout peer_layout(const std::vector<std::vector<Vec2>>& polys, doubl
   return L;
 }
 
-/// The PEERS.md scene in breccia: polygons of 0.8..1.6 m (the scale of the
+/// The peer scene in breccia: polygons of 0.8..1.6 m (the scale of the
 /// Box2D run), density 2500, friction 0.5 (walls too), gravity; kn = ks =
 /// 2e8 N/m so that the deepest overlap of the settled pile stays below about
 /// 0.5 % of a diameter; dt half the critical step; light damping so that it

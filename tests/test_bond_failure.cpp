@@ -1,4 +1,4 @@
-// Failure of one bond by each mode of MODEL.md section 3 under quasi-static
+// Failure of one bond by each mode of docs/model.md section 3 under quasi-static
 // loading of a two-square bar (tests/bond_scene.hpp), against the beam formulas:
 // tension at Fn = sigma_t Lb, bending at |M| = sigma_t Lb^2 / 6, compression at
 // Fn = -sigma_c Lb, shear at tau = c + mu_b sigma_n.

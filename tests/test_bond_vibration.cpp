@@ -15,7 +15,7 @@
 //     2 m y (s/2) + 2 I psi = 0, psi = -3 y / s, so ds = 2 y + 3 y = 5 y,
 //     T = (2 m + 2 I 9 / s^2) y'^2 / 2 = 5 m y'^2 / 2, U = 25 ks y^2 / 2:
 //     omega_s^2 = 5 ks / m  (= ks (2/m + 2 (s/2)^2 / I)).
-// Leapfrog (the integrator of MODEL.md section 4, undamped) integrates a
+// Leapfrog (the integrator of docs/model.md section 4, undamped) integrates a
 // linear mode of frequency omega exactly as x_n = A sin(n theta) with
 // sin(theta / 2) = omega dt / 2: the measured frequency is compared with
 // omega_h = (2 / dt) asin(omega dt / 2) (here within 2e-6 of omega anyway).

@@ -1,7 +1,7 @@
 // A bonded particle crushed between two velocity-controlled platens: it
 // breaks, its fragments are found, and no fragment tunnels through another.
 //
-// No-tunnelling bound. The contact law gives Fn = kn delta (MODEL.md section
+// No-tunnelling bound. The contact law gives Fn = kn delta (docs/model.md section
 // 2), so a contact's depth is its normal force over kn. After a break the
 // fragments are pressed together only through the platens: quasi-statically a
 // fragment-fragment contact carries at most the platen force P divided by the

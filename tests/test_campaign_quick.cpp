@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "io/campaign.hpp"
+#include "io/table3.hpp"
 
 using namespace breccia;
 
@@ -66,6 +69,14 @@ TEST_CASE("quick campaign: compaction reaches sigma3, B breaks bonds, A does not
     CHECK(r.phi_peak_deg > 0.0);
     CHECK(r.state_hash.size() == 16);
     if (r.series == 'A') CHECK(r.breaks == 0);
+    // summary.json is JSON (NaN written as null) and says which test it is.
+    std::ifstream sj(r.dir + "/summary.json");
+    const nlohmann::json j = nlohmann::json::parse(sj);
+    CHECK(j.at("series").get<std::string>() == std::string(series_name(r.series)));
+    CHECK(j.at("sigma3_mpa").get<double>() == r.sigma3_mpa);
+    CHECK(j.at("state_hash").get<std::string>() == r.state_hash);
+    CHECK(j.at("paper_phi_deg").get<double>() == paper_phi_deg(r.series, r.sigma3_mpa));
+    CHECK(j.at("calibration").at("contact_stiffness_scale").get<double>() == 1.0);
   }
   int b_breaks = 0;
   for (const auto& r : results)
@@ -128,4 +139,45 @@ TEST_CASE("the calibrated campaign derives dt and damping from s_k, and B-inf ne
   // The literal campaign is untouched by the calibration keys.
   CHECK(lit.stiffness_scale == 1.0);
   CHECK(lit.series_a.boundary.servo_integral == 0.0);
+}
+
+TEST_CASE("seeds: independent samples, mean and sd in table3; B-inf never breaks") {
+  Scenario sc = quick_scenario(paper_scenario());
+  sc.series = {'A', 'I'};
+  sc.sigma3_mpa = {1.0};
+  sc.seeds = 2;
+  CampaignOptions opt;
+  opt.out_dir = std::string(BRECCIA_BINARY_DIR) + "/test-quick-seeds";
+  opt.jobs = 2;
+  const auto results = run_campaign(sc, opt);
+  REQUIRE(results.size() == 4);
+  for (const auto& r : results) {
+    REQUIRE(r.error.empty());
+    INFO(r.name);
+    CHECK(r.seed == paper_scenario().series_a.generation.seed + static_cast<std::uint64_t>(r.seed_index));
+    CHECK(r.name.find("_s" + std::to_string(r.seed_index + 1)) != std::string::npos);
+    if (r.series == 'I') {
+      CHECK(r.bonds > 0);
+      CHECK(r.breaks == 0);
+    }
+  }
+  // Two samples of one test are different assemblies.
+  CHECK(results[0].state_hash != results[1].state_hash);
+  const auto stats = seed_stats(results);
+  REQUIRE(stats.size() == 2);
+  for (const auto& s : stats) {
+    CHECK(s.n == 2);
+    const auto& a = s.series == 'A' ? results[0] : results[2];
+    const auto& b = s.series == 'A' ? results[1] : results[3];
+    CHECK(s.phi_mean == doctest::Approx(0.5 * (a.phi_peak_deg + b.phi_peak_deg)).epsilon(1e-12));
+    // Sample sd of two values: |a - b| / sqrt(2).
+    CHECK(s.phi_sd == doctest::Approx(std::fabs(a.phi_peak_deg - b.phi_peak_deg) / std::sqrt(2.0)).epsilon(1e-12));
+  }
+  std::ifstream md(opt.out_dir + "/table3.md");
+  std::stringstream ss;
+  ss << md.rdbuf();
+  CHECK(ss.str().find("+-") != std::string::npos);
+  CHECK(ss.str().find("B-inf") != std::string::npos);
+  const auto table = read_csv(opt.out_dir + "/table3.csv");
+  CHECK(table.size() == 5);  // header + 2 series x 2 samples
 }

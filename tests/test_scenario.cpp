@@ -63,3 +63,45 @@ TEST_CASE("bad scenarios are rejected with a message naming file, key and range"
 TEST_CASE("a missing scenario file is a clear error") {
   CHECK_THROWS_WITH_AS(load_scenario("/nonexistent/x.toml"), doctest::Contains("cannot open"), ScenarioError);
 }
+
+TEST_CASE("calibration keys: scales applied once, B-inf from B, bad values named") {
+  const Scenario s = parse_scenario(
+      "[campaign]\nseries = [\"A\", \"B-inf\"]\nseeds = 3\n[material]\ncontact_stiffness_scale = 4.0\n"
+      "scale_bond_stiffness = false\n[series.B]\nlambda = 2.0\nstrength_scale = 5.0\nbond_width = 0.5\n"
+      "[boundary]\nservo_integral = 10.0\n",
+      "t.toml");
+  CHECK(s.series == std::vector<char>{'A', 'I'});
+  CHECK(s.seeds == 3);
+  // s_k = 4: kn x 4, dt / 2, damping x 2 (exact in binary: powers of two).
+  CHECK(s.series_a.material.kn == 8e7);
+  CHECK(s.series_a.step.dt == 1.6e-4);
+  CHECK(s.series_a.step.damp_t == 150.0);
+  CHECK(s.series_b.step.dt == 0.76e-4);
+  // Bonds keep the tabled kn: lambda / s_k on the scaled kn.
+  CHECK(s.series_b.breakage.lambda == 0.5);
+  CHECK(s.series_b.breakage.strength.sigma_t == 7e6);
+  CHECK(s.series_b.breakage.strength_scale == 5.0);
+  CHECK(s.series_b.breakage.width == 0.5);
+  CHECK(s.series_a.boundary.servo_integral == 10.0);
+  // B-inf is B with bonds that never break.
+  CHECK(s.series_binf.breakage.enabled);
+  CHECK(s.series_binf.breakage.unbreakable);
+  CHECK(s.series_binf.breakage.lambda == 0.5);
+  CHECK(s.series_binf.breakage.strength.sigma_t >= 1e30);
+  CHECK(s.test_spec('I', 1.0, 2).name == "B-inf_1MPa_s3");
+  CHECK(s.test_spec('I', 1.0, 2).generation.seed == s.series_binf.generation.seed + 2);
+
+  auto e = error_of("[material]\ncontact_stiffness_scale = 0.0\n");
+  CHECK(e.find("material.contact_stiffness_scale") != std::string::npos);
+  CHECK(e.find("out of range") != std::string::npos);
+  e = error_of("[series.B]\nbond_width = 1.5\n");
+  CHECK(e.find("series.B.bond_width") != std::string::npos);
+  e = error_of("[series.B]\nstrength_scale = -1\n");
+  CHECK(e.find("series.B.strength_scale") != std::string::npos);
+  e = error_of("[campaign]\nseries = [\"C\"]\n");
+  CHECK(e.find("campaign.series") != std::string::npos);
+  e = error_of("[campaign]\nseeds = 0\n");
+  CHECK(e.find("campaign.seeds") != std::string::npos);
+  e = error_of("[boundary]\nservo_integral = -2.0\n");
+  CHECK(e.find("boundary.servo_integral") != std::string::npos);
+}

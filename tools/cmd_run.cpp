@@ -19,7 +19,7 @@ void add_run(CLI::App& app, int& exit_code) {
     std::vector<std::string> series;
     std::vector<double> sigma3;
     bool quick = false, literal = false, force = false;
-    int seeds = 0;
+    int seeds = 0, first_seed = 0;
     std::int64_t checkpoint_every = 0;
   };
   auto o = std::make_shared<Opts>();
@@ -33,6 +33,9 @@ void add_run(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"A", "B", "B-inf"}));
   cmd->add_option("--seeds", o->seeds, "independent samples per test (mean and sd in table3.md)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--first-seed", o->first_seed,
+                  "number of the first sample (1-based): run samples K..K+seeds-1, e.g. to add samples later")
+      ->check(CLI::Range(1, 1000000));
   cmd->add_flag("--literal", o->literal, "the paper's Tables 1-2 read literally (examples/paper_literal.toml)");
   cmd->add_option("--sigma3", o->sigma3, "confining pressure in MPa (repeatable)")->check(CLI::PositiveNumber);
   cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign (~30 s)");
@@ -51,6 +54,7 @@ void add_run(CLI::App& app, int& exit_code) {
       for (const auto& s : o->series) sc.series.push_back(series_code(s));
     }
     if (o->seeds > 0) sc.seeds = o->seeds;
+    if (o->first_seed > 0) sc.first_seed = o->first_seed - 1;
     // Each scenario gets its own folder, so that one run never overwrites another's.
     if (o->out.empty()) o->out = "results/" + sc.name;
     std::error_code ec;

@@ -1,4 +1,4 @@
-// Box2D 2.4.1 (Debian libbox2d-dev) on the PEERS.md scene exported by
+// Box2D 2.4.1 (Debian libbox2d-dev) on the peer scene exported by
 // `bench_peer --export` (the same polygons, box and friction as breccia's):
 // warm-up steps to settle, then timed steps; prints one line of key=value.
 // Built and run by bench/peers/run_peers.sh, not by the default build.

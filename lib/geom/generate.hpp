@@ -1,5 +1,5 @@
 // Seeded generation of random angular convex polygons and of their sizes
-// (MODEL.md section 5, stage 1). Uses only Rng and deterministic arithmetic
+// (docs/model.md section 5, stage 1). Uses only Rng and deterministic arithmetic
 // (geom/trig.hpp), so an assembly is the same bits with any compiler or libm.
 #pragma once
 #include <vector>

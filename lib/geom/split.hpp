@@ -1,5 +1,5 @@
 // Splitting a convex base polygon into convex sub-polygons that tile it exactly
-// (MODEL.md section 1), and the shared edges that become bonds. Deterministic
+// (docs/model.md section 1), and the shared edges that become bonds. Deterministic
 // for a given Rng state: only Rng draws and deterministic arithmetic are used.
 #pragma once
 #include <span>

@@ -269,7 +269,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
         auto j = std::make_unique<Job>();
         j->series = se;
         j->sigma3 = s3;
-        j->seed = k;
+        j->seed = sc.first_seed + k;
         jobs.push_back(std::move(j));
       }
   std::vector<TestResult> results(jobs.size());
@@ -327,7 +327,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
         if (!j->done && (j->stage > 0 || j->progress > 0)) {
           char b[64];
           std::snprintf(b, sizeof b, " %s_%g%s:%s %.0f%%", series_name(j->series), j->sigma3,
-                        sc.seeds > 1 ? ("s" + std::to_string(j->seed + 1)).c_str() : "",
+                        sc.seeds > 1 || sc.first_seed > 0 ? ("s" + std::to_string(j->seed + 1)).c_str() : "",
                         j->stage == 1 ? "shear" : "compact", 100.0 * j->progress);
           line += b;
         }

@@ -235,7 +235,8 @@ BiaxialSpec Scenario::test_spec(char which, double sigma3, int seed_index) const
   s.compaction.sigma3 = sigma3 * 1e6;
   s.generation.seed += static_cast<std::uint64_t>(seed_index);
   char buf[96];
-  if (seeds > 1) std::snprintf(buf, sizeof buf, "%s_%gMPa_s%d", series_name(which), sigma3, seed_index + 1);
+  if (seeds > 1 || first_seed > 0)
+    std::snprintf(buf, sizeof buf, "%s_%gMPa_s%d", series_name(which), sigma3, seed_index + 1);
   else std::snprintf(buf, sizeof buf, "%s_%gMPa", series_name(which), sigma3);
   s.name = buf;
   return s;

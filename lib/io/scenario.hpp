@@ -24,6 +24,7 @@ struct Scenario {
   BiaxialSpec series_a, series_b;  ///< the spec of each series (sigma3 set per test)
   BiaxialSpec series_binf;         ///< B with bonds that never break (the control)
   int seeds = 1;                   ///< independent samples per test (generation.seed + k)
+  int first_seed = 0;              ///< k of the first sample: a campaign split over runs or machines
   double stiffness_scale = 1.0;    ///< s_k (material.contact_stiffness_scale), applied
   bool scale_bonds = true;         ///< material.scale_bond_stiffness: bonds follow s_k
   std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: final only)

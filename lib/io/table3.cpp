@@ -189,10 +189,17 @@ std::vector<Table3Row> read_table3(const std::string& dir) {
   return rows;
 }
 
-void write_table3_comparison(const std::string& literal_dir, const std::string& calibrated_dir,
+void write_table3_comparison(const std::string& literal_dir, const std::vector<std::string>& calibrated_dirs,
                              const std::string& out_dir) {
   const auto lit = cells(read_table3(literal_dir));
-  const auto cal = cells(read_table3(calibrated_dir));
+  std::vector<Table3Row> pooled;
+  std::string calibrated_dir;
+  for (const auto& d : calibrated_dirs) {
+    const auto rows = read_table3(d);
+    pooled.insert(pooled.end(), rows.begin(), rows.end());
+    calibrated_dir += (calibrated_dir.empty() ? "" : ", ") + d;
+  }
+  const auto cal = cells(pooled);
   auto role = [](const std::string& s, double s3) -> std::string {
     if (s == "A" && (s3 == 0.5 || s3 == 4.0)) return "fitted (s_k, on the fall 0.5 -> 4 MPa)";
     if (s == "B" && s3 == 1.0) return "fitted (lambda)";

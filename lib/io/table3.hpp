@@ -37,7 +37,8 @@ std::vector<Table3Row> read_table3(const std::string& dir);
 /// table3_comparison.md and .csv in `out_dir`: per series and sigma3 the
 /// literal campaign, the calibrated one (mean +- sd over its samples) and the
 /// paper, with which numbers were fitted and which predicted.
-void write_table3_comparison(const std::string& literal_dir, const std::string& calibrated_dir,
+/// Several calibrated folders (the same campaign, other samples) are pooled.
+void write_table3_comparison(const std::string& literal_dir, const std::vector<std::string>& calibrated_dirs,
                              const std::string& out_dir);
 
 }  // namespace breccia

@@ -1,4 +1,4 @@
-// Breakage counts (MODEL.md section 6; paper Fig. 5): bonds broken, by mode,
+// Breakage counts (docs/model.md section 6; paper Fig. 5): bonds broken, by mode,
 // and base particles with at least one broken bond.
 #pragma once
 #include <span>

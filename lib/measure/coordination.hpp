@@ -1,5 +1,5 @@
 // Average coordination number Z = 2 Nc / Np, with and without rattlers
-// (MODEL.md section 6; paper Fig. 6).
+// (docs/model.md section 6; paper Fig. 6).
 #pragma once
 #include <span>
 #include <utility>

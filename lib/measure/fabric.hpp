@@ -36,7 +36,7 @@ struct Anisotropy {
   int n = 0;  ///< contacts used
 };
 
-/// Default measure (MODEL.md section 6). Contacts are binned by orientation
+/// Default measure (docs/model.md section 6). Contacts are binned by orientation
 /// into `bins` equal bins over [0, pi) (n and -n are one orientation); the bin
 /// fractions and the bin means of fn and ft are least-squares fitted (empty
 /// bins skipped) with c0 + c1 cos 2theta + c2 sin 2theta at the bin centres.

@@ -1,5 +1,5 @@
 // Fragments: the connected components of sub-particles joined by intact bonds
-// (MODEL.md section 6, fragment size distribution).
+// (docs/model.md section 6, fragment size distribution).
 #pragma once
 #include <span>
 #include <utility>

@@ -1,4 +1,4 @@
-// Grading curves and breakage indices from them (MODEL.md section 6). In 2D
+// Grading curves and breakage indices from them (docs/model.md section 6). In 2D
 // the mass fraction is the area fraction (uniform density, unit thickness).
 #pragma once
 #include <span>

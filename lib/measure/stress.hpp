@@ -1,6 +1,6 @@
 // Average stress of an assembly from its contact/bond forces or from its
 // boundary forces, principal stresses and the mobilised friction (paper eq. 2;
-// docs MODEL.md section 6). Pure functions over plain inputs: SI units, 2D, unit
+// docs/model.md section 6). Pure functions over plain inputs: SI units, 2D, unit
 // thickness (stress in N/m^2 = force per unit thickness / length).
 #pragma once
 #include <span>
