@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -125,7 +126,7 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 struct Cell {
   int n = 0;
-  double mean = 0.0, sd = 0.0, broken = 0.0, strain = 0.0;
+  double mean = 0.0, sd = 0.0, broken = 0.0, strain = 0.0, vol = 0.0;
 };
 
 std::map<std::pair<std::string, double>, Cell> cells(const std::vector<Table3Row>& rows) {
@@ -139,6 +140,7 @@ std::map<std::pair<std::string, double>, Cell> cells(const std::vector<Table3Row
       c.mean += r->phi_peak_deg / c.n;
       c.broken += r->bonds_broken_pct / c.n;
       c.strain += r->axial_strain_at_peak / c.n;
+      c.vol += r->volumetric_strain_final / c.n;
     }
     double ss = 0.0;
     for (const auto* r : v) ss += (r->phi_peak_deg - c.mean) * (r->phi_peak_deg - c.mean);
@@ -202,10 +204,11 @@ void write_table3_comparison(const std::string& literal_dir, const std::vector<s
   const auto cal = cells(pooled);
   auto role = [](const std::string& s, double s3) -> std::string {
     if (s == "A" && (s3 == 0.5 || s3 == 4.0)) return "fitted (s_k, on the fall 0.5 -> 4 MPa)";
-    if (s == "B" && s3 == 1.0) return "fitted (lambda)";
+    if (s == "B" && s3 == 1.0) return "target of the lambda fit (not reached: docs/validation.md)";
     if (s == "B-inf") return "control (no paper value)";
     return "predicted";
   };
+  std::filesystem::create_directories(out_dir);
   std::ofstream md(out_dir + "/table3_comparison.md"), csv(out_dir + "/table3_comparison.csv");
   md << "# Table 3: the paper read literally, calibrated, and the paper\n\n"
         "phi = peak friction angle (deg). Literal: " << literal_dir << "; calibrated: " << calibrated_dir
@@ -248,7 +251,42 @@ void write_table3_comparison(const std::string& literal_dir, const std::vector<s
   auto row = [&](const std::string& what, bool ok, const std::string& nums) {
     md << "| " << what << " | " << (ok ? "**held**" : "not held") << " | " << nums << " |\n";
   };
+  auto cell = [&](const char* s, double s3) {
+    const auto it = cal.find({s, s3});
+    return it == cal.end() ? Cell{} : it->second;
+  };
   char n1[256];
+  for (const char* s : {"A", "B"}) {
+    bool falls = true;
+    std::string nums;
+    for (const double s3 : {0.5, 1.0, 2.0, 4.0}) {
+      std::snprintf(n1, sizeof n1, "%.1f ", phi(s, s3));
+      nums += n1;
+    }
+    falls = phi(s, 0.5) > phi(s, 4.0) && phi(s, 1.0) > phi(s, 4.0);
+    row(std::string("phi falls as sigma_3 rises, series ") + s + " (0.5 > 4 and 1 > 4 MPa)", falls, nums + "deg");
+  }
+  {
+    bool more = true;
+    std::string nums;
+    for (const double s3 : {0.5, 1.0, 2.0, 4.0}) {
+      more = more && cell("A", s3).vol < cell("B", s3).vol;
+      std::snprintf(n1, sizeof n1, "%g MPa: A %+.2f %%, B %+.2f %%; ", s3, 100.0 * cell("A", s3).vol,
+                    100.0 * cell("B", s3).vol);
+      nums += n1;
+    }
+    row("A dilates more than B (final volumetric strain, compression +)", more, nums);
+  }
+  {
+    bool rising = true;
+    std::string nums;
+    for (const char* s : {"A", "B"}) {
+      rising = rising && cell(s, 0.5).strain < cell(s, 4.0).strain;
+      std::snprintf(n1, sizeof n1, "%s: %.1f -> %.1f %%; ", s, 100.0 * cell(s, 0.5).strain, 100.0 * cell(s, 4.0).strain);
+      nums += n1;
+    }
+    row("axial strain at the peak grows with sigma_3 (0.5 -> 4 MPa)", rising, nums);
+  }
   const double fall = phi("A", 0.5) - phi("A", 4.0);
   std::snprintf(n1, sizeof n1, "%.1f deg (paper 4.2)", fall);
   row("A: phi falls by 4.2 +- 0.5 deg from 0.5 to 4 MPa (fitted)", std::fabs(fall - 4.2) <= 0.5, n1);
