@@ -1,6 +1,7 @@
 // breccia run [SCENARIO.toml]: a campaign of biaxial tests; with no scenario,
 // the paper's calibrated campaign embedded in the program (--literal: the
 // paper's tables read literally).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <unistd.h>
@@ -84,9 +85,12 @@ void add_run(CLI::App& app, int& exit_code) {
       if (!r.compaction_converged)
         std::fprintf(stderr, "breccia: warning: test %s: compaction stopped at max_steps before reaching "
                      "sigma3 within tolerance (raise compaction.max_steps)\n", r.name.c_str());
-      std::printf("%s: phi_peak=%.2f deg (paper %.1f) at strain %.4f, bonds broken %.2f %%, %lld steps, %.1f s, "
+      const double paper = paper_phi_deg(r.series, r.sigma3_mpa);
+      char pp[32] = "no paper value";
+      if (std::isfinite(paper)) std::snprintf(pp, sizeof pp, "paper %.1f", paper);
+      std::printf("%s: phi_peak=%.2f deg (%s) at strain %.4f, bonds broken %.2f %%, %lld steps, %.1f s, "
                   "state_hash=%s\n",
-                  r.name.c_str(), r.phi_peak_deg, paper_phi_deg(r.series, r.sigma3_mpa),
+                  r.name.c_str(), r.phi_peak_deg, pp,
                   r.axial_strain_at_peak, r.bonds_broken_pct, static_cast<long long>(r.steps), r.wall_seconds,
                   r.state_hash.c_str());
     }

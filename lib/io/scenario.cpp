@@ -320,12 +320,16 @@ Scenario quick_scenario(const Scenario& full) {
     s->shear.strain_rate *= 4.0;  // still slow against the sample's ~1 s relaxation
     s->shear.final_strain = std::min(s->shear.final_strain, 0.05);
     s->compaction.min_steps = std::min<std::int64_t>(s->compaction.min_steps, 500);
-    s->compaction.max_steps = std::min<std::int64_t>(s->compaction.max_steps, 15000);
+    // dt / sqrt(s_k) needs sqrt(s_k) times the steps for the same compaction.
+    s->compaction.max_steps = std::min<std::int64_t>(
+        s->compaction.max_steps, std::llround(15000.0 * std::max(1.0, std::sqrt(s->stiffness_scale))));
     s->compaction.tolerance = std::max(s->compaction.tolerance, 0.03);
     s->compaction.balance = std::max(s->compaction.balance, 0.05);
     // Weaker bonds so that a 5 % strain smoke test exercises breakage at all;
     // the full campaign keeps Table 2's strengths (docs/validation.md).
-    if (!s->breakage.unbreakable) {
+    // (Only Table 2's own strengths: a calibrated strength scale already
+    // makes bonds break.)
+    if (!s->breakage.unbreakable && s->breakage.strength_scale == 1.0) {
       s->breakage.strength.sigma_t *= 0.05;
       s->breakage.strength.sigma_c *= 0.05;
       s->breakage.strength.cohesion *= 0.05;
