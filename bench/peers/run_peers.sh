@@ -1,12 +1,13 @@
 #!/bin/sh
 # The peer comparison of docs/performance.md: Box2D 2.4.1 (Debian
-# libbox2d-dev) and breccia on the same PEERS.md scene (same polygons, box and
+# libbox2d-dev) and breccia on the same scene (1500 settled convex polygons of
+# 5-8 vertices in a box, docs/performance.md: same polygons, box and
 # friction), one after the other in one run, and their ratio.
 #
 #   bench/peers/run_peers.sh [BUILD_DIR]      (default: build; needs bin/bench_peer)
 #
-# Box2D: 3 fresh runs each of 2000 warm-up + 2000 timed steps at dt 1/60 (as in
-# PEERS.md), and 2000 timed steps at dt 1e-4 after the same warm-up. breccia:
+# Box2D: 3 fresh runs each of 2000 warm-up + 2000 timed steps at dt 1/60
+# (Box2D's usual step), and 2000 timed steps at dt 1e-4 after the same warm-up. breccia:
 # bench_peer (settled pile, 2000 timed steps, 3 repetitions, 1 and 2 threads).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
