@@ -226,9 +226,6 @@ void read_common(Table& root, BiaxialSpec& s, bool& scale_bonds) {
 const BiaxialSpec& Scenario::series_spec(char which) const {
   return which == 'B' ? series_b : which == 'I' ? series_binf : series_a;
 }
-BiaxialSpec& Scenario::series_spec(char which) {
-  return which == 'B' ? series_b : which == 'I' ? series_binf : series_a;
-}
 
 BiaxialSpec Scenario::test_spec(char which, double sigma3, int seed_index) const {
   BiaxialSpec s = series_spec(which);

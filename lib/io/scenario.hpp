@@ -34,7 +34,6 @@ struct Scenario {
   BiaxialSpec test_spec(char series, double sigma3_mpa, int seed_index = 0) const;
   /// The series' spec before sigma3 and the seed are set.
   const BiaxialSpec& series_spec(char series) const;
-  BiaxialSpec& series_spec(char series);
 };
 
 /// The paper's campaign, calibrated, as examples/paper.toml spells it out

@@ -26,16 +26,12 @@ std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results) {
     it->phi_mean += r.phi_peak_deg;
     it->strain_mean += r.axial_strain_at_peak;
     it->broken_mean += r.bonds_broken_pct;
-    it->vol_final_mean += r.volumetric_strain_final;
-    it->dilation_mean += r.max_dilation;
   }
   for (auto& s : out) {
     const double n = s.n;
     s.phi_mean /= n;
     s.strain_mean /= n;
     s.broken_mean /= n;
-    s.vol_final_mean /= n;
-    s.dilation_mean /= n;
     double v = 0.0, vb = 0.0;
     for (const auto& r : results)
       if (r.error.empty() && r.series == s.series && r.sigma3_mpa == s.sigma3_mpa) {

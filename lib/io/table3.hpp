@@ -15,7 +15,6 @@ struct SeedStats {
   double sigma3_mpa = 0.0;
   int n = 0;
   double phi_mean = 0.0, phi_sd = 0.0, strain_mean = 0.0, broken_mean = 0.0, broken_sd = 0.0;
-  double vol_final_mean = 0.0, dilation_mean = 0.0;
 };
 std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results);
 
