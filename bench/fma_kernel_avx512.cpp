@@ -14,7 +14,7 @@
 namespace breccia::bench {
 
 void fma_classify_avx512(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
-  run_classify<simd::Avx512>(b, p, cap);
+  run_classify<simd::Avx512>(b, p, cap, nullptr);
 }
 void fma_kernel_avx512(const KernelBodies& b, const KernelPairs& p, KernelOut& out) {
   run_kernel<simd::Avx512>(b, p, out, nullptr);

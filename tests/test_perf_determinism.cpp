@@ -1,6 +1,9 @@
 // The performance paths change no bit (docs/determinism.md, docs/performance.md):
 // the full step gives the same final state hash for every SIMD level this CPU
-// has (scalar, avx2, avx512) and for 1 and 2 threads, with breakage on.
+// has (scalar, avx2, avx512), for 1 and 2 threads, and with or without the
+// reuse of narrow-phase classifications between steps, with breakage on. The
+// reference is the plainest path: scalar, 1 thread, every pair classified
+// every step.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -35,11 +38,17 @@ std::vector<SimdLevel> levels() {
 struct Run {
   std::uint64_t hash = 0;
   std::size_t breaks = 0, bonds = 0, contacts = 0;
+  std::int64_t reused = 0, classified = 0;  // narrow-phase pairs of the last step
 };
+
+Run result(const World& w) {
+  return {state_hash(w), w.breaks.size(), w.bonds.size(), w.contacts.size(), w.scratch.narrow_cache.reused,
+          w.scratch.narrow_cache.classified};
+}
 
 // A small series-B assembly (bonded sub-particles), weakened so that bonds
 // break within a few thousand steps: compaction, then the start of shearing.
-Run bonded_run(SimdLevel simd, int threads) {
+Run bonded_run(SimdLevel simd, int threads, bool reuse = true) {
   BiaxialSpec s = paper_spec('B', 4.0e6);
   s.generation.count = 60;
   s.breakage.strength.sigma_t *= 0.03;
@@ -49,14 +58,15 @@ Run bonded_run(SimdLevel simd, int threads) {
   s.shear.strain_rate = 0.5;
   s.step.simd = simd;
   s.step.threads = threads;
+  s.step.reuse_classification = reuse;
   BiaxialTest t(s);
   for (int k = 0; k < 6000; ++k) t.step();
-  return {state_hash(t.world()), t.world().breaks.size(), t.world().bonds.size(), t.world().contacts.size()};
+  return result(t.world());
 }
 
 // A dense packing from the start (polygons on a lattice, overlapping slightly),
 // large enough that every parallel loop of the step runs on both threads.
-Run dense_run(SimdLevel simd, int threads, ContactLaw law) {
+Run dense_run(SimdLevel simd, int threads, ContactLaw law, bool reuse = true) {
   World w;
   const auto mat = add_material(w, Material{});
   Rng rng{17, 0};
@@ -73,40 +83,44 @@ Run dense_run(SimdLevel simd, int threads, ContactLaw law) {
   w.config.law = law;
   w.config.simd = simd;
   w.config.threads = threads;
+  w.config.reuse_classification = reuse;
   step_world(w, 100);
-  return {state_hash(w), 0, 0, w.contacts.size()};
+  return result(w);
 }
 
 }  // namespace
 
-TEST_CASE("bonded assembly with breakage: one hash for every SIMD level and 1 or 2 threads") {
-  const Run ref = bonded_run(SimdLevel::scalar, 1);
+TEST_CASE("bonded assembly with breakage: one hash for every SIMD level, 1 or 2 threads, reuse or not") {
+  const Run ref = bonded_run(SimdLevel::scalar, 1, false);
   CHECK(ref.breaks >= 10);  // bonds do break in this run
   CHECK(ref.bonds > 100);
+  CHECK(ref.reused == 0);
   MESSAGE("bonds " << ref.bonds << ", broken " << ref.breaks << ", contacts " << ref.contacts);
   for (const SimdLevel l : levels())
     for (int threads : {1, 2}) {
-      if (l == SimdLevel::scalar && threads == 1) continue;
       const std::string level_name = simd_name(l);
       CAPTURE(level_name);
       CAPTURE(threads);
       const Run r = bonded_run(l, threads);
       CHECK(r.hash == ref.hash);
       CHECK(r.breaks == ref.breaks);
+      // The reuse is exercised: most pairs keep their classification.
+      CHECK(r.reused > 2 * r.classified);
     }
 }
 
-TEST_CASE("dense packing, both contact laws: one hash for every SIMD level and 1 or 2 threads") {
+TEST_CASE("dense packing, both contact laws: one hash for every SIMD level, 1 or 2 threads, reuse or not") {
   for (const ContactLaw law : {ContactLaw::area_depth, ContactLaw::energy_conserving}) {
-    const Run ref = dense_run(SimdLevel::scalar, 1, law);
+    const Run ref = dense_run(SimdLevel::scalar, 1, law, false);
     CHECK(ref.contacts > 4000);
     for (const SimdLevel l : levels())
       for (int threads : {1, 2}) {
-        if (l == SimdLevel::scalar && threads == 1) continue;
-        if (law == ContactLaw::energy_conserving && threads == 1) continue;  // (time: the area law covers it)
+        if (law == ContactLaw::energy_conserving && threads == 1 && l != SimdLevel::scalar) continue;  // (time)
         const std::string level_name = simd_name(l);
         CAPTURE(level_name);
         CAPTURE(threads);
+        // (this packing starts overlapping and flies apart: every step
+        // rebuilds, so it checks the other paths, not the reuse)
         CHECK(dense_run(l, threads, law).hash == ref.hash);
       }
   }

@@ -13,8 +13,8 @@ static_assert(kKernelMaxVertices == kMaxVertices);
 static_assert(kKernelSlots == kMaxOverlapVertices);
 static_assert(kKernelChordMinFraction == kChordMinFraction);
 
-void narrow_classify_scalar(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
-  run_classify<simd::Scalar>(b, p, cap);
+void narrow_classify_scalar(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap, double* margin) {
+  run_classify<simd::Scalar>(b, p, cap, margin);
 }
 void narrow_kernel_scalar(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
   run_kernel<simd::Scalar>(b, p, out, st);

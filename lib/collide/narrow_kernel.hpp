@@ -72,9 +72,15 @@ struct KernelStats {
 /// errors are ~1e-15 S), so clipping by it changes nothing and is skipped; an
 /// edge with every dc(a_k) < -T empties the polygon: no overlap. Pairs whose
 /// classification is uncertain are clipped by the edge.
-void narrow_classify_scalar(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap);
-void narrow_classify_avx2(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap);
-void narrow_classify_avx512(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap);
+/// margin (optional, one per pair): a distance, m, that the vertices of A may
+/// move relative to B's frame before the answer could change (its use, and
+/// why it is safe: narrowphase.hpp, NarrowCache); may be negative or +inf.
+void narrow_classify_scalar(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap,
+                            double* margin = nullptr);
+void narrow_classify_avx2(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap,
+                          double* margin = nullptr);
+void narrow_classify_avx512(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap,
+                            double* margin = nullptr);
 
 /// The clip, area, chord and contact geometry of classified pairs (p.cap set).
 void narrow_kernel_scalar(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st);

@@ -12,8 +12,8 @@
 
 namespace breccia {
 
-void narrow_classify_avx2(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
-  run_classify<simd::Avx2>(b, p, cap);
+void narrow_classify_avx2(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap, double* margin) {
+  run_classify<simd::Avx2>(b, p, cap, margin);
 }
 void narrow_kernel_avx2(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
   run_kernel<simd::Avx2>(b, p, out, st);

@@ -15,8 +15,8 @@
 
 namespace breccia {
 
-void narrow_classify_avx512(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
-  run_classify<simd::Avx512>(b, p, cap);
+void narrow_classify_avx512(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap, double* margin) {
+  run_classify<simd::Avx512>(b, p, cap, margin);
 }
 void narrow_kernel_avx512(const KernelBodies& b, const KernelPairs& p, KernelOut& out, KernelStats* st) {
   run_kernel<simd::Avx512>(b, p, out, st);

@@ -144,28 +144,46 @@ void load_polygons(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* wor
   }
 }
 
-// narrow_classify: per lane, the edges of B that may cut A, or kSeparated.
+// narrow_classify: per lane, the edges of B that may cut A, or kSeparated;
+// with margin, also how far (m) the pair may move (relative motion of A's
+// vertices against B's edges) before that answer could change: the smallest
+// clearance of the skipped edges, or for a separated pair the largest
+// clearance of a separating edge, each less a rounding allowance of 4 T
+// (3 T covers the growth of T itself under rotation and a scale change up
+// to 1.5x, see narrowphase.cpp; the rest the rounding of dc). |e.x| + |e.y|
+// >= |e| makes each clearance an underestimate.
 template <class W>
 void classify_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* world, std::size_t first,
-                    std::uint32_t* cap) {
+                    std::uint32_t* cap, double* margin) {
   using F = typename W::F;
   using M = typename W::M;
+  constexpr int N = W::N;
   load_polygons<W>(kb, m, world);
   const F scale = W::load(m.scale);
   M sep = W::mfalse();
-  unsigned keep[kKernelMaxVertices] = {};
+  unsigned keep[kKernelMaxVertices] = {}, sepe[kKernelMaxVertices] = {};
+  alignas(64) double mk[kKernelMaxVertices][N], ms[kKernelMaxVertices][N];
+  const F four = W::set1(4.0);
   for (int e = 0; e < m.nb_max; ++e) {
     const F e0x = W::load(kb.bx[e]), e0y = W::load(kb.by[e]);
     const F exx = W::load(kb.bx[e + 1]) - e0x, exy = W::load(kb.by[e + 1]) - e0y;
-    const F T = (W::max(exx, -exx) + W::max(exy, -exy)) * scale;
+    const F norm1 = W::max(exx, -exx) + W::max(exy, -exy);
+    const F T = norm1 * scale;
     F lo = W::set1(HUGE_VAL), hi = W::set1(-HUGE_VAL);
     for (int s = 0; s < m.na_max; ++s) {
       const F d = exx * (W::load(kb.y[s]) - e0y) - exy * (W::load(kb.x[s]) - e0x);
       lo = W::min(lo, d);
       hi = W::max(hi, d);
     }
-    sep = W::mor(sep, W::lt(hi, -T));
+    const M out = W::lt(hi, -T);
+    sep = W::mor(sep, out);
     keep[e] = W::bits(W::gt(lo, T));  // every vertex safely inside: the clip is a no-op
+    if (margin) {
+      // (zero-length padding edges give inf or NaN here; no lane reads them)
+      sepe[e] = W::bits(out);
+      W::store(mk[e], (lo - four * T) / norm1);
+      W::store(ms[e], (-hi - four * T) / norm1);
+    }
   }
   const unsigned sepbits = W::bits(sep);
   for (int l = 0; l < m.lanes; ++l) {
@@ -173,7 +191,15 @@ void classify_batch(KernelBatch<W>& kb, const KernelMeta<W>& m, const double* wo
     std::uint32_t c = 0;
     for (int e = 0; e < nbl; ++e)
       if (!(keep[e] >> l & 1u)) c |= 1u << e;
-    cap[first + static_cast<std::size_t>(l)] = (sepbits >> l & 1u) ? kSeparated : c;
+    const bool separated = (sepbits >> l & 1u) != 0;
+    cap[first + static_cast<std::size_t>(l)] = separated ? kSeparated : c;
+    if (!margin) continue;
+    double g = separated ? -HUGE_VAL : HUGE_VAL;
+    for (int e = 0; e < nbl; ++e) {
+      if (separated && (sepe[e] >> l & 1u)) g = std::max(g, ms[e][l]);
+      if (!separated && (keep[e] >> l & 1u)) g = std::min(g, mk[e][l]);
+    }
+    margin[first + static_cast<std::size_t>(l)] = g;
   }
 }
 
@@ -479,7 +505,7 @@ void store_batch(const KernelResult<W>& r, const KernelMeta<W>& kb, const Kernel
 }
 
 template <class W>
-void run_classify(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap) {
+void run_classify(const KernelBodies& b, const KernelPairs& p, std::uint32_t* cap, double* margin) {
   if (p.count == 0) return;
   KernelBatch<W> kb;
   KernelMeta<W> meta[2];
@@ -487,7 +513,7 @@ void run_classify(const KernelBodies& b, const KernelPairs& p, std::uint32_t* ca
   int cur = 0;
   for (std::size_t first = 0; first < p.count; first += W::N) {
     if (first + W::N < p.count) stage_meta<W>(meta[cur ^ 1], b, p, first + W::N, false);
-    classify_batch<W>(kb, meta[cur], b.world, first, cap);
+    classify_batch<W>(kb, meta[cur], b.world, first, cap, margin);
     cur ^= 1;
   }
 }

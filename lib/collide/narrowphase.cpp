@@ -1,6 +1,8 @@
 #include "collide/narrowphase.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <omp.h>
 
 #include "collide/narrow_kernel.hpp"
@@ -38,7 +40,7 @@ SimdLevel cpu_best() {
 }
 
 struct Kernels {
-  void (*classify)(const KernelBodies&, const KernelPairs&, std::uint32_t*);
+  void (*classify)(const KernelBodies&, const KernelPairs&, std::uint32_t*, double*);
   void (*clip)(const KernelBodies&, const KernelPairs&, KernelOut&, KernelStats*);
 };
 
@@ -61,21 +63,28 @@ KernelBodies kernel_view(const Bodies& b) {
   return kb;
 }
 
-// Per-thread work lists, kept between calls.
+// Per-thread work lists, kept between calls. i/j/slot/cap: the pairs whose
+// bounding circles overlap, in candidate order; stale: the indices among them
+// to classify (all of them without a cache).
 struct NarrowScratch {
-  std::vector<std::int32_t> i, j, bi, bj;
-  std::vector<std::int64_t> slot, bslot, fallback;
-  std::vector<std::uint32_t> cap, bcap;
-  std::vector<std::int32_t> start;
+  std::vector<std::int32_t> i, j, bi, bj, ci, cj;
+  std::vector<std::int64_t> slot, bslot, cslot, fallback;
+  std::vector<std::uint32_t> cap, bcap, ccap;
+  std::vector<double> cmargin;
+  std::vector<std::int32_t> start, stale;
   void clear() {
     i.clear();
     j.clear();
     slot.clear();
+    cap.clear();
+    stale.clear();
   }
-  void push(std::int32_t pi, std::int32_t pj, std::int64_t k) {
+  void push(std::int32_t pi, std::int32_t pj, std::int64_t k, std::uint32_t c, bool classify) {
+    if (classify) stale.push_back(static_cast<std::int32_t>(i.size()));
     i.push_back(pi);
     j.push_back(pj);
     slot.push_back(k);
+    cap.push_back(c);
   }
 };
 
@@ -101,7 +110,49 @@ inline bool circles_overlap(const Bodies& b, std::int32_t i, std::int32_t j) {
   return !(dx * dx + dy * dy >= r * r);  // the test of pair_geometry
 }
 
-// The pairs in s (bounding circles overlap): classify, drop the separated
+// Classifies the stale pairs of s; with a cache, stores each answer and its
+// clearance beyond the reference (NarrowCache).
+void classify_stale(const Bodies& b, const KernelBodies& kb, const Kernels& kern, NarrowScratch& s,
+                    NarrowCache* cache) {
+  const std::size_t m = s.stale.size();
+  if (m == 0) return;
+  const bool all = m == s.i.size();
+  KernelPairs kp;
+  if (all) {
+    kp.i = s.i.data();
+    kp.j = s.j.data();
+    kp.slot = s.slot.data();
+  } else {
+    s.ci.resize(m);
+    s.cj.resize(m);
+    s.cslot.resize(m);
+    for (std::size_t q = 0; q < m; ++q) {
+      s.ci[q] = s.i[s.stale[q]];
+      s.cj[q] = s.j[s.stale[q]];
+      s.cslot[q] = s.slot[s.stale[q]];
+    }
+    kp.i = s.ci.data();
+    kp.j = s.cj.data();
+    kp.slot = s.cslot.data();
+  }
+  kp.count = m;
+  s.ccap.resize(m);
+  if (cache) s.cmargin.resize(m);
+  kern.classify(kb, kp, s.ccap.data(), cache ? s.cmargin.data() : nullptr);
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::int32_t at = s.stale[q];
+    s.cap[at] = s.ccap[q];
+    if (!cache) continue;
+    const std::int32_t i = s.i[at], j = s.j[at];
+    const double ri = b.radius[i], rj = b.radius[j];
+    const double now = cache->dtr[i] + cache->drot[i] * ri + cache->dtr[j] + cache->drot[j] * (2.0 * ri + rj);
+    const auto k = static_cast<std::size_t>(s.slot[at]);
+    cache->cap[k] = s.ccap[q];
+    cache->margin[k] = std::min(s.cmargin[q], 0.25 * std::min(ri, rj)) - now;
+  }
+}
+
+// The pairs in s (bounding circles overlap, classified): drop the separated
 // ones, sort the rest by (vertices of A, edges that may cut) so that the lanes
 // of a batch do the same number of clips on the same number of slots, run the
 // kernel, and the scalar reference for what it hands back. The sort is done
@@ -111,13 +162,7 @@ void run_pairs(const Bodies& b, const KernelBodies& kb, const Kernels& kern, Nar
                NarrowOutput& out, KernelFull* full, KernelStats* stats) {
   const std::size_t m = s.i.size();
   if (m == 0) return;
-  s.cap.resize(m);
   KernelPairs kp;
-  kp.i = s.i.data();
-  kp.j = s.j.data();
-  kp.slot = s.slot.data();
-  kp.count = m;
-  kern.classify(kb, kp, s.cap.data());
   constexpr int kKeys = 17 * 17;
   constexpr std::size_t kWindow = 4096;
   auto key = [&](std::size_t q) { return b.vcount[s.i[q]] * 17 + popcount16(s.cap[q]); };
@@ -210,18 +255,52 @@ void narrow_pairs(const Bodies& b, const std::int32_t* i, const std::int32_t* j,
   static thread_local NarrowScratch s;
   s.clear();
   for (std::size_t k = 0; k < n; ++k)
-    if (circles_overlap(b, i[k], j[k])) s.push(i[k], j[k], static_cast<std::int64_t>(k));
-  run_pairs(b, kernel_view(b), kernels_for(resolve_simd(simd)), s, law == ContactLaw::energy_conserving, out, full,
-            stats);
+    if (circles_overlap(b, i[k], j[k])) s.push(i[k], j[k], static_cast<std::int64_t>(k), 0, true);
+  const KernelBodies kb = kernel_view(b);
+  const Kernels kern = kernels_for(resolve_simd(simd));
+  classify_stale(b, kb, kern, s, nullptr);
+  run_pairs(b, kb, kern, s, law == ContactLaw::energy_conserving, out, full, stats);
+}
+
+namespace {
+
+// A new reference configuration: every pair is classified afresh.
+void reset_cache(NarrowCache& c, const Bodies& b, std::size_t pairs, std::uint64_t version) {
+  c.rx = b.x;
+  c.ry = b.y;
+  c.rqc = b.qc;
+  c.rqs = b.qs;
+  c.dtr.assign(b.size(), 0.0);
+  c.drot.assign(b.size(), 0.0);
+  c.cap.assign(pairs, 0);
+  c.margin.assign(pairs, std::numeric_limits<double>::quiet_NaN());
+  c.list_version = version;
+  c.renew = false;
+}
+
+// This step's displacement bounds; false when some body has turned so far
+// (more than ~3 deg) from the reference that a new reference pays.
+bool measure_motion(NarrowCache& c, const Bodies& b, int threads) {
+  const auto n = static_cast<std::int64_t>(b.size());
+  int turned = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : turned) if (n > 4096)
+  for (std::int64_t i = 0; i < n; ++i) {
+    c.dtr[i] = std::fabs(b.x[i] - c.rx[i]) + std::fabs(b.y[i] - c.ry[i]);
+    c.drot[i] = std::fabs(b.qc[i] - c.rqc[i]) + std::fabs(b.qs[i] - c.rqs[i]);
+    if (!(c.drot[i] < 0.05)) turned = 1;
+  }
+  return turned == 0;
 }
 
 // Each thread takes a contiguous range of the candidates, drops bonded pairs
-// (a merge walk of two sorted lists) and pairs whose bounding circles miss,
-// and runs the rest (run_pairs). Every pair's result goes to its own slot:
-// the bits depend neither on the thread count nor on the order of evaluation.
-void narrow_phase(const Bodies& b, const std::vector<std::uint64_t>& pairs,
-                  const std::vector<std::uint64_t>& bonded, ContactLaw law, SimdLevel simd, int threads,
-                  NarrowOutput& out) {
+// (a merge walk of two sorted lists, when a bonded list is given), pairs whose
+// bounding circles miss and pairs whose cached classification still holds and
+// says separated, classifies the stale ones and runs the rest (run_pairs).
+// Every pair's result goes to its own slot: the bits depend neither on the
+// thread count nor on the order of evaluation.
+void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const std::vector<std::uint64_t>* bonded,
+                 ContactLaw law, SimdLevel simd, int threads, NarrowOutput& out, NarrowCache* cache,
+                 std::uint64_t version) {
   const auto n = static_cast<std::int64_t>(pairs.size());
   out.resize(pairs.size());
   if (n == 0) return;
@@ -229,22 +308,69 @@ void narrow_phase(const Bodies& b, const std::vector<std::uint64_t>& pairs,
   const Kernels kern = kernels_for(resolve_simd(simd));
   const KernelBodies kb = kernel_view(b);
   const int nt = std::max(1, threads);
-#pragma omp parallel num_threads(nt) if (n > 1024)
+  if (cache) {
+    // A new reference when the list changed, when bodies turned too far, or
+    // when a quarter of the pairs had to be classified last step (their
+    // clearances used up): one step that classifies everything.
+    if (cache->list_version != version || cache->rx.size() != b.size() || cache->cap.size() != pairs.size() ||
+        cache->renew)
+      reset_cache(*cache, b, pairs.size(), version);
+    if (!measure_motion(*cache, b, nt)) {
+      reset_cache(*cache, b, pairs.size(), version);
+      measure_motion(*cache, b, nt);
+    }
+  }
+  std::int64_t classified = 0, reused = 0;
+#pragma omp parallel num_threads(nt) if (n > 1024) reduction(+ : classified, reused)
   {
     static thread_local NarrowScratch s;
     const int t = omp_get_thread_num(), tn = omp_get_num_threads();
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
     s.clear();
-    auto bp = std::lower_bound(bonded.begin(), bonded.end(), pairs[lo]);
+    std::vector<std::uint64_t>::const_iterator bp;
+    if (bonded) bp = std::lower_bound(bonded->begin(), bonded->end(), pairs[lo]);
     for (std::int64_t k = lo; k < hi; ++k) {
       const std::uint64_t key = pairs[k];
-      while (bp != bonded.end() && *bp < key) ++bp;
-      if (bp != bonded.end() && *bp == key) continue;
+      if (bonded) {
+        while (bp != bonded->end() && *bp < key) ++bp;
+        if (bp != bonded->end() && *bp == key) continue;
+      }
       const auto i = static_cast<std::int32_t>(key >> 32), j = static_cast<std::int32_t>(key & 0xffffffffu);
-      if (circles_overlap(b, i, j)) s.push(i, j, k);
+      if (!circles_overlap(b, i, j)) continue;
+      if (cache) {
+        const double ri = b.radius[i];
+        const double d =
+            cache->dtr[i] + cache->drot[i] * ri + cache->dtr[j] + cache->drot[j] * (2.0 * ri + b.radius[j]);
+        if (d < cache->margin[k]) {  // (false for NaN: never classified)
+          ++reused;
+          if (cache->cap[k] != kSeparated) s.push(i, j, k, cache->cap[k], false);
+          continue;
+        }
+      }
+      s.push(i, j, k, 0, true);
     }
+    classified += static_cast<std::int64_t>(s.stale.size());
+    classify_stale(b, kb, kern, s, cache);
     run_pairs(b, kb, kern, s, energy, out, nullptr, nullptr);
   }
+  if (cache) {
+    cache->renew = reused > 0 && 4 * classified > classified + reused;
+    cache->classified = classified;
+    cache->reused = reused;
+  }
+}
+
+}  // namespace
+
+void narrow_phase(const Bodies& b, const std::vector<std::uint64_t>& pairs,
+                  const std::vector<std::uint64_t>& bonded, ContactLaw law, SimdLevel simd, int threads,
+                  NarrowOutput& out) {
+  narrow_core(b, pairs, &bonded, law, simd, threads, out, nullptr, 0);
+}
+
+void narrow_phase(const Bodies& b, const std::vector<std::uint64_t>& pairs, ContactLaw law, SimdLevel simd,
+                  int threads, NarrowOutput& out, NarrowCache* cache, std::uint64_t list_version) {
+  narrow_core(b, pairs, nullptr, law, simd, threads, out, cache, list_version);
 }
 
 }  // namespace breccia

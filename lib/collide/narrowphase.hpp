@@ -19,6 +19,40 @@ struct NarrowOutput {
   void resize(std::size_t n);
 };
 
+/// What the narrow phase keeps from one step to the next: each pair's
+/// classification (which edges of B may cut A, or separated) and how far the
+/// two bodies may move before it could change. A pair whose bodies moved less
+/// than that since it was classified reuses the answer instead of being
+/// classified again. This changes no bit: the classification only decides
+/// which clips are skipped, skipping is exact for an edge that keeps every
+/// vertex of A, and clipping by more edges than needed is the reference
+/// itself (docs/performance.md, "Classification reuse").
+///
+/// The bound: with p = conj(q_B) (a - x_B) a vertex of A in B's frame,
+/// |dp| <= |dx_A| + |dq_A| r_A + |dx_B| + |dq_B| (2 r_A + r_B) between two
+/// configurations in which the bounding circles overlap (|x_A - x_B| <
+/// r_A + r_B). Each body's displacement is measured from one reference
+/// configuration, so a pair classified at t0 with clearance c stays valid at
+/// t while D(t) < c - D(t0) (triangle inequality), where D is the bound
+/// above from the reference. Clearances are capped at r_min / 4, which keeps
+/// the coordinate scale S of the classification within 1.5x (its rounding
+/// allowance, narrow_kernel_impl.hpp).
+struct NarrowCache {
+  std::vector<double> rx, ry, rqc, rqs;  ///< reference configuration per body
+  std::vector<double> dtr, drot;         ///< this step: |dx| + |dy| (m), |dqc| + |dqs| from the reference
+  std::vector<std::uint32_t> cap;        ///< per pair of the list (kSeparated or the edges that may cut)
+  std::vector<double> margin;            ///< per pair: clearance beyond the reference, m (NaN: classify)
+  std::uint64_t list_version = ~std::uint64_t{0};
+  std::int64_t classified = 0, reused = 0;  ///< pairs of the last call
+  bool renew = false;                       ///< take a new reference at the next call
+};
+
+/// Geometry of candidate pairs `pairs` (sorted keys, none of them bonded),
+/// reusing classifications through `cache` (nullptr: classify every pair).
+/// `list_version` must change whenever `pairs` does.
+void narrow_phase(const Bodies& b, const std::vector<std::uint64_t>& pairs, ContactLaw law, SimdLevel simd,
+                  int threads, NarrowOutput& out, NarrowCache* cache, std::uint64_t list_version);
+
 /// Geometry of candidate pairs `pairs` (sorted keys); pairs present in the
 /// sorted list `bonded` are skipped (an intact bond excludes contact).
 /// For ContactLaw::energy_conserving, depth holds the chord length L and (px,

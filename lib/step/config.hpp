@@ -8,7 +8,6 @@
 
 namespace breccia {
 
-
 struct StepConfig {
   double dt = 1.0e-4;       ///< time step, s
   double damp_t = 0.0;      ///< translational mass-proportional damping c_t, 1/s
@@ -20,6 +19,9 @@ struct StepConfig {
   // Not physics: how to compute, never what (the bits do not depend on these).
   int threads = 1;
   SimdLevel simd = SimdLevel::automatic;
+  /// Reuse each pair's narrow-phase classification while it provably holds
+  /// (NarrowCache); false classifies every pair every step. Not saved.
+  bool reuse_classification = true;
 };
 
 }  // namespace breccia

@@ -3,6 +3,7 @@
 // result is the same for any thread count (docs/determinism.md).
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -22,10 +23,10 @@ namespace {
 using i64 = std::int64_t;
 
 // ---- stage: bonded-pair exclusion set ---------------------------------------
-void refresh_bonded_keys(World& w) {
+bool refresh_bonded_keys(World& w) {
   auto& s = w.scratch;
   const auto broken = static_cast<std::int64_t>(w.breaks.size());
-  if (s.bonds_seen == w.bonds.size() && s.broken_seen == broken) return;
+  if (s.bonds_seen == w.bonds.size() && s.broken_seen == broken) return false;
   s.bonded_keys.clear();
   for (std::size_t b = 0; b < w.bonds.size(); ++b)
     if (w.bonds.intact(b)) s.bonded_keys.push_back(pair_key(w.bonds.i[b], w.bonds.j[b]));
@@ -46,6 +47,19 @@ void refresh_bonded_keys(World& w) {
   }
   s.bonds_seen = w.bonds.size();
   s.broken_seen = broken;
+  return true;
+}
+
+// ---- stage: the pairs the narrow phase evaluates ------------------------------
+// The broad phase's candidates less the bonded pairs, redone only when either
+// list changes (rare), so that no step walks the bonded list.
+void refresh_live_pairs(World& w, bool changed) {
+  auto& s = w.scratch;
+  if (!changed && s.live_version != 0) return;
+  s.live_pairs.clear();
+  std::set_difference(w.broad.pairs.begin(), w.broad.pairs.end(), s.bonded_keys.begin(), s.bonded_keys.end(),
+                      std::back_inserter(s.live_pairs));
+  ++s.live_version;
 }
 
 // ---- stage: contact merge -----------------------------------------------------
@@ -53,7 +67,7 @@ void refresh_bonded_keys(World& w) {
 // history of the pairs that were already in contact.
 void merge_contacts(World& w) {
   const NarrowOutput& g = w.scratch.narrow;
-  const auto& pairs = w.broad.pairs;
+  const auto& pairs = w.scratch.live_pairs;
   Contacts& old = w.contacts;
   Contacts nc;
   // Each thread copies a contiguous range of the candidates to its place in
@@ -437,13 +451,15 @@ void step_world(World& w) {
   // 1. world vertices from the orientations
   w.bodies.transform_vertices(threads);
   // 2. bonded pairs are not contacts while their bond is intact
-  refresh_bonded_keys(w);
+  const bool bonds_changed = refresh_bonded_keys(w);
   // 3. broad phase (rebuilt only when a body moved more than skin/2)
   w.stats.rebuilt = update_broadphase(w.broad, w.bodies, w.effective_skin(), threads);
   w.stats.candidate_pairs = static_cast<i64>(w.broad.pairs.size());
-  // 4. narrow phase over the candidates (scalar or SIMD, identical bits)
-  narrow_phase(w.bodies, w.broad.pairs, w.scratch.bonded_keys, w.config.law, w.config.simd, threads,
-               w.scratch.narrow);
+  refresh_live_pairs(w, bonds_changed || w.stats.rebuilt);
+  // 4. narrow phase over the candidates (scalar or SIMD, identical bits;
+  // classifications reused while they provably hold)
+  narrow_phase(w.bodies, w.scratch.live_pairs, w.config.law, w.config.simd, threads, w.scratch.narrow,
+               w.config.reuse_classification ? &w.scratch.narrow_cache : nullptr, w.scratch.live_version);
   // 5. contact list with shear history carried over
   merge_contacts(w);
   // 6. contact forces

@@ -38,6 +38,9 @@ struct StepScratch {
   std::vector<std::uint64_t> bonded_keys;            // sorted keys of intact bonds
   std::size_t bonds_seen = SIZE_MAX;                 // rebuild trigger
   std::int64_t broken_seen = -1;
+  std::vector<std::uint64_t> live_pairs;             // candidates less bonded pairs
+  std::uint64_t live_version = 0;                    // changes with live_pairs
+  NarrowCache narrow_cache;                          // classifications kept between steps
 };
 
 struct World {
