@@ -79,6 +79,13 @@ struct NarrowScratch {
     cap.clear();
     stale.clear();
   }
+  void reserve(std::size_t n) {
+    i.reserve(n);
+    j.reserve(n);
+    slot.reserve(n);
+    cap.reserve(n);
+    stale.reserve(n);
+  }
   void push(std::int32_t pi, std::int32_t pj, std::int64_t k, std::uint32_t c, bool classify) {
     if (classify) stale.push_back(static_cast<std::int32_t>(i.size()));
     i.push_back(pi);
@@ -110,10 +117,20 @@ inline bool circles_overlap(const Bodies& b, std::int32_t i, std::int32_t j) {
   return !(dx * dx + dy * dy >= r * r);  // the test of pair_geometry
 }
 
+// What the candidate loop reads of a body, in one place: centroid, bounding
+// radius, and the two terms of the pair bound (NarrowCache): a = |dx| + |dy|
+// + |dq| r and w = |dq|, so that the bound of (A, B) is a_A + a_B + 2 w_B r_A.
+struct PairBody {
+  double x, y, r, a, w;
+};
+
+// How far (m) a vertex of A may have moved in B's frame since the reference.
+inline double pair_bound(const PairBody& A, const PairBody& B) { return A.a + B.a + 2.0 * B.w * A.r; }
+
 // Classifies the stale pairs of s; with a cache, stores each answer and its
 // clearance beyond the reference (NarrowCache).
-void classify_stale(const Bodies& b, const KernelBodies& kb, const Kernels& kern, NarrowScratch& s,
-                    NarrowCache* cache) {
+void classify_stale(const KernelBodies& kb, const Kernels& kern, NarrowScratch& s,
+                    NarrowCache* cache, const PairBody* pb) {
   const std::size_t m = s.stale.size();
   if (m == 0) return;
   const bool all = m == s.i.size();
@@ -143,12 +160,11 @@ void classify_stale(const Bodies& b, const KernelBodies& kb, const Kernels& kern
     const std::int32_t at = s.stale[q];
     s.cap[at] = s.ccap[q];
     if (!cache) continue;
-    const std::int32_t i = s.i[at], j = s.j[at];
-    const double ri = b.radius[i], rj = b.radius[j];
-    const double now = cache->dtr[i] + cache->drot[i] * ri + cache->dtr[j] + cache->drot[j] * (2.0 * ri + rj);
+    const PairBody& A = pb[s.i[at]];
+    const PairBody& B = pb[s.j[at]];
     const auto k = static_cast<std::size_t>(s.slot[at]);
     cache->cap[k] = s.ccap[q];
-    cache->margin[k] = std::min(s.cmargin[q], 0.25 * std::min(ri, rj)) - now;
+    cache->margin[k] = std::min(s.cmargin[q], 0.25 * std::min(A.r, B.r)) - pair_bound(A, B);
   }
 }
 
@@ -258,7 +274,7 @@ void narrow_pairs(const Bodies& b, const std::int32_t* i, const std::int32_t* j,
     if (circles_overlap(b, i[k], j[k])) s.push(i[k], j[k], static_cast<std::int64_t>(k), 0, true);
   const KernelBodies kb = kernel_view(b);
   const Kernels kern = kernels_for(resolve_simd(simd));
-  classify_stale(b, kb, kern, s, nullptr);
+  classify_stale(kb, kern, s, nullptr, nullptr);
   run_pairs(b, kb, kern, s, law == ContactLaw::energy_conserving, out, full, stats);
 }
 
@@ -270,24 +286,32 @@ void reset_cache(NarrowCache& c, const Bodies& b, std::size_t pairs, std::uint64
   c.ry = b.y;
   c.rqc = b.qc;
   c.rqs = b.qs;
-  c.dtr.assign(b.size(), 0.0);
-  c.drot.assign(b.size(), 0.0);
   c.cap.assign(pairs, 0);
   c.margin.assign(pairs, std::numeric_limits<double>::quiet_NaN());
   c.list_version = version;
   c.renew = false;
 }
 
-// This step's displacement bounds; false when some body has turned so far
-// (more than ~3 deg) from the reference that a new reference pays.
-bool measure_motion(NarrowCache& c, const Bodies& b, int threads) {
+// This step's per-body data; with a cache, the displacement from its
+// reference. False when some body has turned so far (more than ~3 deg) from
+// the reference that a new reference pays.
+bool stage_bodies(std::vector<PairBody>& pb, const NarrowCache* c, const Bodies& b, int threads) {
   const auto n = static_cast<std::int64_t>(b.size());
+  pb.resize(b.size());
+  PairBody* out = pb.data();
+  const double *x = b.x.data(), *y = b.y.data(), *r = b.radius.data(), *qc = b.qc.data(), *qs = b.qs.data();
   int turned = 0;
+  if (!c) {
+    for (std::int64_t i = 0; i < n; ++i) out[i] = {x[i], y[i], r[i], 0.0, 0.0};
+    return true;
+  }
+  const double *rx = c->rx.data(), *ry = c->ry.data(), *rqc = c->rqc.data(), *rqs = c->rqs.data();
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(| : turned) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {
-    c.dtr[i] = std::fabs(b.x[i] - c.rx[i]) + std::fabs(b.y[i] - c.ry[i]);
-    c.drot[i] = std::fabs(b.qc[i] - c.rqc[i]) + std::fabs(b.qs[i] - c.rqs[i]);
-    if (!(c.drot[i] < 0.05)) turned = 1;
+    const double dtr = std::fabs(x[i] - rx[i]) + std::fabs(y[i] - ry[i]);
+    const double drot = std::fabs(qc[i] - rqc[i]) + std::fabs(qs[i] - rqs[i]);
+    out[i] = {x[i], y[i], r[i], dtr + drot * r[i], drot};
+    if (!(drot < 0.05)) turned = 1;
   }
   return turned == 0;
 }
@@ -308,6 +332,7 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
   const Kernels kern = kernels_for(resolve_simd(simd));
   const KernelBodies kb = kernel_view(b);
   const int nt = std::max(1, threads);
+  static thread_local std::vector<PairBody> t_bodies;  // (per calling thread: worlds step in parallel)
   if (cache) {
     // A new reference when the list changed, when bodies turned too far, or
     // when a quarter of the pairs had to be classified last step (their
@@ -315,11 +340,17 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
     if (cache->list_version != version || cache->rx.size() != b.size() || cache->cap.size() != pairs.size() ||
         cache->renew)
       reset_cache(*cache, b, pairs.size(), version);
-    if (!measure_motion(*cache, b, nt)) {
+    if (!stage_bodies(t_bodies, cache, b, nt)) {
       reset_cache(*cache, b, pairs.size(), version);
-      measure_motion(*cache, b, nt);
+      stage_bodies(t_bodies, cache, b, nt);
     }
+  } else {
+    stage_bodies(t_bodies, nullptr, b, nt);
   }
+  const PairBody* pb = t_bodies.data();
+  const std::uint64_t* key = pairs.data();
+  std::uint32_t* ccap = cache ? cache->cap.data() : nullptr;
+  const double* cmargin = cache ? cache->margin.data() : nullptr;
   std::int64_t classified = 0, reused = 0;
 #pragma omp parallel num_threads(nt) if (n > 1024) reduction(+ : classified, reused)
   {
@@ -327,30 +358,28 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
     const int t = omp_get_thread_num(), tn = omp_get_num_threads();
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
     s.clear();
+    s.reserve(static_cast<std::size_t>(hi - lo));
     std::vector<std::uint64_t>::const_iterator bp;
-    if (bonded) bp = std::lower_bound(bonded->begin(), bonded->end(), pairs[lo]);
+    if (bonded) bp = std::lower_bound(bonded->begin(), bonded->end(), key[lo]);
     for (std::int64_t k = lo; k < hi; ++k) {
-      const std::uint64_t key = pairs[k];
       if (bonded) {
-        while (bp != bonded->end() && *bp < key) ++bp;
-        if (bp != bonded->end() && *bp == key) continue;
+        while (bp != bonded->end() && *bp < key[k]) ++bp;
+        if (bp != bonded->end() && *bp == key[k]) continue;
       }
-      const auto i = static_cast<std::int32_t>(key >> 32), j = static_cast<std::int32_t>(key & 0xffffffffu);
-      if (!circles_overlap(b, i, j)) continue;
-      if (cache) {
-        const double ri = b.radius[i];
-        const double d =
-            cache->dtr[i] + cache->drot[i] * ri + cache->dtr[j] + cache->drot[j] * (2.0 * ri + b.radius[j]);
-        if (d < cache->margin[k]) {  // (false for NaN: never classified)
-          ++reused;
-          if (cache->cap[k] != kSeparated) s.push(i, j, k, cache->cap[k], false);
-          continue;
-        }
+      const auto i = static_cast<std::int32_t>(key[k] >> 32), j = static_cast<std::int32_t>(key[k] & 0xffffffffu);
+      const PairBody& A = pb[i];
+      const PairBody& B = pb[j];
+      const double dx = B.x - A.x, dy = B.y - A.y, r = A.r + B.r;
+      if (dx * dx + dy * dy >= r * r) continue;  // the test of pair_geometry
+      if (ccap && pair_bound(A, B) < cmargin[k]) {  // (false for NaN: never classified)
+        ++reused;
+        if (ccap[k] != kSeparated) s.push(i, j, k, ccap[k], false);
+        continue;
       }
       s.push(i, j, k, 0, true);
     }
     classified += static_cast<std::int64_t>(s.stale.size());
-    classify_stale(b, kb, kern, s, cache);
+    classify_stale(kb, kern, s, cache, pb);
     run_pairs(b, kb, kern, s, energy, out, nullptr, nullptr);
   }
   if (cache) {

@@ -39,7 +39,6 @@ struct NarrowOutput {
 /// allowance, narrow_kernel_impl.hpp).
 struct NarrowCache {
   std::vector<double> rx, ry, rqc, rqs;  ///< reference configuration per body
-  std::vector<double> dtr, drot;         ///< this step: |dx| + |dy| (m), |dqc| + |dqs| from the reference
   std::vector<std::uint32_t> cap;        ///< per pair of the list (kSeparated or the edges that may cut)
   std::vector<double> margin;            ///< per pair: clearance beyond the reference, m (NaN: classify)
   std::uint64_t list_version = ~std::uint64_t{0};

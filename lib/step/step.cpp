@@ -69,12 +69,15 @@ void merge_contacts(World& w) {
   const NarrowOutput& g = w.scratch.narrow;
   const auto& pairs = w.scratch.live_pairs;
   Contacts& old = w.contacts;
-  Contacts nc;
+  Contacts& nc = w.scratch.spare_contacts;  // (its buffers are reused: no allocation in a steady state)
   // Each thread copies a contiguous range of the candidates to its place in
   // the list (a count, a prefix, a copy): the same list for any thread count.
   const auto np = static_cast<i64>(pairs.size());
   const int nt = np > 1024 ? w.config.threads : 1;
-  std::vector<std::size_t> first(static_cast<std::size_t>(nt) + 1, 0);
+  std::vector<std::size_t>& first = w.scratch.merge_first;
+  first.assign(static_cast<std::size_t>(nt) + 1, 0);
+  std::vector<std::uint8_t>& kept = w.scratch.merge_kept;  // per thread: every contact was there before
+  kept.assign(static_cast<std::size_t>(nt), 1);
 #pragma omp parallel num_threads(nt) if (nt > 1)
   {
     const int t = omp_get_thread_num(), tn = omp_get_num_threads();
@@ -96,10 +99,12 @@ void merge_contacts(World& w) {
       if (!g.hit[k]) continue;
       const std::uint64_t key = pairs[k];
       while (o < old.size() && old.key[o] < key) ++o;
+      const bool was = o < old.size() && old.key[o] == key;
+      if (!was) kept[t] = 0;
       nc.key[m] = key;
       nc.i[m] = static_cast<std::int32_t>(key >> 32);
       nc.j[m] = static_cast<std::int32_t>(key & 0xffffffffu);
-      nc.ft[m] = (o < old.size() && old.key[o] == key) ? old.ft[o] : 0.0;
+      nc.ft[m] = was ? old.ft[o] : 0.0;
       nc.area[m] = g.area[k];
       nc.px[m] = g.px[k];
       nc.py[m] = g.py[k];
@@ -109,7 +114,12 @@ void merge_contacts(World& w) {
       ++m;
     }
   }
-  w.contacts = std::move(nc);
+  // The same pairs as last step (none new, none gone): the per-body lists of
+  // the gather still hold.
+  bool same = nc.size() == old.size() && w.scratch.body_start.size() == w.bodies.size() + 1;
+  for (const auto k : kept) same = same && k != 0;
+  w.scratch.contacts_same = same;
+  std::swap(w.contacts, nc);
 }
 
 // Depth / equivalent diameter of each contact, computed in the parallel
@@ -148,9 +158,9 @@ void wall_contacts(World& w) {
   const auto n = static_cast<i64>(b.size());
   const auto nw = static_cast<i64>(w.walls.size());
   WallContacts& old = w.wall_contacts;
-  WallContacts nc;
+  WallContacts& nc = w.scratch.spare_wall_contacts;
   if (nw == 0) {
-    w.wall_contacts = nc;
+    w.wall_contacts.clear();
     return;
   }
   auto& s = w.scratch;
@@ -225,7 +235,7 @@ void wall_contacts(World& w) {
     wl.force_n += nc.fn[k];
     wl.force_t += nc.ft[k];
   }
-  w.wall_contacts = std::move(nc);
+  std::swap(w.wall_contacts, nc);
 }
 
 // ---- stage: bond forces and failure -------------------------------------------
@@ -239,7 +249,8 @@ void bond_forces(World& w) {
   s.bpx.assign(nb, 0.0);
   s.bpy.assign(nb, 0.0);
   s.bm.assign(nb, 0.0);
-  std::vector<std::uint8_t> fail(nb, 0);
+  std::vector<std::uint8_t>& fail = s.bond_fail;
+  fail.assign(nb, 0);
 #pragma omp parallel for schedule(static) num_threads(w.config.threads) if (nb > 1024)
   for (i64 k = 0; k < nb; ++k) {
     if (!bd.intact(k)) continue;
@@ -325,30 +336,32 @@ void gather_and_integrate(World& w) {
   const Contacts& c = w.contacts;
   auto& s = w.scratch;
   const auto n = static_cast<i64>(b.size());
-  // Contact lists per body, in contact order (a counting sort is stable).
-  s.body_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    ++s.body_start[c.i[k] + 1];
-    ++s.body_start[c.j[k] + 1];
-  }
-  for (i64 i = 0; i < n; ++i) s.body_start[i + 1] += s.body_start[i];
-  s.body_items.resize(s.body_start[n]);
-  {
-    std::vector<std::int32_t> fill(s.body_start.begin(), s.body_start.end() - 1);
+  // Contact lists per body, in contact order (a counting sort is stable);
+  // kept from the last step when the contact pairs are the same.
+  if (!s.contacts_same) {
+    s.body_start.assign(n + 1, 0);
     for (std::size_t k = 0; k < c.size(); ++k) {
-      s.body_items[fill[c.i[k]]++] = static_cast<std::int32_t>(2 * k);
-      s.body_items[fill[c.j[k]]++] = static_cast<std::int32_t>(2 * k + 1);
+      ++s.body_start[c.i[k] + 1];
+      ++s.body_start[c.j[k] + 1];
+    }
+    for (i64 i = 0; i < n; ++i) s.body_start[i + 1] += s.body_start[i];
+    s.body_items.resize(s.body_start[n]);
+    s.fill.assign(s.body_start.begin(), s.body_start.end() - 1);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      s.body_items[s.fill[c.i[k]]++] = static_cast<std::int32_t>(2 * k);
+      s.body_items[s.fill[c.j[k]]++] = static_cast<std::int32_t>(2 * k + 1);
     }
   }
   // Wall contacts are few per body; index them by body too.
   const WallContacts& wc = w.wall_contacts;
-  std::vector<std::int32_t> wstart(n + 1, 0), witems(wc.size());
+  std::vector<std::int32_t>& wstart = s.wall_start;
+  std::vector<std::int32_t>& witems = s.wall_items;
+  wstart.assign(n + 1, 0);
+  witems.resize(wc.size());
   for (std::size_t k = 0; k < wc.size(); ++k) ++wstart[wc.body[k] + 1];
   for (i64 i = 0; i < n; ++i) wstart[i + 1] += wstart[i];
-  {
-    std::vector<std::int32_t> fill(wstart.begin(), wstart.end() - 1);
-    for (std::size_t k = 0; k < wc.size(); ++k) witems[fill[wc.body[k]]++] = static_cast<std::int32_t>(k);
-  }
+  s.fill.assign(wstart.begin(), wstart.end() - 1);
+  for (std::size_t k = 0; k < wc.size(); ++k) witems[s.fill[wc.body[k]]++] = static_cast<std::int32_t>(k);
   const Vec2 g = w.config.gravity;
   const Bonds& bd = w.bonds;
   const Integrator advance(w.config);

@@ -41,6 +41,12 @@ struct StepScratch {
   std::vector<std::uint64_t> live_pairs;             // candidates less bonded pairs
   std::uint64_t live_version = 0;                    // changes with live_pairs
   NarrowCache narrow_cache;                          // classifications kept between steps
+  Contacts spare_contacts;                           // last step's list, its buffers reused
+  WallContacts spare_wall_contacts;
+  bool contacts_same = false;                        // the same pairs as last step: body_* still hold
+  std::vector<std::size_t> merge_first;
+  std::vector<std::uint8_t> merge_kept, bond_fail;
+  std::vector<std::int32_t> wall_start, wall_items, fill;
 };
 
 struct World {
