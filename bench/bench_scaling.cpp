@@ -83,11 +83,26 @@ void BM_step_N(benchmark::State& st) {
                                                                       benchmark::Counter::kInvert);
 }
 
+// Two threads against one on a large assembly (wall time): the speed-up
+// target of docs/performance.md.
+void BM_step_threads(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  World& w = *world(n).w;
+  w.config.threads = static_cast<int>(st.range(1));
+  for (auto _ : st) step_world(w);
+  w.config.threads = 1;
+  st.SetItemsProcessed(st.iterations());
+  st.counters["N"] = n;
+  st.counters["threads"] = static_cast<double>(st.range(1));
+}
+
 }  // namespace
 
 // The same simulated interval for every N: 30 steps of relaxation, then 3
 // repetitions of 10 steps (medians reported); CPU time of the process.
 BENCHMARK(BM_step_N)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->Iterations(10)->Repetitions(3)
     ->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_step_threads)->Args({100000, 1})->Args({100000, 2})->Iterations(10)->Repetitions(3)
+    ->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

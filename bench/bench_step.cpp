@@ -3,7 +3,12 @@
 // split into ~1500 bonded sub-particles, compacted at 1 MPa, then sheared).
 // Wall-clock time (threads), median of 5 repetitions; steps/s is
 // items_per_second. bench/report.py derives the speed-up and the efficiency.
+// Also: the step without the reuse of classifications, and the narrow phase
+// timed inside the step (pairs/s at each SIMD level).
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
 
 #include "scenes.hpp"
 
@@ -55,11 +60,49 @@ void BM_step_bonded1500(benchmark::State& st) {
   report(st, t.world(), threads);
 }
 
+// The full step without the reuse of classifications (every pair classified
+// every step): what that lever is worth.
+void BM_step_pile1500_noreuse(benchmark::State& st) {
+  World w = pile();
+  w.config.reuse_classification = false;
+  for (auto _ : st) step_world(w);
+  report(st, w, 1);
+}
+
+// The narrow phase as it runs inside the step (with the reuse of
+// classifications, which needs consecutive steps): the world steps untimed,
+// and one narrow_phase call on the step's own candidates, with a cache of its
+// own carried from step to step, is timed. Items: the candidates whose
+// bounding circles overlap (the pairs of bench_narrow's pile case).
+void BM_narrow_in_step_pile1500(benchmark::State& st) {
+  World w = pile();
+  w.config.simd = static_cast<SimdLevel>(st.range(0));
+  NarrowCache cache;
+  NarrowOutput out;
+  std::int64_t pairs = 0;
+  for (auto _ : st) {
+    step_world(w);
+    const auto t0 = std::chrono::steady_clock::now();
+    narrow_phase(w.bodies, w.scratch.live_pairs, w.config.law, w.config.simd, 1, out, &cache,
+                 w.scratch.live_version);
+    const auto t1 = std::chrono::steady_clock::now();
+    st.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    pairs += cache.classified + cache.reused;
+  }
+  st.SetItemsProcessed(pairs);
+  st.counters["reused_fraction"] =
+      static_cast<double>(cache.reused) / static_cast<double>(std::max<std::int64_t>(1, cache.reused + cache.classified));
+  st.counters["simd"] = static_cast<double>(resolve_simd(w.config.simd));
+}
+
 }  // namespace
 
 // simd: 0 auto, 1 scalar, 2 avx2, 3 avx512
 BENCHMARK(BM_step_pile1500)->ArgsProduct({{1, 2}, {0}})->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_step_pile1500)->ArgsProduct({{1}, {1, 2}})->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_step_bonded1500)->Arg(1)->Arg(2)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_step_pile1500_noreuse)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_narrow_in_step_pile1500)->Arg(1)->Arg(2)->Arg(3)->UseManualTime()->Iterations(2000)->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 BENCHMARK_MAIN();

@@ -3,6 +3,7 @@
 docs/performance.md and the scaling plot (docs/scaling.png).
 
     /usr/bin/python3 bench/report.py [BUILD_DIR] [--out DIR] [--reuse] [--plot PNG]
+                                     [--campaign-seconds LITERAL CALIBRATED]
 
 BUILD_DIR (default build) holds bin/bench_*; each program writes DIR/NAME.json
 (default BUILD_DIR/bench-report); --reuse reads those files instead of running
@@ -143,12 +144,79 @@ def simple(data, title):
         print(f"| {key} | {fmt(b.get('items_per_second', 0))} | {fmt(b['real_time'])} {b['time_unit']} |")
 
 
+def targets(data, build, campaigns):
+    """The performance targets: measured, target, ratio, met or missed. Box2D
+    comes from bench/peers/run_peers.sh's output in BUILD/peers (same machine;
+    run it in the same session), the campaigns' wall times from
+    --campaign-seconds LITERAL CALIBRATED (measured by `make run`)."""
+    step = medians(data["bench_step"]) if data.get("bench_step") else {}
+    narrow = medians(data["bench_narrow"]) if data.get("bench_narrow") else {}
+    scal = medians(data["bench_scaling"]) if data.get("bench_scaling") else {}
+    rows = []
+
+    def add(name, measured, target, higher=True, unit=""):
+        if measured is None:
+            rows.append((name, "not measured", f"{fmt(target)}{unit}", "", "missing"))
+            return
+        ratio = measured / target if higher else target / measured
+        rows.append((name, f"{fmt(measured)}{unit}", f"{'>=' if higher else '<='} {fmt(target)}{unit}",
+                     f"{ratio:.2f}", "met" if ratio >= 1.0 else "missed"))
+
+    def get(rows_, key, field):
+        b = rows_.get(key)
+        return None if b is None or b.get("error_occurred") else b.get(field)
+
+    pile1 = get(step, "BM_step_pile1500/1/0", "body_steps_per_s")
+    add("full step, 1500-polygon pile, 1 thread (body-steps/s)", pile1, 1.3e7)
+    box = os.path.join(build, "peers", "box2d.txt")
+    if pile1 and os.path.exists(box):
+        sys.path.insert(0, os.path.join(os.path.dirname(__file__), "peers"))
+        import peers_table
+        ref = peers_table.box2d_rows(box)
+        r = ref[min(ref, key=lambda d: abs(float(d) - 1.0 / 60.0))]
+        add("  same, against Box2D 2.4.1 (ratio, wall)", pile1 / r["wall"], 20.0)
+    else:
+        add("  same, against Box2D 2.4.1 (ratio; run bench/peers/run_peers.sh first)", None, 20.0)
+    add("full step, series-B bonded assembly, 1 thread (body-steps/s)",
+        get(step, "BM_step_bonded1500/1", "body_steps_per_s"), 1.0e7)
+    n512 = get(step, "BM_narrow_in_step_pile1500/3", "items_per_second")
+    n2 = get(step, "BM_narrow_in_step_pile1500/2", "items_per_second")
+    add("narrow phase in the step, pile, AVX-512 (pairs/s)", n512, 4.5e7)
+    add("narrow phase in the step, pile, AVX2 (pairs/s)", n2, 0.6 * 4.5e7)
+    add("narrow phase alone (no reuse), pile, AVX-512 (pairs/s)", get(narrow, "BM_kernel/pile1500_avx512",
+                                                                     "items_per_second"), 4.5e7)
+    lit, cal = campaigns if campaigns else (None, None)
+    add("literal campaign, 2 cores (s)", lit, 90.0, higher=False)
+    add("calibrated campaign, 2 cores (s)", cal, 300.0, higher=False)
+    t1 = get(scal, "BM_step_threads/100000/1", "real_time")
+    t2 = get(scal, "BM_step_threads/100000/2", "real_time")
+    add("2 threads on 1e5 bodies (speed-up)", t1 / t2 if t1 and t2 else None, 1.8)
+    p1 = get(step, "BM_step_pile1500/1/0", "real_time")
+    p2 = get(step, "BM_step_pile1500/2/0", "real_time")
+    add("2 threads on the 1500-body pile (speed-up)", p1 / p2 if p1 and p2 else None, 1.5)
+    pts = sorted((b["N"], b["ns_per_body_step"]) for k, b in scal.items() if k.startswith("BM_step_N/"))
+    if len(pts) >= 2:
+        xs = [math.log10(n) for n, _ in pts]
+        ys = [math.log10(n * t) for n, t in pts]
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        add("per-body-step cost 1e3..1e6 (log-log slope)", slope, 1.05, higher=False)
+        big = max(scal.values(), key=lambda b: b.get("N", 0))
+        add("state per body (B)", big.get("body_bytes_per_body"), 400.0, higher=False)
+    print("| target | measured | goal | ratio | status |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        print("| " + " | ".join(r) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build", nargs="?", default="build")
     ap.add_argument("--out")
     ap.add_argument("--reuse", action="store_true")
     ap.add_argument("--plot", default=os.path.join(os.path.dirname(__file__), "..", "docs", "scaling.png"))
+    ap.add_argument("--campaign-seconds", nargs=2, type=float, metavar=("LITERAL", "CALIBRATED"),
+                    help="wall times of `breccia run --literal` and `breccia run`, for the targets table")
     args = ap.parse_args()
     out = args.out or os.path.join(args.build, "bench-report")
     os.makedirs(out, exist_ok=True)
@@ -168,6 +236,8 @@ def main():
     if data["bench_determinism"]:
         print("\n### Determinism cost\n")
         simple(data["bench_determinism"], "benchmark")
+    print("\n### Targets\n")
+    targets(data, args.build, args.campaign_seconds)
 
 
 if __name__ == "__main__":
