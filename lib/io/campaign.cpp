@@ -274,23 +274,10 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
       }
   std::vector<TestResult> results(jobs.size());
   fs::create_directories(opt.out_dir);
-  // Longest first (bodies / dt; a bonded grain is ~(k_min + k_max) / 2
-  // sub-particles), so that no worker is left alone with a long test at the
-  // end. Results keep the campaign's order.
-  std::vector<std::size_t> order(jobs.size());
-  std::vector<double> cost(jobs.size());
-  for (std::size_t k = 0; k < jobs.size(); ++k) {
-    const BiaxialSpec spec = sc.test_spec(jobs[k]->series, jobs[k]->sigma3, jobs[k]->seed);
-    const double per_grain = spec.breakage.enabled ? 0.5 * (spec.breakage.k_min + spec.breakage.k_max) : 1.0;
-    cost[k] = spec.generation.count * per_grain / spec.step.dt;
-    order[k] = k;
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
   std::atomic<std::size_t> next{0};
   const int nthreads = std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
   auto worker = [&] {
-    for (std::size_t q; (q = next++) < jobs.size();) {
-      const std::size_t k = order[q];
+    for (std::size_t k; (k = next++) < jobs.size();) {
       Job& j = *jobs[k];
       const BiaxialSpec spec = sc.test_spec(j.series, j.sigma3, j.seed);
       const std::string name = spec.name;
