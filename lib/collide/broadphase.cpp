@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include "state/contacts.hpp"
+#include "state/parallel.hpp"
 
 namespace breccia {
 
@@ -49,9 +50,7 @@ void rebuild_broadphase(BroadPhase& bp, const Bodies& b, double skin, int thread
   // order gives the same sorted list for any thread count.
   const int nt = std::max(1, threads);
   std::vector<std::vector<std::uint64_t>> part(nt);
-#pragma omp parallel num_threads(nt) if (n > 4096)
-  {
-    const int t = omp_get_thread_num(), tn = omp_get_num_threads();
+  parallel_region(nt, n > 4096, [&](int t, int tn) {
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
     auto& out = part[t];
     std::vector<std::int32_t> mine;
@@ -72,7 +71,7 @@ void rebuild_broadphase(BroadPhase& bp, const Bodies& b, double skin, int thread
       std::sort(mine.begin(), mine.end());
       for (const auto j : mine) out.push_back(pair_key(static_cast<std::int32_t>(i), j));
     }
-  }
+  });
   for (auto& p : part) bp.pairs.insert(bp.pairs.end(), p.begin(), p.end());
 }
 
@@ -83,13 +82,10 @@ bool update_broadphase(BroadPhase& bp, const Bodies& b, double skin, int threads
     // on each other then still cannot have skipped the skin between them.
     const double lim2 = 0.25 * skin * skin;
     const auto n = static_cast<std::int64_t>(b.size());
-    int moved = 0;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : moved) if (n > 4096)
-    for (std::int64_t i = 0; i < n; ++i) {
+    need = parallel_any(n, threads, 4096, [&](std::int64_t i) {
       const double dx = b.x[i] - bp.ref_x[i], dy = b.y[i] - bp.ref_y[i];
-      if (dx * dx + dy * dy > lim2) moved = 1;
-    }
-    need = moved != 0;
+      return dx * dx + dy * dy > lim2;
+    });
   }
   if (need) rebuild_broadphase(bp, b, skin, threads);
   return need;

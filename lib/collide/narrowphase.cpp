@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include "collide/narrow_kernel.hpp"
+#include "state/parallel.hpp"
 
 namespace breccia {
 
@@ -300,20 +301,17 @@ bool stage_bodies(std::vector<PairBody>& pb, const NarrowCache* c, const Bodies&
   pb.resize(b.size());
   PairBody* out = pb.data();
   const double *x = b.x.data(), *y = b.y.data(), *r = b.radius.data(), *qc = b.qc.data(), *qs = b.qs.data();
-  int turned = 0;
   if (!c) {
     for (std::int64_t i = 0; i < n; ++i) out[i] = {x[i], y[i], r[i], 0.0, 0.0};
     return true;
   }
   const double *rx = c->rx.data(), *ry = c->ry.data(), *rqc = c->rqc.data(), *rqs = c->rqs.data();
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : turned) if (n > 4096)
-  for (std::int64_t i = 0; i < n; ++i) {
+  return !parallel_any(n, threads, 4096, [&](std::int64_t i) {
     const double dtr = std::fabs(x[i] - rx[i]) + std::fabs(y[i] - ry[i]);
     const double drot = std::fabs(qc[i] - rqc[i]) + std::fabs(qs[i] - rqs[i]);
     out[i] = {x[i], y[i], r[i], dtr + drot * r[i], drot};
-    if (!(drot < 0.05)) turned = 1;
-  }
-  return turned == 0;
+    return !(drot < 0.05);
+  });
 }
 
 // Each thread takes a contiguous range of the candidates, drops bonded pairs
@@ -351,11 +349,12 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
   const std::uint64_t* key = pairs.data();
   std::uint32_t* ccap = cache ? cache->cap.data() : nullptr;
   const double* cmargin = cache ? cache->margin.data() : nullptr;
-  std::int64_t classified = 0, reused = 0;
-#pragma omp parallel num_threads(nt) if (n > 1024) reduction(+ : classified, reused)
-  {
+  static thread_local std::vector<std::int64_t> t_counts;  // classified, reused per thread (summed below)
+  t_counts.assign(2 * static_cast<std::size_t>(nt), 0);
+  std::int64_t* counts = t_counts.data();
+  parallel_region(nt, n > 1024, [&](int t, int tn) {
     static thread_local NarrowScratch s;
-    const int t = omp_get_thread_num(), tn = omp_get_num_threads();
+    std::int64_t reused = 0;
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
     s.clear();
     s.reserve(static_cast<std::size_t>(hi - lo));
@@ -378,9 +377,15 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
       }
       s.push(i, j, k, 0, true);
     }
-    classified += static_cast<std::int64_t>(s.stale.size());
+    counts[2 * t] = static_cast<std::int64_t>(s.stale.size());
+    counts[2 * t + 1] = reused;
     classify_stale(kb, kern, s, cache, pb);
     run_pairs(b, kb, kern, s, energy, out, nullptr, nullptr);
+  });
+  std::int64_t classified = 0, reused = 0;
+  for (int t = 0; t < nt; ++t) {
+    classified += counts[2 * t];
+    reused += counts[2 * t + 1];
   }
   if (cache) {
     cache->renew = reused > 0 && 4 * classified > classified + reused;

@@ -4,6 +4,7 @@
 
 #include "geom/polygon.hpp"
 #include "geom/trig.hpp"
+#include "state/parallel.hpp"
 
 namespace breccia {
 
@@ -42,13 +43,12 @@ std::int32_t Bodies::add(std::span<const Vec2> lv, double m, double inertia_kgm2
 
 void Bodies::transform_vertices(int threads) {
   const auto n = static_cast<std::int64_t>(size());
-#pragma omp parallel for schedule(static) num_threads(threads) if (n > 2048)
-  for (std::int64_t i = 0; i < n; ++i) {
+  parallel_for(n, threads, 2048, [&](std::int64_t i) {
     const Rot q{qc[i], qs[i]};
     const Vec2 c{x[i], y[i]};
     const std::int32_t b = vbegin[i], e = b + vcount[i];
     for (std::int32_t k = b; k < e; ++k) world[k] = c + rotate(q, local[k]);
-  }
+  });
 }
 
 }  // namespace breccia

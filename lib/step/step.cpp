@@ -14,6 +14,7 @@
 #include "force/bond_law.hpp"
 #include "force/contact_law.hpp"
 #include "geom/polygon.hpp"
+#include "state/parallel.hpp"
 #include "step/walls.hpp"
 #include "step/world.hpp"
 
@@ -78,9 +79,7 @@ void merge_contacts(World& w) {
   first.assign(static_cast<std::size_t>(nt) + 1, 0);
   std::vector<std::uint8_t>& kept = w.scratch.merge_kept;  // per thread: every contact was there before
   kept.assign(static_cast<std::size_t>(nt), 1);
-#pragma omp parallel num_threads(nt) if (nt > 1)
-  {
-    const int t = omp_get_thread_num(), tn = omp_get_num_threads();
+  parallel_region(nt, nt > 1, [&](int t, int tn) {
     const i64 lo = np * t / tn, hi = np * (t + 1) / tn;
     std::size_t cnt = 0;
     for (i64 k = lo; k < hi; ++k) cnt += g.hit[k];
@@ -113,7 +112,7 @@ void merge_contacts(World& w) {
       nc.depth[m] = g.depth[k];
       ++m;
     }
-  }
+  });
   // The same pairs as last step (none new, none gone): the per-body lists of
   // the gather still hold.
   bool same = nc.size() == old.size() && w.scratch.body_start.size() == w.bodies.size() + 1;
@@ -135,8 +134,7 @@ void contact_forces(World& w) {
   const auto n = static_cast<i64>(c.size());
   t_depth_rel.resize(c.size());
   double* rel = t_depth_rel.data();
-#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
-  for (i64 k = 0; k < n; ++k) {
+  parallel_for(n, w.config.threads, 1024, [&](i64 k) {
     const std::int32_t i = c.i[k], j = c.j[k];
     rel[k] = c.depth[k] / equivalent_diameter(std::min(b.area[i], b.area[j]));  // for overlap_stats
     const PairMaterial pm = combine(w.materials[b.material[i]], w.materials[b.material[j]]);
@@ -149,7 +147,7 @@ void contact_forces(World& w) {
     const ContactForce f = contact_force(pm.kn, pm.ks, pm.mu, c.depth[k], vt, c.ft[k], dt);
     c.fn[k] = f.fn;
     c.ft[k] = f.ft;
-  }
+  });
 }
 
 // ---- stage: wall contacts and forces -----------------------------------------
@@ -171,8 +169,7 @@ void wall_contacts(World& w) {
   s.gnx.resize(n * nw);
   s.gny.resize(n * nw);
   s.gdepth.resize(n * nw);
-#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
-  for (i64 i = 0; i < n; ++i) {
+  parallel_for(n, w.config.threads, 1024, [&](i64 i) {
     for (i64 q = 0; q < nw; ++q) {
       const Wall& wl = w.walls[q];
       const double d = dot(wl.normal, Vec2{b.x[i], b.y[i]}) - wl.offset;
@@ -191,7 +188,7 @@ void wall_contacts(World& w) {
       s.gny[slot] = g.normal.y;
       s.gdepth[slot] = g.depth;
     }
-  }
+  });
   std::size_t count = 0;
   for (const auto h : s.hit) count += h;
   nc.resize(count);
@@ -251,9 +248,8 @@ void bond_forces(World& w) {
   s.bm.assign(nb, 0.0);
   std::vector<std::uint8_t>& fail = s.bond_fail;
   fail.assign(nb, 0);
-#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (nb > 1024)
-  for (i64 k = 0; k < nb; ++k) {
-    if (!bd.intact(k)) continue;
+  parallel_for(nb, w.config.threads, 1024, [&](i64 k) {
+    if (!bd.intact(k)) return;
     const std::int32_t i = bd.i[k], j = bd.j[k];
     const Rot qi{b.qc[i], b.qs[i]}, qj{b.qc[j], b.qs[j]};
     const Vec2 mi = Vec2{b.x[i], b.y[i]} + rotate(qi, {bd.aix[k], bd.aiy[k]});
@@ -268,14 +264,14 @@ void bond_forces(World& w) {
     const BreakMode mode = bond_failure(st, w.bond_strengths[bd.strength[k]]);
     if (mode != BreakMode::none) {
       fail[k] = static_cast<std::uint8_t>(mode);
-      continue;  // a failing bond carries nothing from this step on
+      return;  // a failing bond carries nothing from this step on
     }
     s.bfx[k] = f.force_on_i.x;
     s.bfy[k] = f.force_on_i.y;
     s.bpx[k] = f.point.x;
     s.bpy[k] = f.point.y;
     s.bm[k] = f.moment_on_i;
-  }
+  });
   // Events in bond order, whatever the thread count.
   i64 broke = 0;
   for (i64 k = 0; k < nb; ++k) {
@@ -365,8 +361,7 @@ void gather_and_integrate(World& w) {
   const Vec2 g = w.config.gravity;
   const Bonds& bd = w.bonds;
   const Integrator advance(w.config);
-#pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
-  for (i64 i = 0; i < n; ++i) {
+  parallel_for(n, w.config.threads, 1024, [&](i64 i) {
     const Vec2 xi{b.x[i], b.y[i]};
     double fx = 0.0, fy = 0.0, tq = 0.0;
     for (std::int32_t e = s.body_start[i]; e < s.body_start[i + 1]; ++e) {
@@ -408,7 +403,7 @@ void gather_and_integrate(World& w) {
     b.fy[i] = fy;
     b.tq[i] = tq;
     advance(b, i);
-  }
+  });
 }
 
 // A diverging run must stop with a clear message, not feed NaN to the next
