@@ -36,6 +36,22 @@ void material_ok(const World& w, std::int32_t m) {
   id_ok(m, static_cast<std::int64_t>(w.materials.size()), "material id");
 }
 
+/// A valid polygon whose mass, moment of inertia and their inverses are
+/// ordinary (normal, finite) numbers: a tiny area times a tiny density
+/// underflows to a subnormal mass whose inverse is infinite.
+void body_ok(const World& w, const std::vector<Vec2>& v, std::int32_t material, const std::string& name) {
+  const std::string err = validate_polygon(v);
+  if (!err.empty()) fail(BRC_INVALID_ARGUMENT, name + ": invalid polygon: " + err);
+  const MassProps mp = mass_properties(v);
+  const double rho = w.materials[static_cast<std::size_t>(material)].density;
+  const double m = rho * mp.area, j = rho * mp.polar_moment;
+  if (!std::isnormal(mp.area) || !std::isnormal(m) || !std::isnormal(j) || !std::isfinite(1.0 / m) ||
+      !std::isfinite(1.0 / j))
+    fail(BRC_INVALID_ARGUMENT, name + ": area " + num(mp.area) + " m^2 with density " + num(rho) +
+                                   " kg/m^3 gives mass " + num(m) + " kg and moment of inertia " + num(j) +
+                                   " kg m^2, outside the range of ordinary doubles");
+}
+
 struct BaseSpec {
   std::int32_t material;
   BondSpec bond;
@@ -137,6 +153,7 @@ brc_status brc_world_add_polygon(brc_world* world, const double* xy, int32_t ver
     vertex_count_ok(vertex_count, "vertex_count");
     material_ok(h->world(), material);
     const std::vector<Vec2> v = read_vertices(xy, 0, vertex_count, "xy");
+    body_ok(h->world(), v, material, "xy");
     *out_body = add_polygon_body(h->world(), v, material);
     journal(h, Call(api).array(xy, 2 * static_cast<std::int64_t>(vertex_count)).i32(vertex_count).i32(material),
             true);
@@ -158,8 +175,7 @@ brc_status brc_world_add_base_particle(brc_world* world, const double* xy, int32
     if (def->pieces < 1 || def->pieces > 64)
       fail(BRC_INVALID_ARGUMENT, "def.pieces must be in 1..64 (got " + std::to_string(def->pieces) + ")");
     const std::vector<Vec2> base = read_vertices(xy, 0, vertex_count, "xy");
-    const std::string err = validate_polygon(base);
-    if (!err.empty()) fail(BRC_INVALID_ARGUMENT, "invalid polygon: " + err);
+    body_ok(h->world(), base, spec.material, "xy");
     std::vector<std::vector<Vec2>> parts;
     Rng rng{def->seed, 0};
     if (def->split == BRC_SPLIT_NONE || def->pieces == 1)
@@ -168,6 +184,7 @@ brc_status brc_world_add_base_particle(brc_world* world, const double* xy, int32
       parts = split_voronoi(base, def->pieces, rng);
     else
       parts = split_chords(base, def->pieces, rng);
+    for (std::size_t k = 0; k < parts.size(); ++k) body_ok(h->world(), parts[k], spec.material, "part " + std::to_string(k));
     const std::int32_t first = add_base_particle(h->world(), parts, spec.material, spec.bond);
     set_outputs(h->world(), first, out_first_body, out_body_count);
     Call c(api);
@@ -198,6 +215,7 @@ brc_status brc_world_add_base_particle_parts(brc_world* world, const double* xy,
         fail(BRC_INVALID_ARGUMENT, "part " + std::to_string(k) + " has " + std::to_string(n) +
                                        " vertices (part_offsets must increase by 3..16)");
       parts[static_cast<std::size_t>(k)] = read_vertices(xy, a, n, "xy");
+      body_ok(h->world(), parts[static_cast<std::size_t>(k)], spec.material, "part " + std::to_string(k));
     }
     const std::int32_t first = add_base_particle(h->world(), parts, spec.material, spec.bond);
     set_outputs(h->world(), first, out_first_body, out_body_count);
@@ -348,12 +366,13 @@ brc_status brc_world_step(brc_world* world, int64_t steps) {
   return guarded(api, [&] {
     brc_world* h = live(world);
     if (steps < 0) fail(BRC_INVALID_ARGUMENT, "steps must be >= 0 (got " + std::to_string(steps) + ")");
+    refuse_if_failed(h, "step");
     if (h->refuse_unsafe_dt && !h->dt_checked) {
       const TimeStepCheck c = check_time_step(h->world());
       if (c.unsafe) fail(BRC_STATE_ERROR, c.message);
       h->dt_checked = true;
     }
-    step_recorded(h, steps);
+    step_or_mark_failed(h, [&] { step_recorded(h, steps); });
   });
 }
 

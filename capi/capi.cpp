@@ -91,16 +91,29 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
+// Physical inputs are ordinary numbers: a magnitude beyond 1e100, or a
+// positive quantity (a density, a stiffness, dt) below 1e-100, is a mistake
+// that would overflow or underflow in the first products the step forms.
+constexpr double kAbsurdMagnitude = 1e100;
+void magnitude_ok(double v, const char* name, bool positive = false) {
+  const double a = std::fabs(v);
+  if (a > kAbsurdMagnitude || (positive && a < 1.0 / kAbsurdMagnitude))
+    fail(BRC_INVALID_ARGUMENT, std::string(name) + " = " + num(v) + " is outside the accepted magnitudes (" +
+                                   (positive ? "1e-100 to 1e100)" : "at most 1e100)"));
+}
 void finite(double v, const char* name) {
   if (!std::isfinite(v)) fail(BRC_INVALID_ARGUMENT, std::string(name) + " must be finite (got " + num(v) + ")");
+  magnitude_ok(v, name);
 }
 void positive(double v, const char* name) {
   if (!std::isfinite(v) || v <= 0.0)
     fail(BRC_INVALID_ARGUMENT, std::string(name) + " must be finite and > 0 (got " + num(v) + ")");
+  magnitude_ok(v, name, true);
 }
 void nonnegative(double v, const char* name) {
   if (!std::isfinite(v) || v < 0.0)
     fail(BRC_INVALID_ARGUMENT, std::string(name) + " must be finite and >= 0 (got " + num(v) + ")");
+  magnitude_ok(v, name);
 }
 void capacity_ok(std::int32_t capacity, const char* name) {
   if (capacity < 0)
@@ -132,6 +145,12 @@ StepConfig to_step_config(const brc_config& c) {
   finite(c.gravity_x, "config.gravity_x (m/s^2)");
   finite(c.gravity_y, "config.gravity_y (m/s^2)");
   nonnegative(c.skin, "config.skin (m)");
+  // A step longer than a second or gravity beyond 1e6 m/s^2 (1e5 g) is no
+  // granular simulation; both would also overflow positions within a step.
+  if (c.dt > 1.0) fail(BRC_INVALID_ARGUMENT, "config.dt (s) must be <= 1 s (got " + num(c.dt) + ")");
+  if (std::hypot(c.gravity_x, c.gravity_y) > 1e6)
+    fail(BRC_INVALID_ARGUMENT, "config.gravity (m/s^2) must have magnitude <= 1e6 (got " + num(c.gravity_x) +
+                                   ", " + num(c.gravity_y) + ")");
   if (!std::isfinite(c.dt_safety) || c.dt_safety <= 0.0 || c.dt_safety > 1.0)
     fail(BRC_INVALID_ARGUMENT, "config.dt_safety must be in (0, 1] (got " + num(c.dt_safety) + ")");
   if (c.contact_law != BRC_LAW_AREA_DEPTH && c.contact_law != BRC_LAW_ENERGY_CONSERVING)

@@ -46,6 +46,7 @@ void install_world(brc_world* h, World&& w, const std::string& blob) {
   if (blob.empty()) {
     h->w = std::move(w);
     h->test.reset();
+    h->failed.clear();
     return;
   }
   ProtocolImage p = decode_protocol(blob);  // throws FileError before anything changes
@@ -71,6 +72,7 @@ void install_world(brc_world* h, World&& w, const std::string& blob) {
   h->shear = p.shear;
   h->w = World{};
   h->dt_checked = false;
+  h->failed.clear();
 }
 
 }  // namespace breccia::capi
@@ -82,6 +84,7 @@ brc_status brc_world_save_checkpoint(const brc_world* world, const char* path) {
   return guarded(api, [&] {
     const brc_world* h = live(world);
     const std::string p = path_arg(path);
+    refuse_if_failed(h, "save a checkpoint");
     save_checkpoint(p, h->world(), protocol_blob(h));
   });
 }
@@ -109,6 +112,7 @@ brc_status brc_world_save_checkpoint_buffer(const brc_world* world, uint8_t* buf
     const brc_world* h = live(world);
     need(size, "size");
     if (capacity < 0) fail(BRC_INVALID_ARGUMENT, "capacity must be >= 0 (got " + std::to_string(capacity) + ")");
+    refuse_if_failed(h, "save a checkpoint");
     const std::vector<std::uint8_t> image = encode_checkpoint(h->world(), protocol_blob(h));
     *size = static_cast<int64_t>(image.size());
     if (!buffer) return;

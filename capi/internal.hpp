@@ -4,6 +4,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <new>
 #include <stdexcept>
@@ -32,6 +33,9 @@ struct brc_world {
   breccia::capi::RecorderPtr recorder;  // set while a run record is open
   std::int64_t record_hash_every = 0, record_checkpoint_every = 0;
   bool replaying = false;  // calls made by brc_replay are not journalled again
+  // Why a step failed part-way (a diverged state), or empty. A failed world
+  // can be read but not stepped or saved, until a checkpoint replaces it.
+  std::string failed;
 
   bool is_protocol() const { return test != nullptr; }
   std::string recorder_path() const;
@@ -120,6 +124,12 @@ void close_record(Recorder& r);
 
 /// Re-executes a journalled call on `w` (brc_replay's apply callback).
 void apply_journalled_call(breccia::World& w, const breccia::CallChunk& call);
+
+/// ApiError(BRC_STATE_ERROR) when h is marked failed; `what` names the refused action.
+void refuse_if_failed(const brc_world* h, const char* what);
+/// Runs a stepping body; if it throws, marks h failed (the steps it made
+/// cannot be undone) and reports BRC_STATE_ERROR naming the cause.
+void step_or_mark_failed(brc_world* h, const std::function<void()>& body);
 
 /// Steps the world; while a run record is open, in segments so that the record
 /// gets its state hashes and checkpoints at their steps (journal.cpp).

@@ -40,6 +40,25 @@ void journal(brc_world* h, const Call& call, bool affects_dt) {
   write_or_stop(h, [&](RecordWriter& r) { r.record_call(h->world().step, call.name, as_string(call.args)); });
 }
 
+void refuse_if_failed(const brc_world* h, const char* what) {
+  if (!h->failed.empty())
+    fail(BRC_STATE_ERROR, std::string("cannot ") + what + ": the world failed (" + h->failed +
+                              "); load a checkpoint or destroy it");
+}
+
+void step_or_mark_failed(brc_world* h, const std::function<void()>& body) {
+  refuse_if_failed(h, "step");
+  try {
+    body();
+  } catch (const ApiError&) {
+    throw;  // refused before stepping: nothing changed
+  } catch (const std::exception& e) {
+    h->failed = e.what();
+    fail(BRC_STATE_ERROR, std::string(e.what()) + "; the world is marked failed (it can be read, not stepped or "
+                                                  "saved)");
+  }
+}
+
 void step_recorded(brc_world* h, std::int64_t steps) {
   World& w = h->world();
   if (h->test) {  // never recorded (brc_record_start refuses protocol worlds)

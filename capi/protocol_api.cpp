@@ -105,11 +105,9 @@ brc_status brc_scenario_load_file(const char* path, brc_scenario** out_scenario)
     *out_scenario = nullptr;
     need(path, "path");
     if (path[0] == '\0') fail(BRC_INVALID_ARGUMENT, "path is empty");
-    std::ifstream f(path, std::ios::binary);
-    if (!f) fail(BRC_FILE_ERROR, std::string(path) + ": cannot open the scenario file");
-    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (f.bad()) fail(BRC_FILE_ERROR, std::string(path) + ": read error");
-    publish(parse_or_fail(text, path), out_scenario);
+    // FileError (BRC_FILE_ERROR) for a directory, a device, a fifo or a file
+    // over kMaxScenarioBytes: refused before reading it.
+    publish(parse_or_fail(read_scenario_text(path), path), out_scenario);
   });
 }
 
@@ -119,7 +117,11 @@ brc_status brc_scenario_load_string(const char* toml, brc_scenario** out_scenari
     need(out_scenario, "out_scenario");
     *out_scenario = nullptr;
     need(toml, "toml");
-    publish(parse_or_fail(toml, "<string>"), out_scenario);
+    const std::size_t n = strnlen(toml, kMaxScenarioBytes + 1);
+    if (n > kMaxScenarioBytes)
+      fail(BRC_INVALID_ARGUMENT, "toml is longer than the " + std::to_string(kMaxScenarioBytes) +
+                                     " bytes a scenario may have");
+    publish(parse_or_fail(std::string(toml, n), "<string>"), out_scenario);
   });
 }
 
@@ -232,7 +234,10 @@ brc_status brc_world_run_stage(brc_world* world, int64_t max_steps, int64_t* out
       h->dt_checked = true;
     }
     std::int64_t n = 0;
-    if (h->shear || t.state().stage == Stage::compaction) n = t.run_stage(max_steps);
+    refuse_if_failed(h, "step");
+    step_or_mark_failed(h, [&] {
+      if (h->shear || t.state().stage == Stage::compaction) n = t.run_stage(max_steps);
+    });
     if (out_steps) *out_steps = n;
   });
 }

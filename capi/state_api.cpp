@@ -8,6 +8,7 @@
 #include "geom/trig.hpp"
 #include "io/state_hash.hpp"
 #include "measure/fragments.hpp"
+#include "step/contact_depth.hpp"
 #include "step/walls.hpp"
 
 using namespace breccia;
@@ -180,7 +181,10 @@ brc_status brc_world_get_contacts(const brc_world* world, int32_t capacity, int3
     copy_out(ny, c.ny);
     copy_out(px, c.px);
     copy_out(py, c.py);
-    copy_out(depth, c.depth);
+    if (depth) {
+      const World& w = h->world();
+      for (std::size_t k = 0; k < c.size(); ++k) depth[k] = contact_depth(c, w.bodies, w.config.law, k);
+    }
     copy_out(area, c.area);
   });
 }

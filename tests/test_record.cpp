@@ -248,13 +248,19 @@ TEST_CASE("a truncated record gives back every complete chunk before the cut") {
     CHECK(r.tail_error().empty() == (n == boundary));
     if (!r.tail_error().empty()) CHECK(r.tail_error().find("truncated") != std::string::npos);
   }
-  // The replay of a record cut in the middle verifies what is there.
+  // The replay of a record cut in the middle verifies what is there, and
+  // says that it is not the whole run: not "identical", but "incomplete".
   const std::size_t mid = chunks[chunks.size() / 2].offset + 40;
   const RecordReader half(std::vector<std::uint8_t>(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(mid)));
   const ReplayResult r = replay_record(half);
-  CHECK(r.identical);
+  INFO(r.summary());
+  CHECK_FALSE(r.identical);
+  CHECK(r.incomplete);
+  CHECK_FALSE(r.diverged);
+  CHECK(r.summary().find("record not closed") != std::string::npos);
   CHECK_FALSE(r.record_warning.empty());
   CHECK(r.hashes_checked > 0);
+  CHECK(r.verified_step > 0);
 }
 
 TEST_CASE("random bit flips in a record: header refused, chunks recovered up to the flipped one") {

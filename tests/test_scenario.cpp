@@ -2,7 +2,14 @@
 // allowed range; unknown keys are errors (a typo must not pass silently).
 #include <doctest/doctest.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <string>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "io/file_io.hpp"
 
 #include "io/scenario.hpp"
 
@@ -62,6 +69,28 @@ TEST_CASE("bad scenarios are rejected with a message naming file, key and range"
 
 TEST_CASE("a missing scenario file is a clear error") {
   CHECK_THROWS_WITH_AS(load_scenario("/nonexistent/x.toml"), doctest::Contains("cannot open"), ScenarioError);
+}
+
+TEST_CASE("scenario reads are bounded: devices, fifos, directories and huge files are refused unread") {
+  // /dev/zero used to be read until memory ran out, a fifo to block forever.
+  CHECK_THROWS_WITH_AS(load_scenario("/dev/zero"), doctest::Contains("not a regular file"), ScenarioError);
+  CHECK_THROWS_WITH_AS(read_scenario_text("/tmp"), doctest::Contains("not a regular file"), FileError);
+  const std::string dir = std::string(BRECCIA_BINARY_DIR) + "/test_scenario_bounds";
+  std::filesystem::create_directories(dir);
+  const std::string fifo = dir + "/fifo.toml";
+  std::filesystem::remove(fifo);
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH_AS(load_scenario(fifo), doctest::Contains("not a regular file"), ScenarioError);
+  // One byte over the cap: refused by its size, before a byte is parsed.
+  const std::string big = dir + "/big.toml";
+  {
+    std::FILE* f = std::fopen(big.c_str(), "wb");
+    REQUIRE(f);
+    REQUIRE(::ftruncate(::fileno(f), static_cast<off_t>(kMaxScenarioBytes + 1)) == 0);
+    std::fclose(f);
+  }
+  CHECK_THROWS_WITH_AS(load_scenario(big), doctest::Contains("exceeds the limit of 1048576"), ScenarioError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("calibration keys: scales applied once, B-inf from B, bad values named") {

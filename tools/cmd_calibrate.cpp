@@ -40,10 +40,7 @@ void add_calibrate(CLI::App& app, int& exit_code) {
       text = std::string(paper_scenario_toml());
       origin = "<embedded paper.toml>";
     } else {
-      std::ifstream f(o->scenario, std::ios::binary);
-      std::stringstream ss;
-      ss << f.rdbuf();
-      text = ss.str();
+      text = read_scenario_text(o->scenario);
       origin = o->scenario;
     }
     parse_scenario(text, origin);  // a bad scenario fails here, before any run

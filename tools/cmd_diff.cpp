@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "io/diff.hpp"
+#include "io/protocol_blob.hpp"
 #include "io/record.hpp"
 #include "io/state_hash.hpp"
 
@@ -28,10 +29,20 @@ void add_diff(CLI::App& app, int& exit_code) {
     std::printf("B: %s: step %lld, state hash %s\n", o->b.c_str(), static_cast<long long>(b.world.step),
                 hash_hex(b.info.state_hash).c_str());
     const WorldDiff d = diff_worlds(a.world, b.world);
-    std::fputs(format_diff(d, o->all).c_str(), stdout);
+    // The protocol state (a test's spec and stage) changes a run's future as
+    // the World does: two states are identical only if both agree.
+    const std::string proto = protocol_difference(a.protocol_blob, b.protocol_blob);
+    if (d.identical() && !proto.empty()) {
+      std::printf("arrays identical\n");
+    } else {
+      std::fputs(format_diff(d, o->all).c_str(), stdout);
+    }
     if (const ArrayDiff* f = d.first_difference())
       std::printf("first difference: %s[%lld]\n", f->name.c_str(), static_cast<long long>(f->first_index));
-    exit_code = d.identical() ? 0 : 1;
+    if (!proto.empty())
+      std::printf("protocol differs (protocol hash %s vs %s): %s\n", hash_hex(protocol_hash(a.protocol_blob)).c_str(),
+                  hash_hex(protocol_hash(b.protocol_blob)).c_str(), proto.c_str());
+    exit_code = d.identical() && proto.empty() ? 0 : 1;
   });
 }
 

@@ -99,10 +99,11 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   if (json) {
     std::printf("{\"file\": %s, \"kind\": \"checkpoint\", \"format_version\": %u, \"library_version\": %s, "
                 "\"layout_hash\": \"%s\", \"step\": %" PRId64 ", \"time\": %s, \"state_hash\": \"%s\", "
-                "\"stage\": %s, \"counts\": %s, \"sizes\": {\"file\": %" PRIu64 ", \"payload\": %" PRIu64
+                "\"protocol_hash\": %s, \"stage\": %s, \"counts\": %s, \"sizes\": {\"file\": %" PRIu64 ", \"payload\": %" PRIu64
                 ", \"compressed\": %" PRIu64 ", \"protocol_blob\": %zu}}\n",
                 json_str(path).c_str(), i.format_version, json_str(i.library_version).c_str(),
                 hex64(i.layout_hash).c_str(), i.step, json_num(i.time).c_str(), hash_hex(i.state_hash).c_str(),
+                c.protocol_blob.empty() ? "null" : json_str(hash_hex(protocol_hash(c.protocol_blob))).c_str(),
                 stage.empty() ? "null" : json_str(stage).c_str(), counts_json(n).c_str(), file_size, i.payload_size,
                 i.compressed_size, c.protocol_blob.size());
     return 0;
@@ -118,6 +119,9 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   std::printf("payload:         %" PRIu64 " bytes, %" PRIu64 " compressed (%.1fx)\n", i.payload_size,
               i.compressed_size, static_cast<double>(i.payload_size) / static_cast<double>(i.compressed_size));
   std::printf("protocol blob:   %zu bytes\n", c.protocol_blob.size());
+  // The state hash covers the World; the protocol hash the test driving it.
+  if (!c.protocol_blob.empty())
+    std::printf("protocol hash:   %s\n", hash_hex(protocol_hash(c.protocol_blob)).c_str());
   return 0;
 }
 

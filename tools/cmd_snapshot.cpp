@@ -18,6 +18,7 @@
 #include "geom/polygon.hpp"
 #include "io/file_io.hpp"
 #include "io/record.hpp"
+#include "io/safe_write.hpp"
 #include "measure/fabric.hpp"
 #include "measure/sample.hpp"
 
@@ -259,12 +260,7 @@ std::string rose_csv(const World& w, int bins) {
   return s;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw FileError(path + ": cannot write");
-}
+void write_text(const std::string& path, const std::string& text) { write_text_atomic(path, text); }
 
 }  // namespace
 
@@ -291,6 +287,8 @@ void add_snapshot(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     if (o->out.empty() && o->json.empty() && o->rose.empty())
       throw CLI::ValidationError("snapshot", "nothing to write: give -o OUT.png, --json OUT or --rose-csv OUT");
+    // Refused before any work (the script applies the same rules when it writes).
+    if (!o->out.empty()) (void)resolve_write_target(o->out);
     const LoadedCheckpoint c = load_any_state(o->file);
     exit_code = 0;
     if (!o->rose.empty()) write_text(o->rose, rose_csv(c.world, o->bins));

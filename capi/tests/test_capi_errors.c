@@ -760,6 +760,9 @@ static void test_records(void) {
   TRUE_(truncate_file(path, len - 5) == 0);
   EXPECT(BRC_OK, brc_replay(path, 0, &res));
   TRUE_(strstr(res.summary, "bad tail") != NULL);
+  /* ...but it is not the whole run: not identical, and the summary says so. */
+  TRUE_(res.identical == 0 && res.diverged == 0);
+  TRUE_(strstr(res.summary, "record not closed") != NULL);
   remove(path);
   EXPECT(BRC_OK, brc_world_destroy(w));
 }

@@ -12,6 +12,10 @@
  *    describes that failure. No C++ exception, assert or abort crosses the API.
  *  - A function that fails changes nothing (world, outputs and journal are
  *    untouched), except where its comment says otherwise.
+ *  - Real inputs must be finite and at most 1e100 in magnitude; positive
+ *    quantities (densities, stiffnesses, dt) at least 1e-100; dt at most 1 s,
+ *    |gravity| at most 1e6 m/s^2, vertex coordinates at most 1e15 m, and a
+ *    body's mass and moment of inertia must be ordinary (normal) doubles.
  *  - Units are SI: m, s, kg, N (per unit thickness: the model is 2D with unit
  *    thickness, so a "force" is N/m and a stress is N/m^2 = Pa), rad.
  *  - Ids are 0-based int32_t; reals are double; booleans are int32_t 0/1.
@@ -275,7 +279,9 @@ typedef struct brc_record_def {
 
 /** What brc_replay found. */
 typedef struct brc_replay_result {
-  int32_t identical;            /**< 1: every recorded hash and checkpoint reproduced */
+  int32_t identical;            /**< 1: every recorded hash and checkpoint of a closed record
+                                     reproduced (0 with diverged = 0 and BRC_OK: the record was
+                                     not closed; what it holds reproduced, see summary) */
   int32_t diverged;             /**< 1: a state differed (see divergent_step, array) */
   int32_t from_checkpoint;      /**< the embedded checkpoint replay started from */
   int32_t reserved;
@@ -495,8 +501,12 @@ BRC_API brc_status brc_world_check_time_step(const brc_world* world, brc_time_st
 /// critical time step and fails with BRC_STATE_ERROR (nothing stepped) if dt
 /// exceeds it. On a protocol world each step runs the test's controllers (as
 /// brc_world_run_stage does, across stage changes); a finished test does not
-/// move. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT (steps < 0);
-/// BRC_STATE_ERROR. Journalled.
+/// move. A step that fails part-way (the state diverged: a non-finite
+/// position or velocity) cannot be undone: the world stays where it failed
+/// and is marked failed, so that it can still be read, but stepping, saving
+/// and recording are refused with BRC_STATE_ERROR until a checkpoint is
+/// loaded into it. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT
+/// (steps < 0); BRC_STATE_ERROR. Journalled.
 BRC_API brc_status brc_world_step(brc_world* world, int64_t steps);
 
 /* ---- reading the state -------------------------------------------------------- */

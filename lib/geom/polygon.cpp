@@ -19,6 +19,11 @@ std::string validate_polygon(std::span<const Vec2> v) {
   for (int k = 0; k < n; ++k)
     if (!std::isfinite(v[k].x) || !std::isfinite(v[k].y))
       return "vertex " + std::to_string(k) + " is not finite";
+  // The tests below multiply lengths (the mass properties, fourth powers):
+  // coordinates beyond 1e15 m would overflow them and be misreported.
+  for (int k = 0; k < n; ++k)
+    if (std::fabs(v[k].x) > kMaxCoordinate || std::fabs(v[k].y) > kMaxCoordinate)
+      return "vertex " + std::to_string(k) + " is out of range (|coordinate| > 1e15 m)";
   double scale = 0.0;
   for (int k = 0; k < n; ++k) scale = std::fmax(scale, length(v[k] - v[0]));
   if (!(scale > 0.0)) return "polygon has zero extent";

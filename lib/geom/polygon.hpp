@@ -8,6 +8,9 @@
 
 namespace breccia {
 
+/// Largest accepted |vertex coordinate|, m.
+inline constexpr double kMaxCoordinate = 1e15;
+
 inline constexpr int kMinVertices = 3;
 inline constexpr int kMaxVertices = 16;
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <xxhash.h>
 
+#include "io/safe_write.hpp"
 #include "io/state_hash.hpp"
 
 namespace fs = std::filesystem;
@@ -209,13 +210,7 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
                     {"response_deg", e.response}, {"reused", e.reused}, {"tests", t}});
     }
     j["evaluations"] = ev;
-    const std::string tmp = json_path + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << j.dump(2) << "\n";
-      if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
-    }
-    fs::rename(tmp, json_path);
+    write_text_atomic(json_path, j.dump(2) + "\n");
   };
 
   for (const CalibrationStage& stage : stages) {
@@ -330,11 +325,9 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
   }
   rep.scenario_text = text;
   const std::string ready = opt.out_dir + "/calibrated.toml";
-  std::ofstream f(ready);
-  f << "# Written by `breccia calibrate` from " << origin << (quick ? " (--quick)" : "")
-    << ": the fitted values are in place; calibration.json beside it has every run it made.\n"
-    << text;
-  if (!f.flush()) throw std::runtime_error("cannot write " + ready);
+  write_text_atomic(ready, "# Written by `breccia calibrate` from " + origin + (quick ? " (--quick)" : "") +
+                               ": the fitted values are in place; calibration.json beside it has every run it "
+                               "made.\n" + text);
   write_json();
   return rep;
 }

@@ -17,6 +17,7 @@
 #include "io/protocol_blob.hpp"
 #include "io/protocol_calls.hpp"
 #include "io/record.hpp"
+#include "io/safe_write.hpp"
 #include "io/state_hash.hpp"
 #include "io/table3.hpp"
 #include "measure/fragments.hpp"
@@ -41,7 +42,7 @@ GradingCurve fragment_grading(const World& w, std::span<const double> sieves) {
 }
 
 void write_breaks(const World& w, const std::string& path) {
-  std::ofstream f(path);
+  AtomicFile f(path);
   f << "step,time_s,bond,base,body_i,body_j,mode,sigma_tension_pa,sigma_compression_pa,tau_pa,sigma_n_pa\n";
   static const char* mode[] = {"none", "tension", "compression", "shear"};
   char buf[512];
@@ -51,6 +52,7 @@ void write_breaks(const World& w, const std::string& path) {
                   e.sigma_compression, e.tau, e.sigma_n);
     f << buf;
   }
+  f.commit();
 }
 
 // JSON numbers cannot be NaN or infinite: those are written as null.
@@ -97,9 +99,7 @@ void write_summary(const TestResult& r, const std::string& path) {
   j["state_hash"] = r.state_hash;
   j["warning"] = r.warning;
   j["error"] = r.error;
-  std::ofstream f(path);
-  f << j.dump(2) << "\n";
-  if (!f.flush()) throw std::runtime_error("cannot write " + path);
+  write_text_atomic(path, j.dump(2) + "\n");
 }
 
 }  // namespace
@@ -136,7 +136,9 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   World& w = test.world();
   r.bodies = static_cast<int>(w.bodies.size());
   r.bonds = static_cast<int>(w.bonds.size());
-  std::ofstream curves(dir + "/curves.csv");
+  // Whole or not at all (io/safe_write.hpp): a test that fails leaves no
+  // curves.csv that looks like a finished one.
+  AtomicFile curves(dir + "/curves.csv");
   curves << sample_csv_header() << "\n";
   // Every 0.1 % of axial strain in shear; every 500 steps in compaction.
   const std::int64_t shear_every =
@@ -227,7 +229,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     r.particles_broken_pct = smp.particles_broken_pct;
     r.max_overlap_rel = smp.max_overlap_rel;
   }
-  curves.close();
+  curves.commit();
   const GradingCurve after = fragment_grading(w, sieves);
   r.marsal_bg = marsal_bg(before, after);
   r.hardin_br = hardin_br(before, after, sieves.front() * 1.0001);

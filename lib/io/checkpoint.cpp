@@ -146,6 +146,15 @@ std::string validate_world(const World& w) {
   if (w.config.threads < 0 || w.config.threads > 4096) return "config.threads out of range [0, 4096]";
   if (!std::isfinite(w.config.dt) || !(w.config.dt > 0.0)) return "config.dt must be finite and > 0";
   if (w.step < 0) return "step is negative";
+  // A non-finite number anywhere in the state is a diverged or corrupt run:
+  // it is never written, and never read back as a valid state.
+  for (const ArrayView& v : state_arrays(w).arrays) {
+    if (v.type != ElemType::f64) continue;
+    const auto* x = static_cast<const double*>(v.data);
+    for (std::size_t k = 0; k < v.count; ++k)
+      if (!std::isfinite(x[k]))
+        return std::string(v.name) + at(k) + " is not finite (" + std::to_string(x[k]) + "): a diverged state";
+  }
   return {};
 }
 

@@ -8,21 +8,20 @@
 #include <system_error>
 
 #include "io/file_io.hpp"
+#include "io/safe_write.hpp"
+#include "step/contact_depth.hpp"
 
 namespace breccia {
 
 namespace {
 
-/// Buffered CSV writer; to_chars is locale-independent and round-trips.
+/// Buffered CSV writer; to_chars is locale-independent and round-trips. The
+/// file appears whole at close() or not at all (io/safe_write.hpp).
 class Csv {
  public:
-  Csv(const std::string& path, const char* header) : path_(path), f_(std::fopen(path.c_str(), "w")) {
-    if (!f_) throw FileError(path + ": cannot create: " + std::strerror(errno));
+  Csv(const std::string& path, const char* header) : f_(path) {
     line_ = header;
     end_row();
-  }
-  ~Csv() {
-    if (f_) std::fclose(f_);
   }
   Csv& operator<<(double v) {
     sep();
@@ -44,24 +43,18 @@ class Csv {
   }
   void end_row() {
     line_ += '\n';
-    if (std::fwrite(line_.data(), 1, line_.size(), f_) != line_.size())
-      throw FileError(path_ + ": write failed: " + std::strerror(errno));
+    f_.write(line_);
     line_.clear();
     first_ = true;
   }
-  void close() {
-    const bool ok = std::fclose(f_) == 0;
-    f_ = nullptr;
-    if (!ok) throw FileError(path_ + ": close failed: " + std::strerror(errno));
-  }
+  void close() { f_.commit(); }
 
  private:
   void sep() {
     if (!first_) line_ += ',';
     first_ = false;
   }
-  std::string path_;
-  std::FILE* f_;
+  AtomicFile f_;
   std::string line_;
   bool first_ = true;
 };
@@ -100,8 +93,8 @@ std::vector<std::string> export_csv(const World& w, const std::string& dir) {
     Csv c(out.back(), "i,j,fn_N,ft_N,nx,ny,px_m,py_m,depth_m,area_m2");
     const Contacts& k = w.contacts;
     for (std::size_t m = 0; m < k.size(); ++m) {
-      c << k.i[m] << k.j[m] << k.fn[m] << k.ft[m] << k.nx[m] << k.ny[m] << k.px[m] << k.py[m] << k.depth[m]
-        << k.area[m];
+      c << k.i[m] << k.j[m] << k.fn[m] << k.ft[m] << k.nx[m] << k.ny[m] << k.px[m] << k.py[m]
+        << contact_depth(k, b, w.config.law, m) << k.area[m];
       c.end_row();
     }
     c.close();

@@ -17,6 +17,7 @@
 #include "io/file_io.hpp"
 #include "io/record.hpp"
 #include "measure/sample.hpp"
+#include "step/contact_depth.hpp"
 
 namespace breccia {
 
@@ -251,7 +252,7 @@ std::string vtp_contacts(const World& w) {
     xyz(point, {c.px[k], c.py[k]});
     fn.push_back(c.fn[k]);
     ft.push_back(c.ft[k]);
-    depth.push_back(c.depth[k]);
+    depth.push_back(contact_depth(c, b, w.config.law, k));
     bi.push_back(c.i[k]);
     bj.push_back(c.j[k]);
     kind.push_back(0);

@@ -78,7 +78,8 @@ std::string ByteReader::string(std::uint64_t n, const char* what) {
 }
 
 std::vector<std::uint8_t> read_file(const std::string& path, std::uint64_t max_bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a fifo must not wait for a writer (it is refused below).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) throw FileError(path + ": cannot open: " + errno_text());
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
@@ -111,27 +112,6 @@ void fsync_parent_dir(const std::string& path) {
   if (fd < 0) return;  // some file systems do not allow it; the rename is still atomic
   ::fsync(fd);
   ::close(fd);
-}
-
-void write_file_atomic(const std::string& path, std::span<const std::uint8_t> bytes) {
-  // Same directory as the target so that rename() is atomic (one file system);
-  // the pid keeps concurrent writers from sharing a temporary.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw FileError(tmp + ": cannot create: " + errno_text());
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0 &&
-                  ::fsync(::fileno(f)) == 0;
-  const std::string err = ok ? std::string() : errno_text();
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    throw FileError(tmp + ": write failed: " + (err.empty() ? errno_text() : err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string e = errno_text();
-    std::remove(tmp.c_str());
-    throw FileError(path + ": rename from temporary failed: " + e);
-  }
-  fsync_parent_dir(path);
 }
 
 FileKind file_kind(std::span<const std::uint8_t> bytes) {

@@ -84,9 +84,10 @@ class ByteReader {
 /// from the file system, never from the file's contents).
 std::vector<std::uint8_t> read_file(const std::string& path, std::uint64_t max_bytes = std::uint64_t{1} << 36);
 
-/// Crash-safe replace: writes `bytes` to a temporary file in the same directory,
-/// fflush, fsync, rename over `path`, fsync the directory. A crash at any moment
-/// leaves either the old file or the new one under `path`, never a partial one.
+/// Crash-safe replace (AtomicFile, io/safe_write.hpp): `bytes` go to a temporary
+/// beside the regular file `path` names (through symlinks), fsync, rename over
+/// it, fsync the directory. A crash or a full disk leaves the old file or the
+/// new one, never a partial one; a device, fifo or directory is refused.
 void write_file_atomic(const std::string& path, std::span<const std::uint8_t> bytes);
 
 /// fsync of the directory holding `path` (makes a rename or a create durable).

@@ -1,11 +1,13 @@
 #include "io/protocol_blob.hpp"
 
+#include <cstdio>
 #include <sstream>
 
 #include <cereal/archives/portable_binary.hpp>
 #include <cereal/types/string.hpp>
 
 #include "io/file_io.hpp"
+#include "io/state_hash.hpp"
 
 namespace breccia {
 namespace {
@@ -95,6 +97,67 @@ ProtocolImage decode_protocol(std::string_view blob) {
   }
   if (static_cast<std::uint8_t>(p.state.stage) > 2) throw FileError("protocol blob: bad stage");
   return p;
+}
+
+namespace {
+
+/// The part of a blob that changes the future: no name, threads or SIMD level.
+ProtocolImage canonical(ProtocolImage p) {
+  p.spec.name.clear();
+  p.spec.step.threads = 1;
+  p.spec.step.simd = SimdLevel::automatic;
+  return p;
+}
+
+std::string num_text(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+}  // namespace
+
+std::uint64_t protocol_hash(std::string_view blob) {
+  if (blob.empty()) return 0;
+  std::string canon;
+  try {
+    canon = encode_protocol(canonical(decode_protocol(blob)));
+  } catch (const FileError&) {
+    canon = std::string(blob);
+  }
+  return xxh3({reinterpret_cast<const std::uint8_t*>(canon.data()), canon.size()});
+}
+
+std::string protocol_difference(std::string_view a, std::string_view b) {
+  if (protocol_hash(a) == protocol_hash(b)) return {};
+  if (a.empty() || b.empty()) return a.empty() ? "no protocol -> a protocol" : "a protocol -> no protocol";
+  ProtocolImage pa, pb;
+  try {
+    pa = canonical(decode_protocol(a));
+    pb = canonical(decode_protocol(b));
+  } catch (const FileError& e) {
+    return std::string("a protocol blob does not decode: ") + e.what();
+  }
+  std::string out;
+  auto item = [&](const char* name, const std::string& x, const std::string& y) {
+    if (x == y) return;
+    out += (out.empty() ? "" : "; ") + std::string(name) + " " + x + " -> " + y;
+  };
+  // The fields a test is most often told apart by, then the parts as a whole.
+  item("stage", stage_name(pa.state.stage), stage_name(pb.state.stage));
+  item("stage_steps", std::to_string(pa.state.stage_steps), std::to_string(pb.state.stage_steps));
+  item("shear", pa.shear ? "yes" : "no", pb.shear ? "yes" : "no");
+  item("compaction.sigma3 (Pa)", num_text(pa.spec.compaction.sigma3), num_text(pb.spec.compaction.sigma3));
+  item("shear.strain_rate (1/s)", num_text(pa.spec.shear.strain_rate), num_text(pb.spec.shear.strain_rate));
+  item("shear.final_strain", num_text(pa.spec.shear.final_strain), num_text(pb.spec.shear.final_strain));
+  if (out.empty()) {
+    ProtocolImage sa = pa, sb = pb;
+    sa.state = sb.state = BiaxialState{};
+    sa.shear = sb.shear = true;
+    out = encode_protocol(sa) != encode_protocol(sb) ? "other fields of the test's spec"
+                                                    : "other fields of the test's controller state";
+  }
+  return out;
 }
 
 }  // namespace breccia

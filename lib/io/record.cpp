@@ -4,6 +4,7 @@
 #include <cstring>
 #include <xxhash.h>
 
+#include "io/safe_write.hpp"
 #include "io/state_arrays.hpp"
 
 #include <unistd.h>
@@ -88,8 +89,7 @@ RecordWriter::RecordWriter(const std::string& path, const World& w, std::int64_t
       last_ckpt_(w.step) {
   // Encode first: an inconsistent world fails before the file is touched.
   const auto initial = encode_checkpoint(w, protocol_blob);
-  f_ = std::fopen(path.c_str(), "wb");
-  if (!f_) throw FileError(path + ": cannot create: " + errno_text());
+  fd_ = open_stream_target(path);
   ByteWriter h;
   h.raw(kRecordMagic, 12);
   h.u32(kEndianMarker);
@@ -99,17 +99,18 @@ RecordWriter::RecordWriter(const std::string& path, const World& w, std::int64_t
   h.i64(hash_every_);
   h.i64(checkpoint_every_);
   h.u64(xxh3(h.bytes));
-  if (std::fwrite(h.bytes.data(), 1, h.bytes.size(), f_) != h.bytes.size()) {
-    std::fclose(f_);
-    f_ = nullptr;
-    throw FileError(path + ": write failed: " + errno_text());
+  if (!write_all(fd_, h.bytes.data(), h.bytes.size())) {
+    const std::string e = errno_text();
+    ::close(fd_);
+    fd_ = -1;
+    throw FileError(path + ": write failed: " + e);
   }
   offset_ = h.bytes.size();
   try {
     write_chunk(ChunkType::checkpoint, w.step, initial, true);
   } catch (...) {
-    std::fclose(f_);
-    f_ = nullptr;
+    ::close(fd_);
+    fd_ = -1;
     throw;
   }
   fsync_parent_dir(path);
@@ -124,7 +125,7 @@ RecordWriter::~RecordWriter() {
 }
 
 void RecordWriter::write_chunk(ChunkType type, std::int64_t step, std::span<const std::uint8_t> payload, bool sync) {
-  if (!f_) throw FileError(path_ + ": record is closed");
+  if (fd_ < 0) throw FileError(path_ + ": record is closed");
   // The reader refuses steps that go backwards, so refuse to write them.
   if (step < last_chunk_step_)
     throw std::invalid_argument("record chunk at step " + std::to_string(step) + " after one at step " +
@@ -135,11 +136,10 @@ void RecordWriter::write_chunk(ChunkType type, std::int64_t step, std::span<cons
   h.i64(step);
   h.u64(payload.size());
   h.u64(chunk_hash(h.bytes, payload));
-  // One chunk at a time reaches the kernel (fflush): a killed process loses at
-  // most the chunk in flight, and the reader stops cleanly before it.
-  const bool ok = std::fwrite(h.bytes.data(), 1, h.bytes.size(), f_) == h.bytes.size() &&
-                  (payload.empty() || std::fwrite(payload.data(), 1, payload.size(), f_) == payload.size()) &&
-                  std::fflush(f_) == 0 && (!sync || ::fsync(::fileno(f_)) == 0);
+  // Unbuffered: one chunk at a time reaches the kernel, so a killed process
+  // loses at most the chunk in flight, and the reader stops cleanly before it.
+  const bool ok = write_all(fd_, h.bytes.data(), h.bytes.size()) &&
+                  (payload.empty() || write_all(fd_, payload.data(), payload.size())) && (!sync || ::fsync(fd_) == 0);
   if (!ok) throw FileError(path_ + ": write failed: " + errno_text(), offset_);
   offset_ += h.bytes.size() + payload.size();
   last_chunk_step_ = step;
@@ -181,17 +181,17 @@ void RecordWriter::after_step(const World& w, std::string_view protocol_blob) {
 }
 
 void RecordWriter::close() {
-  if (!f_) return;
-  std::FILE* f = f_;
+  if (fd_ < 0) return;
+  const int fd = fd_;
   try {
     write_chunk(ChunkType::end, step_, {}, true);
   } catch (...) {
-    f_ = nullptr;
-    std::fclose(f);
+    fd_ = -1;
+    ::close(fd);
     throw;
   }
-  f_ = nullptr;
-  if (std::fclose(f) != 0) throw FileError(path_ + ": close failed: " + errno_text());
+  fd_ = -1;
+  if (::close(fd) != 0) throw FileError(path_ + ": close failed: " + errno_text());
 }
 
 // ---- reader -------------------------------------------------------------------
@@ -322,6 +322,7 @@ HashChunk RecordReader::hash(const ChunkRef& c) const {
   try {
     out.state_hash = r.u64("state hash");
     const std::uint64_t layout = r.u64("layout hash");
+    out.layout = layout;
     const std::uint32_t n = r.u32("array count");
     if (n > r.remaining() / 8) throw FileError("array count " + std::to_string(n) + " too large", r.offset() - 4);
     const auto& names = state_array_names();

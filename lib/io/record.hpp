@@ -54,6 +54,7 @@ struct CallChunk {
 struct HashChunk {
   std::int64_t step = 0;
   std::uint64_t state_hash = 0;
+  std::uint64_t layout = 0;       ///< layout_hash() of the writer (its list of arrays)
   std::vector<NamedHash> arrays;  ///< array_hashes() in canonical order
 };
 
@@ -64,8 +65,9 @@ struct HashChunk {
 /// Write errors throw FileError.
 class RecordWriter {
  public:
-  /// Creates (truncates) `path` and writes the header and the initial
-  /// checkpoint of `w`, synced to disk. hash_every / checkpoint_every <= 0
+  /// Creates (truncates) `path` (the regular file it names, through
+  /// symlinks; a device, fifo or directory is refused) and writes the header
+  /// and the initial checkpoint of `w`, synced to disk. hash_every / checkpoint_every <= 0
   /// disable that kind of chunk.
   RecordWriter(const std::string& path, const World& w, std::int64_t hash_every, std::int64_t checkpoint_every,
                std::string_view protocol_blob = {});
@@ -89,14 +91,14 @@ class RecordWriter {
 
   /// Writes the end chunk (at the last step seen), syncs and closes. Idempotent.
   void close();
-  bool is_open() const { return f_ != nullptr; }
+  bool is_open() const { return fd_ >= 0; }
   std::int64_t step() const { return step_; }
   const std::string& path() const { return path_; }
   std::int64_t chunks_written() const { return chunks_; }
 
  private:
   void write_chunk(ChunkType type, std::int64_t step, std::span<const std::uint8_t> payload, bool sync);
-  std::FILE* f_ = nullptr;
+  int fd_ = -1;
   std::string path_;
   std::int64_t hash_every_ = 0, checkpoint_every_ = 0;
   std::int64_t step_ = 0, last_hash_ = 0, last_ckpt_ = 0;

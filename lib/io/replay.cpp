@@ -3,7 +3,9 @@
 #include <cinttypes>
 #include <cstdio>
 #include <exception>
+#include <limits>
 
+#include "io/checkpoint.hpp"
 #include "io/diff.hpp"
 #include "io/state_hash.hpp"
 
@@ -53,6 +55,13 @@ std::string ReplayResult::summary() const {
   char buf[768];
   if (identical) {
     std::snprintf(buf, sizeof buf, "replay: bit-identical (%" PRId64 " hashes checked)", hashes_checked);
+    return buf;
+  }
+  if (incomplete) {
+    std::snprintf(buf, sizeof buf,
+                  "replay: record not closed: replayed steps %" PRId64 " to %" PRId64 ", %" PRId64
+                  " hashes checked, all identical (last at step %" PRId64 "); what followed is not in the record",
+                  start_step, end_step, hashes_checked, verified_step);
     return buf;
   }
   if (diverged) {
@@ -105,7 +114,28 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
     return r;
   }
   r.start_step = w.step;
-  std::int64_t end_step = w.step;
+  // How far the record lets the replay step: the writer puts a hash chunk at
+  // every multiple of H it reaches and a checkpoint at every multiple of C,
+  // and journals each "step n" before taking it. So the world never goes
+  // past the next multiple after the last hash (or checkpoint), nor past the
+  // end of the last step call: a corrupt step (INT64_MAX) is refused instead
+  // of being stepped to. A call beyond that (a checkpoint loaded at a later
+  // step) must bring the world to its step itself.
+  const std::int64_t H = rec.header().hash_every, C = rec.header().checkpoint_every;
+  std::int64_t last_hash = w.step, last_ckpt = w.step, calls_end = w.step;
+  auto horizon = [&] {
+    auto next = [](std::int64_t last, std::int64_t every) { return (last / every + 1) * every; };
+    std::int64_t h = calls_end;
+    if (H > 0) h = std::max(h, next(last_hash, H));
+    if (C > 0) h = std::max(h, next(last_ckpt, C));
+    return h;
+  };
+  auto past_horizon = [&](std::int64_t step, const char* what) {
+    return FileError(std::string(what) + " at step " + std::to_string(step) + " lies past step " +
+                     std::to_string(horizon()) + ", the furthest its hash and step chunks allow (hash_every " +
+                     std::to_string(H) + ", checkpoint_every " + std::to_string(C) + "): the record is corrupt");
+  };
+  auto verified = [&](std::int64_t step) { r.verified_step = std::max(r.verified_step, step); };
 
   auto checkpoint_at = [&](std::int64_t step) -> const ChunkRef* {
     for (const auto& c : chunks)
@@ -122,19 +152,40 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
                   std::to_string(w.step) + ")";
         break;
       }
-      step_world(w, c.step - w.step);
+      if (c.type == ChunkType::hash) last_hash = std::max(last_hash, c.step);
+      if (c.type == ChunkType::checkpoint) last_ckpt = std::max(last_ckpt, c.step);
+      const bool beyond = c.step > horizon();
+      if (beyond && c.type != ChunkType::call) throw past_horizon(c.step, chunk_type_name(c.type));
+      if (!beyond) step_world(w, c.step - w.step);
       if (c.type == ChunkType::call) {
         const CallChunk call = rec.call(c);
         if (call.name == kCallStep) {
-          end_step = std::max(end_step, call.step + decode_step_args(call.args));
+          if (beyond) throw past_horizon(c.step, "step call");
+          const std::int64_t n = decode_step_args(call.args);
+          if (n > std::numeric_limits<std::int64_t>::max() - call.step)
+            throw FileError("step call at step " + std::to_string(call.step) + " with a bad count " +
+                            std::to_string(n));
+          calls_end = std::max(calls_end, call.step + n);
         } else {
           apply_call(w, call);
           ++r.calls_applied;
+          if (beyond && w.step != c.step) throw past_horizon(c.step, "call");
+          // A call that moved the world (a loaded checkpoint) restarts the cadence.
+          if (beyond) last_hash = last_ckpt = calls_end = w.step;
         }
       } else if (c.type == ChunkType::hash && !locating) {
         const HashChunk h = rec.hash(c);
         const auto mine = array_hashes(w);
         const std::uint64_t mh = combine(mine);
+        // Every hash the chunk carries is checked: its layout (the list of
+        // arrays), and its array hashes against its own state hash.
+        if (h.layout != layout_hash() || h.arrays.size() != mine.size())
+          throw FileError("hash chunk at step " + std::to_string(c.step) + ": layout hash " + hex64(h.layout) +
+                          " with " + std::to_string(h.arrays.size()) + " arrays, this library's is " +
+                          hex64(layout_hash()) + " with " + std::to_string(mine.size()));
+        if (combine(h.arrays) != h.state_hash)
+          throw FileError("hash chunk at step " + std::to_string(c.step) +
+                          ": its array hashes do not combine to its state hash (the chunk is corrupt)");
         ++r.hashes_checked;
         if (mh != h.state_hash) {
           r.diverged = true;
@@ -147,35 +198,41 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
             break;
           }
           locating = true;
+        } else {
+          verified(c.step);
         }
       } else if (c.type == ChunkType::checkpoint) {
         if (locating) {
           locate(r, rec.checkpoint(c).world, w, c.step);
           break;
         }
-        const CheckpointInfo info = rec.checkpoint_info(c);
+        // Decoded whole: its state must match its own recorded hash too.
+        const LoadedCheckpoint ck = rec.checkpoint(c);
         const std::uint64_t mh = state_hash(w);
         ++r.hashes_checked;
         ++r.checkpoints_checked;
-        if (mh != info.state_hash) {
+        if (mh != ck.info.state_hash) {
           r.diverged = true;
           r.divergent_step = c.step;
-          r.recorded_hash = info.state_hash;
+          r.recorded_hash = ck.info.state_hash;
           r.replayed_hash = mh;
-          locate(r, rec.checkpoint(c).world, w, c.step);
+          locate(r, ck.world, w, c.step);
           break;
         }
-      } else if (c.type == ChunkType::end) {
-        end_step = std::max(end_step, c.step);
+        verified(c.step);
       }
-      end_step = std::max(end_step, c.step);
     }
-    if (!r.diverged && r.error.empty() && w.step < end_step) step_world(w, end_step - w.step);
+    // A closed record ends at its end chunk's step (reached above). One that
+    // was cut off stops at its last chunk: what came after is not known.
   } catch (const std::exception& e) {
     r.error = e.what();
   }
   r.end_step = w.step;
-  r.identical = !r.diverged && r.error.empty();
+  const bool ok = !r.diverged && r.error.empty();
+  if (ok && r.hashes_checked == 0)
+    r.error = "nothing to verify: the record holds no hash or checkpoint after its starting state";
+  r.incomplete = ok && r.hashes_checked > 0 && !rec.complete();
+  r.identical = ok && r.hashes_checked > 0 && rec.complete();
   return r;
 }
 

@@ -24,7 +24,14 @@ using ApplyCall = std::function<void(World&, const CallChunk&)>;
 using ReplayStart = std::function<void(World&, std::string_view protocol_blob)>;
 
 struct ReplayResult {
-  bool identical = false;            ///< every verified hash and checkpoint reproduced, no error
+  /// Every hash and checkpoint of a complete (closed) record reproduced, at
+  /// least one of them, and no error.
+  bool identical = false;
+  /// Everything present reproduced, but the record was not closed (cut off,
+  /// or its writer died): what came after its last chunk is unknown.
+  bool incomplete = false;
+  /// The step of the last hash or checkpoint that matched.
+  std::int64_t verified_step = -1;
   std::int64_t hashes_checked = 0;   ///< hash chunks + checkpoint chunks compared
   std::int64_t checkpoints_checked = 0;
   std::int64_t calls_applied = 0;
@@ -45,7 +52,8 @@ struct ReplayResult {
   std::string record_warning;  ///< e.g. a truncated tail (the complete chunks were still verified)
   std::string error;           ///< replay could not go on (a call failed, a bad chunk)
 
-  /// One line: "replay: bit-identical (N hashes checked)" or the divergence.
+  /// One line: "replay: bit-identical (N hashes checked)", "replay: record not
+  /// closed: ...", or the divergence.
   std::string summary() const;
 };
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "io/file_io.hpp"
+
 namespace breccia {
 namespace {
 
@@ -296,12 +298,19 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   return sc;
 }
 
+std::string read_scenario_text(const std::string& path) {
+  const std::vector<std::uint8_t> b = read_file(path, kMaxScenarioBytes);
+  return std::string(b.begin(), b.end());
+}
+
 Scenario load_scenario(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw ScenarioError(path + ": cannot open scenario file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_scenario(ss.str(), path);
+  std::string text;
+  try {
+    text = read_scenario_text(path);
+  } catch (const FileError& e) {
+    throw ScenarioError(e.what());
+  }
+  return parse_scenario(text, path);
 }
 
 Scenario paper_scenario() { return parse_scenario(paper_scenario_toml(), "<embedded paper.toml>"); }

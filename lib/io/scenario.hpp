@@ -3,6 +3,7 @@
 // input gets an error naming the file, the key, the value and the allowed
 // range (docs/scenario.md lists every key).
 #pragma once
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -45,6 +46,15 @@ Scenario paper_literal_scenario();
 /// The same campaign made small and short for a first look and for tests:
 /// at most 60 grains, 4x the strain rate, 5 % strain, bond strengths x 0.05.
 Scenario quick_scenario(const Scenario& full);
+
+/// Largest scenario file read, bytes (the paper's is 3 KB): a scenario is
+/// read whole, so a larger file, or one that is not a regular file (a
+/// directory, a device such as /dev/zero, a fifo), is refused unread.
+inline constexpr std::uint64_t kMaxScenarioBytes = std::uint64_t{1} << 20;
+
+/// The text of a scenario file; FileError when it cannot be read or breaks
+/// the rules of kMaxScenarioBytes.
+std::string read_scenario_text(const std::string& path);
 
 /// Parses TOML text; `origin` names the file in messages. Throws ScenarioError.
 Scenario parse_scenario(std::string_view toml_text, const std::string& origin);

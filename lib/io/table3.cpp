@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/safe_write.hpp"
+
 namespace breccia {
 
 std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results) {
@@ -46,11 +48,12 @@ std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results) {
 
 void write_table3(const std::vector<TestResult>& results, const std::string& out_dir, bool quick,
                   const std::string& note) {
-  std::ofstream csv(out_dir + "/table3.csv");
+  // Built in memory, written whole (io/safe_write.hpp): a full disk leaves no
+  // half-written table.
+  std::ostringstream csv, md;
   csv << "series,sigma3_mpa,seed_index,seed,phi_peak_deg,axial_strain_at_peak,phi_residual_deg,paper_phi_deg,"
          "bonds_broken_pct,particles_broken_pct,volumetric_strain_final,max_overlap_rel,contact_stiffness_scale,"
          "strength_scale,lateral_stress_error_mean,lateral_stress_error_at_peak,state_hash\n";
-  std::ofstream md(out_dir + "/table3.md");
   md << "# Table 3: internal friction angle, breccia beside the paper\n\n"
         "Peak friction angle phi = asin(max sin(phi_mob)) over the compression peaks of shearing, from\n"
         "the boundary stresses; residual = mean over the last 10 % of the axial strain. Paper: Seyedi\n"
@@ -101,6 +104,8 @@ void write_table3(const std::vector<TestResult>& results, const std::string& out
     if (r.error.empty()) csv << buf;
     else md << "\n> test " << r.name << " failed: " << r.error << "\n";
   }
+  write_text_atomic(out_dir + "/table3.csv", csv.str());
+  write_text_atomic(out_dir + "/table3.md", md.str());
 }
 
 namespace {
@@ -205,7 +210,7 @@ void write_table3_comparison(const std::string& literal_dir, const std::vector<s
     return "predicted";
   };
   std::filesystem::create_directories(out_dir);
-  std::ofstream md(out_dir + "/table3_comparison.md"), csv(out_dir + "/table3_comparison.csv");
+  std::ostringstream md, csv;
   md << "# Table 3: the paper read literally, calibrated, and the paper\n\n"
         "phi = peak friction angle (deg). Literal: " << literal_dir << "; calibrated: " << calibrated_dir
      << " (mean +- sample sd over its samples, n). docs/validation.md explains each column.\n\n"
@@ -319,7 +324,8 @@ void write_table3_comparison(const std::string& literal_dir, const std::vector<s
     nums += n1;
   }
   row("breakage itself lowers phi (B-inf - B > 0)", below_inf, nums);
-  if (!md.flush() || !csv.flush()) throw std::runtime_error("cannot write the comparison in " + out_dir);
+  write_text_atomic(out_dir + "/table3_comparison.md", md.str());
+  write_text_atomic(out_dir + "/table3_comparison.csv", csv.str());
 }
 
 }  // namespace breccia

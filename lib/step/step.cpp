@@ -13,6 +13,7 @@
 #include "force/bond_law.hpp"
 #include "force/contact_law.hpp"
 #include "geom/polygon.hpp"
+#include "step/contact_depth.hpp"
 #include "step/walls.hpp"
 #include "step/world.hpp"
 
@@ -114,7 +115,7 @@ void contact_forces(World& w) {
 #pragma omp parallel for schedule(static) num_threads(w.config.threads) if (n > 1024)
   for (i64 k = 0; k < n; ++k) {
     const std::int32_t i = c.i[k], j = c.j[k];
-    rel[k] = c.depth[k] / equivalent_diameter(std::min(b.area[i], b.area[j]));  // for overlap_stats
+    rel[k] = contact_depth(c, b, w.config.law, k) / equivalent_diameter(std::min(b.area[i], b.area[j]));
     const PairMaterial pm = combine(w.materials[b.material[i]], w.materials[b.material[j]]);
     const Vec2 nrm{c.nx[k], c.ny[k]}, p{c.px[k], c.py[k]};
     const Vec2 vi = point_velocity({b.vx[i], b.vy[i]}, b.w[i], {b.x[i], b.y[i]}, p);
@@ -403,7 +404,7 @@ void overlap_stats(World& w) {
   const double* rel = t_depth_rel.data();
   (void)b;
   for (std::size_t k = 0; k < c.size(); ++k) {
-    const double d = c.depth[k];
+    const double d = contact_depth(c, b, w.config.law, k);
     mx = std::max(mx, d);
     sum += d;
     mxr = std::max(mxr, rel[k]);

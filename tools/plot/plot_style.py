@@ -1,4 +1,6 @@
 """Shared look of breccia's figures: one fixed size, colours by confining pressure."""
+import os
+
 import numpy as np
 import matplotlib.pyplot as plt
 
@@ -67,10 +69,32 @@ def clip_to_finished(fig):
             (ax.set_xlim if axis == "x" else ax.set_ylim)(bottom, hi + pad)
 
 
+def write_target(path):
+    """Where a write to path lands: through symlinks to a regular file; a
+    device, fifo or directory is refused (the rules of lib/io/safe_write.hpp)."""
+    real = os.path.realpath(path)
+    if os.path.lexists(real) and not os.path.isfile(real):
+        raise SystemExit(f"breccia plot: {path}: not a regular file: refusing to write over it")
+    return real
+
+
 def save(fig, path):
     clip_to_finished(fig)
-    # No bbox_inches="tight": every figure keeps the same pixel size.
-    fig.savefig(path, dpi=DPI)
+    real = write_target(path)
+    # Whole or not at all: a temporary beside the target, then a rename.
+    tmp = f"{real}.tmp.{os.getpid()}"
+    try:
+        # No bbox_inches="tight": every figure keeps the same pixel size.
+        with open(tmp, "wb") as f:
+            fig.savefig(f, dpi=DPI, format=os.path.splitext(real)[1][1:] or "png")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, real)
+    except OSError as e:
+        raise SystemExit(f"breccia plot: cannot write {path}: {e.strerror or e}")
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
     plt.close(fig)
     return path
 
