@@ -46,3 +46,8 @@ if(PKG_CONFIG_EXECUTABLE)
            -P ${CMAKE_SOURCE_DIR}/capi/tools/install_test.cmake)
   set_tests_properties(capi_install PROPERTIES TIMEOUT 300 RESOURCE_LOCK capi_install)
 endif()
+# The C API under faults, driven from C++ (it also crafts checkpoints with
+# the core library).
+if(TARGET test_capi_faults)
+  target_link_libraries(test_capi_faults PRIVATE breccia)
+endif()

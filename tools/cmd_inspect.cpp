@@ -1,6 +1,8 @@
 // breccia inspect FILE [--json] [--chunks]: what a checkpoint or run record holds.
 // A checkpoint is fully decoded (so inspect doubles as a validity check); a
 // record is scanned chunk by chunk and reports where a damaged tail starts.
+// Exit status 0 for a valid checkpoint or a complete record; 1 for a record
+// that is not whole (not closed, a damaged tail, or no chunk at all).
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -176,7 +178,7 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
     }
     s += "]}\n";
     std::fputs(s.c_str(), stdout);
-    return 0;
+    return r.complete() ? 0 : 1;
   }
   std::printf("file:            %s (run record, %" PRIu64 " bytes)\n", path.c_str(), r.file_size());
   std::printf("format version:  %u (written by breccia %s)\n", r.header().format_version,
@@ -188,6 +190,8 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
               last_step);
   if (r.complete())
     std::printf("status:          complete\n");
+  else if (chunks.empty())
+    std::printf("status:          header only: no chunk, not even the initial checkpoint\n");
   else if (r.tail_error().empty())
     std::printf("status:          not closed (no end chunk): the writer stopped between chunks\n");
   else
@@ -213,7 +217,7 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
                   c.length, c.offset);
     }
   }
-  return 0;
+  return r.complete() ? 0 : 1;
 }
 
 }  // namespace

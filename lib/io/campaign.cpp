@@ -300,7 +300,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
                                 j.stage = static_cast<int>(st);
                                 j.progress = p;
                               },
-                              record);
+                              // --checkpoint-every sets the record's interval too
+                              record, opt.checkpoint_every > 0 ? opt.checkpoint_every : kRecordCheckpointEvery);
       } catch (const std::exception& e) {
         results[k].error = e.what();
       }

@@ -152,10 +152,10 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
                   std::to_string(w.step) + ")";
         break;
       }
-      if (c.type == ChunkType::hash) last_hash = std::max(last_hash, c.step);
-      if (c.type == ChunkType::checkpoint) last_ckpt = std::max(last_ckpt, c.step);
       const bool beyond = c.step > horizon();
       if (beyond && c.type != ChunkType::call) throw past_horizon(c.step, chunk_type_name(c.type));
+      if (c.type == ChunkType::hash) last_hash = c.step;
+      if (c.type == ChunkType::checkpoint) last_ckpt = c.step;
       if (!beyond) step_world(w, c.step - w.step);
       if (c.type == ChunkType::call) {
         const CallChunk call = rec.call(c);

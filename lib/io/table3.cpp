@@ -104,8 +104,9 @@ void write_table3(const std::vector<TestResult>& results, const std::string& out
     if (r.error.empty()) csv << buf;
     else md << "\n> test " << r.name << " failed: " << r.error << "\n";
   }
-  write_text_atomic(out_dir + "/table3.csv", csv.str());
+  // table3.csv last: its presence marks a finished campaign (breccia run).
   write_text_atomic(out_dir + "/table3.md", md.str());
+  write_text_atomic(out_dir + "/table3.csv", csv.str());
 }
 
 namespace {

@@ -1,0 +1,250 @@
+// Hostile and faulty input that must change nothing and be named: the
+// protocol state is covered by the protocol hash, non-finite states are
+// never written or read as valid, replay refuses steps no chunk vouches for
+// and checks every hash a chunk carries, an unclosed record is not
+// "identical", and the energy-conserving law reports overlap depths, not
+// chord lengths.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+#include <xxhash.h>
+
+#include "io/checkpoint.hpp"
+#include "io/export_csv.hpp"
+#include "io/protocol_blob.hpp"
+#include "io/record.hpp"
+#include "io/replay.hpp"
+#include "io/sample_world.hpp"
+#include "io/scenario.hpp"
+#include "io/state_hash.hpp"
+#include "step/build.hpp"
+#include "step/contact_depth.hpp"
+#include "scene.hpp"
+
+using namespace breccia;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string test_dir(const char* name) {
+  const fs::path p = fs::path(BRECCIA_BINARY_DIR) / "test_output" / "faults" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+ProtocolImage paper_test() {
+  return {paper_scenario().test_spec('A', 2.0), BiaxialState{}, true};
+}
+
+}  // namespace
+
+TEST_CASE("the protocol hash covers the protocol state, and only what changes the future") {
+  const ProtocolImage p = paper_test();
+  const std::string a = encode_protocol(p);
+  CHECK(protocol_hash("") == 0);  // a world without a protocol: nothing to add
+  CHECK(protocol_hash(a) != 0);
+  // sigma3 2 -> 2.5 MPa (the tampered checkpoint that resumed differently
+  // while its state hash and `diff` said nothing changed).
+  ProtocolImage q = p;
+  q.spec.compaction.sigma3 = 2.5e6;
+  const std::string b = encode_protocol(q);
+  CHECK(protocol_hash(b) != protocol_hash(a));
+  CHECK(protocol_difference(a, b) == "compaction.sigma3 (Pa) 2000000 -> 2500000");
+  // The stage and controller state count too.
+  q = p;
+  q.state.stage_steps = 17;
+  CHECK(protocol_difference(a, encode_protocol(q)).find("stage_steps 0 -> 17") != std::string::npos);
+  q = p;
+  q.spec.compaction.tolerance *= 2.0;
+  CHECK(protocol_difference(a, encode_protocol(q)) == "other fields of the test's spec");
+  // Name, threads and SIMD level never change the bits: same protocol hash.
+  q = p;
+  q.spec.name = "renamed";
+  q.spec.step.threads = 7;
+  q.spec.step.simd = SimdLevel::scalar;
+  CHECK(protocol_hash(encode_protocol(q)) == protocol_hash(a));
+  CHECK(protocol_difference(a, encode_protocol(q)).empty());
+  CHECK(protocol_difference("", a) == "no protocol -> a protocol");
+}
+
+TEST_CASE("a non-finite state is never written, and is named by the reader's check") {
+  World w = make_sample_world({.polygons = 3});
+  step_world(w, 5);
+  REQUIRE(validate_world(w).empty());
+  World bad = w;
+  bad.bodies.x[1] = -std::numeric_limits<double>::infinity();  // what a diverged step left behind
+  CHECK(validate_world(bad).find("bodies.x[1] is not finite") != std::string::npos);
+  CHECK_THROWS_WITH(encode_checkpoint(bad), doctest::Contains("not finite"));
+  bad = w;
+  bad.walls[0].stress = std::nan("");
+  CHECK(validate_world(bad).find("walls") != std::string::npos);
+  const std::string dir = test_dir("nonfinite");
+  CHECK_THROWS(save_checkpoint(dir + "/x.brc", bad));
+  CHECK_FALSE(fs::exists(dir + "/x.brc"));
+  CHECK_THROWS(RecordWriter(dir + "/x.brr", bad, 1, 0));
+}
+
+namespace {
+
+struct Edit {
+  std::size_t index;
+  std::int64_t step;
+  std::vector<std::uint8_t> payload;
+};
+
+std::uint64_t seal(const std::vector<std::uint8_t>& head24, const std::vector<std::uint8_t>& payload) {
+  XXH3_state_t* st = XXH3_createState();
+  XXH3_64bits_reset(st);
+  XXH3_64bits_update(st, head24.data(), 24);
+  XXH3_64bits_update(st, payload.data(), payload.size());
+  const std::uint64_t h = XXH3_64bits_digest(st);
+  XXH3_freeState(st);
+  return h;
+}
+
+/// The record rewritten with one chunk's step and payload replaced, every
+/// checksum recomputed (a deliberate forgery, not a bit rot).
+std::vector<std::uint8_t> forge(const std::vector<std::uint8_t>& file, const Edit& e) {
+  const RecordReader r(file);
+  std::vector<std::uint8_t> out(file.begin(), file.begin() + kRecordHeaderSize);
+  for (std::size_t k = 0; k < r.chunks().size(); ++k) {
+    const ChunkRef& c = r.chunks()[k];
+    const auto old = r.payload(c);
+    const std::vector<std::uint8_t> p = k == e.index ? e.payload : std::vector<std::uint8_t>(old.begin(), old.end());
+    ByteWriter h;
+    h.u32(static_cast<std::uint32_t>(c.type));
+    h.u32(0);
+    h.i64(k == e.index ? e.step : c.step);
+    h.u64(p.size());
+    h.u64(seal(h.bytes, p));
+    out.insert(out.end(), h.bytes.begin(), h.bytes.end());
+    out.insert(out.end(), p.begin(), p.end());
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> small_record(const std::string& path, std::int64_t hash_every) {
+  World w = make_sample_world({.polygons = 3});
+  RecordWriter rec(path, w, hash_every, 0);
+  for (int k = 0; k < 40; ++k) {
+    step_world(w);
+    rec.after_step(w);
+  }
+  rec.close();
+  return read_file(path);
+}
+
+}  // namespace
+
+TEST_CASE("replay refuses steps that no chunk vouches for, instead of running them") {
+  const std::string dir = test_dir("bounds");
+  const auto file = small_record(dir + "/r.brr", 10);
+  const RecordReader r(file);
+  REQUIRE(r.complete());
+  REQUIRE(replay_record(r).identical);
+  const std::size_t end = r.chunks().size() - 1;
+  REQUIRE(r.chunks()[end].type == ChunkType::end);
+  REQUIRE(r.chunks()[end].step == 40);
+  // End chunk at INT64_MAX, or with one bit of its step flipped: both used to
+  // make replay step 1e11+ times. Now refused at once, naming the bound.
+  for (const std::int64_t bad : {std::numeric_limits<std::int64_t>::max(), std::int64_t{40} | (std::int64_t{1} << 40)}) {
+    CAPTURE(bad);
+    const ReplayResult x = replay_record(RecordReader(forge(file, {end, bad, {}})));
+    CHECK_FALSE(x.identical);
+    CHECK_FALSE(x.incomplete);
+    CHECK(x.error.find("lies past step 50") != std::string::npos);
+    CHECK(x.end_step <= 40);
+  }
+  // The same for a hash chunk placed far ahead.
+  const std::size_t h1 = 1;
+  REQUIRE(r.chunks()[h1].type == ChunkType::hash);
+  const auto p = r.payload(r.chunks()[h1]);
+  const ReplayResult y = replay_record(RecordReader(forge(file, {h1, 1000000000, {p.begin(), p.end()}})));
+  CHECK(y.error.find("lies past step 10") != std::string::npos);
+}
+
+TEST_CASE("replay checks every hash a hash chunk carries") {
+  const std::string dir = test_dir("hashes");
+  const auto file = small_record(dir + "/r.brr", 10);
+  const RecordReader r(file);
+  const std::size_t h1 = 1;
+  const auto orig = r.payload(r.chunks()[h1]);
+  // Payload: u64 state hash, u64 layout hash, u32 count, count x u64.
+  std::vector<std::uint8_t> arr(orig.begin(), orig.end());
+  arr[8 + 8 + 4 + 8 * 3] ^= 1;  // one per-array hash
+  const ReplayResult a = replay_record(RecordReader(forge(file, {h1, r.chunks()[h1].step, arr})));
+  CHECK_FALSE(a.identical);
+  CHECK(a.error.find("do not combine to its state hash") != std::string::npos);
+  std::vector<std::uint8_t> lay(orig.begin(), orig.end());
+  lay[8] ^= 1;  // the layout hash
+  const ReplayResult b = replay_record(RecordReader(forge(file, {h1, r.chunks()[h1].step, lay})));
+  CHECK_FALSE(b.identical);
+  CHECK(b.error.find("layout hash") != std::string::npos);
+}
+
+TEST_CASE("a record that was not closed replays as incomplete, not identical") {
+  const std::string dir = test_dir("unclosed");
+  const auto file = small_record(dir + "/r.brr", 10);
+  // Without its end chunk: what a killed writer leaves.
+  const std::vector<std::uint8_t> cut(file.begin(), file.end() - static_cast<std::ptrdiff_t>(kChunkHeaderSize));
+  const RecordReader r(cut);
+  REQUIRE_FALSE(r.complete());
+  REQUIRE(r.tail_error().empty());  // every byte is a whole chunk: nothing looks wrong
+  const ReplayResult x = replay_record(r);
+  INFO(x.summary());
+  CHECK_FALSE(x.identical);
+  CHECK(x.incomplete);
+  CHECK(x.hashes_checked == 4);
+  CHECK(x.verified_step == 40);
+  CHECK(x.summary().find("record not closed") != std::string::npos);
+  // A header and its initial checkpoint only: nothing at all to verify.
+  const std::vector<std::uint8_t> head(file.begin(),
+                                       file.begin() + static_cast<std::ptrdiff_t>(RecordReader(file).chunks()[1].offset));
+  const ReplayResult z = replay_record(RecordReader(head));
+  CHECK_FALSE(z.identical);
+  CHECK_FALSE(z.incomplete);
+  CHECK(z.error.find("nothing to verify") != std::string::npos);
+}
+
+TEST_CASE("two unit squares overlapping by 0.1: depth 0.1 under both contact laws") {
+  for (const ContactLaw law : {ContactLaw::area_depth, ContactLaw::energy_conserving}) {
+    CAPTURE(static_cast<int>(law));
+    World w;
+    const auto m = add_material(w, Material{});
+    add_polygon_body(w, test::square({0.0, 0.0}, 1.0), m);
+    add_polygon_body(w, test::square({0.9, 0.0}, 1.0), m);
+    w.config.law = law;
+    w.config.gravity = {0.0, 0.0};
+    w.config.dt = 1e-12;  // the bodies do not move measurably in one step
+    step_world(w);
+    REQUIRE(w.contacts.size() == 1);
+    const double d = contact_depth(w.contacts, w.bodies, w.config.law, 0);
+    CHECK(d == doctest::Approx(0.1).epsilon(1e-9));
+    CHECK(w.stats.max_depth == doctest::Approx(0.1).epsilon(1e-9));
+    // The force is unchanged: kn * stored depth (the chord, L = 1, under the
+    // energy-conserving law; area / L = 0.1 under area_depth).
+    CHECK(w.contacts.fn[0] == doctest::Approx(Material{}.kn * (law == ContactLaw::area_depth ? 0.1 : 1.0)));
+    const std::string dir = test_dir("depth");
+    export_csv(w, dir);
+    std::ifstream f(dir + "/contacts.csv");
+    std::string head, row;
+    std::getline(f, head);
+    std::getline(f, row);
+    REQUIRE(head == "i,j,fn_N,ft_N,nx,ny,px_m,py_m,depth_m,area_m2");
+    std::vector<std::string> cols;
+    for (std::size_t a = 0, b; a <= row.size(); a = b + 1) {
+      b = row.find(',', a);
+      if (b == std::string::npos) b = row.size();
+      cols.push_back(row.substr(a, b - a));
+    }
+    REQUIRE(cols.size() == 10);
+    CHECK(std::stod(cols[8]) == doctest::Approx(0.1).epsilon(1e-9));
+  }
+}
