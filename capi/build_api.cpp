@@ -1,9 +1,11 @@
 // C API: building a world (materials, polygons, base particles, bonds, walls),
 // its configuration, and the time step.
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
 #include "internal.hpp"
+#include "geom/clip.hpp"
 #include "geom/polygon.hpp"
 #include "geom/split.hpp"
 #include "step/build.hpp"
@@ -50,6 +52,35 @@ void body_ok(const World& w, const std::vector<Vec2>& v, std::int32_t material, 
     fail(BRC_INVALID_ARGUMENT, name + ": area " + num(mp.area) + " m^2 with density " + num(rho) +
                                    " kg/m^3 gives mass " + num(m) + " kg and moment of inertia " + num(j) +
                                    " kg m^2, outside the range of ordinary doubles");
+}
+
+/// Parts of one base particle tile it: they may share edges, never overlap
+/// (bonded parts that overlap would push apart at once with contact forces
+/// their bonds were never meant to hold).
+void parts_disjoint(const std::vector<std::vector<Vec2>>& parts) {
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Box> box;
+  std::vector<double> area;
+  for (const auto& p : parts) {
+    Box b{p[0].x, p[0].y, p[0].x, p[0].y};
+    for (const Vec2 v : p) b = {std::min(b.x0, v.x), std::min(b.y0, v.y), std::max(b.x1, v.x), std::max(b.y1, v.y)};
+    box.push_back(b);
+    area.push_back(signed_area(p));
+  }
+  for (std::size_t a = 0; a < parts.size(); ++a)
+    for (std::size_t b = a + 1; b < parts.size(); ++b) {
+      if (box[a].x1 <= box[b].x0 || box[b].x1 <= box[a].x0 || box[a].y1 <= box[b].y0 || box[b].y1 <= box[a].y0)
+        continue;
+      Overlap o;
+      // Rounding along a shared edge leaves a sliver of ~1e-16 of the area.
+      if (overlap_convex(parts[a].data(), static_cast<int>(parts[a].size()), parts[b].data(),
+                         static_cast<int>(parts[b].size()), o) &&
+          o.area > 1e-9 * std::min(area[a], area[b]))
+        fail(BRC_INVALID_ARGUMENT, "parts " + std::to_string(a) + " and " + std::to_string(b) + " overlap (area " +
+                                       num(o.area) + " m^2): the parts of a base particle must not overlap");
+    }
 }
 
 struct BaseSpec {
@@ -217,6 +248,7 @@ brc_status brc_world_add_base_particle_parts(brc_world* world, const double* xy,
       parts[static_cast<std::size_t>(k)] = read_vertices(xy, a, n, "xy");
       body_ok(h->world(), parts[static_cast<std::size_t>(k)], spec.material, "part " + std::to_string(k));
     }
+    parts_disjoint(parts);
     const std::int32_t first = add_base_particle(h->world(), parts, spec.material, spec.bond);
     set_outputs(h->world(), first, out_first_body, out_body_count);
     Call c(api);

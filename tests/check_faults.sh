@@ -84,4 +84,8 @@ echo half >base/B_2MPa/final.brc.tmp.999999999
 "$B" run "$SMALL" --out base --force --jobs 1 >/dev/null 2>&1 || fail "second run"
 [ ! -e base/B_2MPa/final.brc.tmp.999999999 ] || fail "stale temporary not removed"
 ok "stale temporaries removed"
+# 8. --checkpoint-every sets the record's checkpoint interval too.
+"$B" run "$SMALL" --out ck --record ck.brr --checkpoint-every 1000 --jobs 1 >/dev/null 2>&1 || fail "run --checkpoint-every"
+"$B" inspect ck.brr | grep -q "checkpoint every 1000 steps" || fail "record interval: $("$B" inspect ck.brr | grep 'hash every')"
+ok "--checkpoint-every 1000: the record holds a checkpoint every 1000 steps"
 echo "all fault checks passed"

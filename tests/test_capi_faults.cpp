@@ -66,6 +66,30 @@ TEST_CASE("absurd inputs are refused at creation, naming the value") {
   CHECK(c.bodies == 0);  // nothing was added by the refused calls
 }
 
+TEST_CASE("overlapping explicit parts of a base particle are refused; parts sharing edges are not") {
+  brc_world_def def;
+  brc_world_def_default(&def);
+  Handle h;
+  REQUIRE(brc_world_create(&def, &h.w) == BRC_OK);
+  brc_material_def m;
+  brc_material_def_default(&m);
+  brc_bond_strength_def s;
+  brc_bond_strength_def_default(&s);
+  int32_t id, first, n;
+  REQUIRE(brc_world_add_material(h.w, &m, &id) == BRC_OK);
+  REQUIRE(brc_world_add_bond_strength(h.w, &s, &id) == BRC_OK);
+  brc_base_particle_def b;
+  brc_base_particle_def_default(&b);
+  // Two halves of a 0.2 x 0.1 rectangle, then the second shifted 0.05 into the first.
+  const double halves[16] = {0, 0, 0.1, 0, 0.1, 0.1, 0, 0.1, 0.1, 0, 0.2, 0, 0.2, 0.1, 0.1, 0.1};
+  const double overlapping[16] = {0, 0, 0.1, 0, 0.1, 0.1, 0, 0.1, 0.05, 0, 0.15, 0, 0.15, 0.1, 0.05, 0.1};
+  const int32_t off[3] = {0, 4, 8};
+  CHECK(brc_world_add_base_particle_parts(h.w, overlapping, off, 2, &b, &first, &n) == BRC_INVALID_ARGUMENT);
+  CHECK(last().find("parts 0 and 1 overlap") != std::string::npos);
+  CHECK(brc_world_add_base_particle_parts(h.w, halves, off, 2, &b, &first, &n) == BRC_OK);
+  CHECK(n == 2);
+}
+
 TEST_CASE("a step that diverges marks the world failed: it can be read, not stepped or saved") {
   brc_world_def def;
   brc_world_def_default(&def);

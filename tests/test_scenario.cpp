@@ -67,6 +67,29 @@ TEST_CASE("bad scenarios are rejected with a message naming file, key and range"
   CHECK(e.find("[1e-06, 0.5]") != std::string::npos);
 }
 
+TEST_CASE("rules between keys name the file, line, key and values") {
+  auto error_of = [](const char* text) {
+    try {
+      parse_scenario(text, "s.toml");
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  // campaign.stages was decided by its length: ["compaction", "compaction"] ran shear.
+  CHECK(error_of("[campaign]\nstages = [\"compaction\", \"compaction\"]\n") ==
+        "s.toml:2:10: campaign.stages must be [\"compaction\"] or [\"compaction\", \"shear\"]");
+  CHECK(error_of("[campaign]\nstages = [\"shear\"]\n").find("campaign.stages must be") != std::string::npos);
+  CHECK_FALSE(parse_scenario("[campaign]\nstages = [\"compaction\"]\n", "s.toml").shear);
+  CHECK(parse_scenario("[campaign]\nstages = [\"compaction\", \"shear\"]\n", "s.toml").shear);
+  CHECK(error_of("[generation]\ndiameter_m = [0.02, 0.01]\n") ==
+        "s.toml:2:14: generation.diameter_m = [0.02, 0.01] must be [min, max] with min <= max (m)");
+  CHECK(error_of("[generation]\nvertices = [8, 5]\n") ==
+        "s.toml:2:12: generation.vertices = [8, 5] must be [min, max] with min <= max");
+  CHECK(error_of("[compaction]\nmin_steps = 900\nmax_steps = 800\n") ==
+        "s.toml:3:13: compaction.max_steps = 800 is below min_steps = 900 (max_steps must be >= min_steps)");
+}
+
 TEST_CASE("a missing scenario file is a clear error") {
   CHECK_THROWS_WITH_AS(load_scenario("/nonexistent/x.toml"), doctest::Contains("cannot open"), ScenarioError);
 }

@@ -108,6 +108,13 @@ class Table {
     if (n && !n->is_table()) fail(key, "must be a table", *n);
     return Table(n ? n->as_table() : nullptr, path_.empty() ? key : path_ + "." + key, origin_);
   }
+  /// A value that breaks a rule between keys: names the file, line and key
+  /// (the first of `keys` present in the file) with `msg`.
+  [[noreturn]] void invalid(std::initializer_list<const char*> keys, const std::string& msg) const {
+    for (const char* k : keys)
+      if (const toml::node* n = t_ ? t_->get(k) : nullptr) fail(k, msg, *n);
+    throw ScenarioError(origin_ + ": " + qualified(*keys.begin()) + " " + msg);
+  }
   void finish() const {
     if (!t_) return;
     for (const auto& [k, v] : *t_)
@@ -146,7 +153,9 @@ void read_series(Table t, BiaxialSpec& s) {
   const auto k = t.numbers("subparticles", {double(b.k_min), double(b.k_max)}, 2, 2, 1, 16, "");
   b.k_min = static_cast<int>(k[0]);
   b.k_max = static_cast<int>(k[1]);
-  if (b.k_min > b.k_max) throw ScenarioError("subparticles must be [min, max] with min <= max");
+  if (b.k_min > b.k_max)
+    t.invalid({"subparticles"}, "= [" + std::to_string(b.k_min) + ", " + std::to_string(b.k_max) +
+                                    "] must be [min, max] with min <= max");
   b.lambda = t.number("lambda", b.lambda, 1e-3, 1e3, "(bond / contact stiffness)");
   b.min_edge_fraction = t.number("min_bond_edge_fraction", b.min_edge_fraction, 0.0, 0.5, "");
   b.width = t.number("bond_width", b.width, 1e-4, 1.0, "(fraction of the shared edge)");
@@ -174,11 +183,17 @@ void read_common(Table& root, BiaxialSpec& s, bool& scale_bonds) {
   const auto v = g.numbers("vertices", {double(gen.min_vertices), double(gen.max_vertices)}, 2, 2, 3, 16, "");
   gen.min_vertices = static_cast<int>(v[0]);
   gen.max_vertices = static_cast<int>(v[1]);
-  if (gen.min_vertices > gen.max_vertices) throw ScenarioError("generation.vertices must be [min, max] with min <= max");
+  if (gen.min_vertices > gen.max_vertices)
+    g.invalid({"vertices"}, "= [" + std::to_string(gen.min_vertices) + ", " + std::to_string(gen.max_vertices) +
+                                "] must be [min, max] with min <= max");
   const auto d = g.numbers("diameter_m", {gen.d_min, gen.d_max}, 2, 2, 1e-6, 1e3, "m");
   gen.d_min = d[0];
   gen.d_max = d[1];
-  if (gen.d_min > gen.d_max) throw ScenarioError("generation.diameter_m must be [min, max] with min <= max");
+  if (gen.d_min > gen.d_max) {
+    std::ostringstream os;
+    os << "= [" << gen.d_min << ", " << gen.d_max << "] must be [min, max] with min <= max (m)";
+    g.invalid({"diameter_m"}, os.str());
+  }
   gen.log_uniform = g.choice("gradation", gen.log_uniform ? "log_uniform" : "uniform", {"uniform", "log_uniform"}) == "log_uniform";
   gen.region = g.choice("region", gen.region == Region::circle ? "circle" : "box", {"circle", "box"}) == "circle"
                    ? Region::circle : Region::box;
@@ -201,7 +216,9 @@ void read_common(Table& root, BiaxialSpec& s, bool& scale_bonds) {
   s.compaction.min_steps = c.integer("min_steps", s.compaction.min_steps, 0, INT64_MAX / 2);
   s.compaction.max_steps = c.integer("max_steps", s.compaction.max_steps, 1, INT64_MAX / 2);
   s.compaction.friction = c.number("friction", s.compaction.friction, -1.0, 10.0, "(-1: the material's mu)");
-  if (s.compaction.max_steps < s.compaction.min_steps) throw ScenarioError("compaction.max_steps must be >= min_steps");
+  if (s.compaction.max_steps < s.compaction.min_steps)
+    c.invalid({"max_steps", "min_steps"}, "= " + std::to_string(s.compaction.max_steps) + " is below min_steps = " +
+                                              std::to_string(s.compaction.min_steps) + " (max_steps must be >= min_steps)");
   c.finish();
   Table sh = root.sub("shear");
   s.shear.strain_rate = sh.number("strain_rate", s.shear.strain_rate, 1e-9, 10.0, "1/s");
@@ -261,8 +278,12 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   for (const auto& x : ser) sc.series.push_back(series_code(x));
   sc.seeds = static_cast<int>(camp.integer("seeds", 1, 1, 1000));
   sc.sigma3_mpa = camp.numbers("sigma3_mpa", sc.sigma3_mpa, 1, 64, 1e-6, 1e4, "MPa");
+  // A test compacts, then may shear: the two sequences there are.
   const auto st = camp.strings("stages", {"compaction", "shear"}, {"compaction", "shear"});
-  sc.shear = st.size() == 2 || (st.size() == 1 && st[0] == "shear");
+  const bool compaction_only = st == std::vector<std::string>{"compaction"};
+  if (!compaction_only && st != std::vector<std::string>{"compaction", "shear"})
+    camp.invalid({"stages"}, "must be [\"compaction\"] or [\"compaction\", \"shear\"]");
+  sc.shear = !compaction_only;
   sc.checkpoint_every = camp.integer("checkpoint_every", 0, 0, INT64_MAX / 2);
   camp.finish();
   BiaxialSpec base;
