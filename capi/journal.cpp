@@ -7,6 +7,7 @@
 
 #include "internal.hpp"
 #include "io/calls.hpp"
+#include "io/checkpoint.hpp"
 
 namespace breccia::capi {
 
@@ -48,15 +49,21 @@ void refuse_if_failed(const brc_world* h, const char* what) {
 
 void step_or_mark_failed(brc_world* h, const std::function<void()>& body) {
   refuse_if_failed(h, "step");
+  std::string why;
   try {
     body();
+    // The step checks positions and velocities; a non-finite number anywhere
+    // else (a wall's servo, a force) is a divergence too.
+    const std::string bad = validate_world(h->world());
+    if (bad.empty()) return;
+    why = "the state is invalid after stepping to step " + std::to_string(h->world().step) + ": " + bad;
   } catch (const ApiError&) {
     throw;  // refused before stepping: nothing changed
   } catch (const std::exception& e) {
-    h->failed = e.what();
-    fail(BRC_STATE_ERROR, std::string(e.what()) + "; the world is marked failed (it can be read, not stepped or "
-                                                  "saved)");
+    why = e.what();
   }
+  h->failed = why;
+  fail(BRC_STATE_ERROR, why + "; the world is marked failed (it can be read, not stepped or saved)");
 }
 
 void step_recorded(brc_world* h, std::int64_t steps) {

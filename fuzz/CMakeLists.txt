@@ -1,4 +1,5 @@
-# libFuzzer targets for the file readers (docs/file-formats.md). OFF by default;
+# libFuzzer targets for the file readers (docs/file-formats.md) and the C API
+# (call sequences with invariants, docs/reliability.md). OFF by default;
 # fuzz/run.sh configures a clang build with it ON and runs each target for a
 # bounded time. Every fuzz/fuzz_*.cpp is one target (LLVMFuzzerTestOneInput).
 option(BRECCIA_FUZZ "Build the libFuzzer targets (clang only)" OFF)
@@ -23,6 +24,10 @@ foreach(src ${BRECCIA_FUZZ_SOURCES})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${BRECCIA_SAN_FLAGS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer ${BRECCIA_SAN_FLAGS})
   target_link_libraries(${name} PRIVATE breccia_core)
+  # The C API target drives the shared library (its call sequences).
+  if(name STREQUAL "fuzz_capi")
+    target_link_libraries(${name} PRIVATE breccia)
+  endif()
 endforeach()
 
 # Regenerates the seed corpus (small valid files): fuzz_make_corpus DIR.

@@ -51,3 +51,9 @@ endif()
 if(TARGET test_capi_faults)
   target_link_libraries(test_capi_faults PRIVATE breccia)
 endif()
+# The C API fuzzer's committed corpus, replayed in every build (no clang
+# needed): each input is a sequence of calls whose invariants must hold.
+add_executable(capi_fuzz_corpus ${CMAKE_SOURCE_DIR}/fuzz/fuzz_capi.cpp ${CMAKE_SOURCE_DIR}/fuzz/replay_corpus.cpp)
+target_link_libraries(capi_fuzz_corpus PRIVATE breccia)
+file(GLOB BRECCIA_CAPI_CORPUS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/corpus/capi/*)
+add_test(NAME capi_fuzz_corpus COMMAND capi_fuzz_corpus ${BRECCIA_CAPI_CORPUS} WORKING_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})

@@ -23,6 +23,7 @@
 #include "io/sample_world.hpp"
 #include "io/scenario.hpp"
 #include "io/state_hash.hpp"
+#include "geom/rng.hpp"
 #include "step/build.hpp"
 #include "step/contact_depth.hpp"
 #include "scene.hpp"
@@ -247,4 +248,44 @@ TEST_CASE("two unit squares overlapping by 0.1: depth 0.1 under both contact law
     REQUIRE(cols.size() == 10);
     CHECK(std::stod(cols[8]) == doctest::Approx(0.1).epsilon(1e-9));
   }
+}
+
+TEST_CASE("forged records (one bit flipped, every checksum recomputed): never run away, never pass unnoticed") {
+  const std::string dir = test_dir("forgeries");
+  const auto file = small_record(dir + "/r.brr", 10);
+  const RecordReader r(file);
+  const std::size_t end = r.chunks().size() - 1;
+  Rng rng{2024, 0};
+  int identical = 0, diverged = 0, refused = 0, incomplete = 0;
+  for (int t = 0; t < 300; ++t) {
+    const std::size_t k = 1 + rng.below(static_cast<std::uint32_t>(r.chunks().size() - 1));
+    const ChunkRef& c = r.chunks()[k];
+    const auto p = r.payload(c);
+    Edit e{k, c.step, {p.begin(), p.end()}};
+    const bool step_field = e.payload.empty() || rng.below(2) == 0;
+    if (step_field)
+      e.step ^= std::int64_t{1} << rng.below(63);
+    else
+      e.payload[rng.below(static_cast<std::uint32_t>(e.payload.size()))] ^= static_cast<std::uint8_t>(1u << rng.below(8));
+    CAPTURE(k);
+    CAPTURE(step_field);
+    const ReplayResult x = replay_record(RecordReader(forge(file, e)));
+    CHECK(x.end_step <= 50);  // never past the record's next hash multiple
+    if (x.identical) {
+      // Only the end chunk's step is vouched for by no hash: 40 -> 41..50.
+      CHECK(k == end);
+      CHECK(step_field);
+      CHECK(e.step <= 50);
+      ++identical;
+    } else if (x.diverged) {
+      ++diverged;
+    } else if (x.incomplete) {
+      ++incomplete;
+    } else {
+      CHECK_FALSE(x.error.empty());
+      ++refused;
+    }
+  }
+  MESSAGE("300 forgeries: " << diverged << " diverged, " << refused << " refused, " << incomplete
+                            << " incomplete, " << identical << " identical (end step moved within the last interval)");
 }
