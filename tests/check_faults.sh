@@ -21,6 +21,9 @@ grep -q "not a regular file" out.txt || fail "no reason given: $(cat out.txt)"
 [ "$(stat -c %F dev)" = "$kind" ] || fail "the $kind became $(stat -c %F dev)"
 "$B" run "$SMALL" --out r1 --record dev --jobs 1 >out.txt 2>&1 && fail "run --record onto a $kind exited 0"
 [ "$(stat -c %F dev)" = "$kind" ] || fail "run --record: the $kind became $(stat -c %F dev)"
+"$B" snapshot base/B_2MPa/final.brc -o dev >out.txt 2>&1 && fail "snapshot -o (PNG) onto a $kind exited 0"
+grep -q "not a regular file" out.txt || fail "snapshot -o: no reason given: $(cat out.txt)"
+[ "$(stat -c %F dev)" = "$kind" ] || fail "snapshot -o: the $kind became $(stat -c %F dev)"
 ok "a $kind at an output path is refused and kept"
 echo old >target.txt
 ln -s target.txt link.json
@@ -28,6 +31,28 @@ ln -s target.txt link.json
 [ -L link.json ] || fail "the symlink was replaced"
 grep -q '"bodies"' target.txt || fail "the symlink's target was not written"
 ok "a symlink is written through"
+# The figures (PNG) are written by the plotting script with the same rules.
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  ln -s fig_target.png fig_link.png
+  /usr/bin/python3 - "$SRC/tools/plot" >out.txt 2>&1 <<'PY' || fail "plot_style.save: $(cat out.txt)"
+import os, sys
+sys.path.insert(0, sys.argv[1])
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import plot_style
+try:
+    plot_style.save(plt.figure(), "dev")
+    sys.exit("a figure was written onto the special file")
+except SystemExit as e:
+    if "not a regular file" not in str(e):
+        raise
+plot_style.save(plt.figure(), "fig_link.png")
+assert os.path.islink("fig_link.png") and os.path.getsize("fig_target.png") > 0
+PY
+  [ "$(stat -c %F dev)" = "$kind" ] || fail "plot: the $kind became $(stat -c %F dev)"
+  ok "figures: a $kind refused, a symlink written through"
+fi
 
 # 2. A full disk: a clear message, a non-zero exit, no half-written file.
 full=""

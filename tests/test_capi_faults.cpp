@@ -66,6 +66,14 @@ TEST_CASE("absurd inputs are refused at creation, naming the value") {
   CHECK(c.bodies == 0);  // nothing was added by the refused calls
 }
 
+TEST_CASE("scenario files: a directory or a device is a file error, refused unread") {
+  brc_scenario* s = nullptr;
+  CHECK(brc_scenario_load_file("/tmp", &s) == BRC_FILE_ERROR);
+  CHECK(last().find("not a regular file") != std::string::npos);
+  CHECK(brc_scenario_load_file("/dev/zero", &s) == BRC_FILE_ERROR);  // used to read forever
+  CHECK(s == nullptr);
+}
+
 TEST_CASE("overlapping explicit parts of a base particle are refused; parts sharing edges are not") {
   brc_world_def def;
   brc_world_def_default(&def);
