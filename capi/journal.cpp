@@ -7,6 +7,7 @@
 
 #include "internal.hpp"
 #include "io/calls.hpp"
+#include "io/checkpoint.hpp"
 
 namespace breccia::capi {
 
@@ -38,6 +39,31 @@ void journal(brc_world* h, const Call& call, bool affects_dt) {
   if (affects_dt) h->dt_checked = false;
   if (!h->recorder || h->replaying) return;
   write_or_stop(h, [&](RecordWriter& r) { r.record_call(h->world().step, call.name, as_string(call.args)); });
+}
+
+void refuse_if_failed(const brc_world* h, const char* what) {
+  if (!h->failed.empty())
+    fail(BRC_STATE_ERROR, std::string("cannot ") + what + ": the world failed (" + h->failed +
+                              "); load a checkpoint or destroy it");
+}
+
+void step_or_mark_failed(brc_world* h, const std::function<void()>& body) {
+  refuse_if_failed(h, "step");
+  std::string why;
+  try {
+    body();
+    // The step checks positions and velocities; a non-finite number anywhere
+    // else (a wall's servo, a force) is a divergence too.
+    const std::string bad = validate_world(h->world());
+    if (bad.empty()) return;
+    why = "the state is invalid after stepping to step " + std::to_string(h->world().step) + ": " + bad;
+  } catch (const ApiError&) {
+    throw;  // refused before stepping: nothing changed
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  h->failed = why;
+  fail(BRC_STATE_ERROR, why + "; the world is marked failed (it can be read, not stepped or saved)");
 }
 
 void step_recorded(brc_world* h, std::int64_t steps) {

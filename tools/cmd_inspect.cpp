@@ -1,6 +1,8 @@
 // breccia inspect FILE [--json] [--chunks]: what a checkpoint or run record holds.
 // A checkpoint is fully decoded (so inspect doubles as a validity check); a
 // record is scanned chunk by chunk and reports where a damaged tail starts.
+// Exit status 0 for a valid checkpoint or a complete record; 1 for a record
+// that is not whole (not closed, a damaged tail, or no chunk at all).
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -99,10 +101,11 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   if (json) {
     std::printf("{\"file\": %s, \"kind\": \"checkpoint\", \"format_version\": %u, \"library_version\": %s, "
                 "\"layout_hash\": \"%s\", \"step\": %" PRId64 ", \"time\": %s, \"state_hash\": \"%s\", "
-                "\"stage\": %s, \"counts\": %s, \"sizes\": {\"file\": %" PRIu64 ", \"payload\": %" PRIu64
+                "\"protocol_hash\": %s, \"stage\": %s, \"counts\": %s, \"sizes\": {\"file\": %" PRIu64 ", \"payload\": %" PRIu64
                 ", \"compressed\": %" PRIu64 ", \"protocol_blob\": %zu}}\n",
                 json_str(path).c_str(), i.format_version, json_str(i.library_version).c_str(),
                 hex64(i.layout_hash).c_str(), i.step, json_num(i.time).c_str(), hash_hex(i.state_hash).c_str(),
+                c.protocol_blob.empty() ? "null" : json_str(hash_hex(protocol_hash(c.protocol_blob))).c_str(),
                 stage.empty() ? "null" : json_str(stage).c_str(), counts_json(n).c_str(), file_size, i.payload_size,
                 i.compressed_size, c.protocol_blob.size());
     return 0;
@@ -118,6 +121,9 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   std::printf("payload:         %" PRIu64 " bytes, %" PRIu64 " compressed (%.1fx)\n", i.payload_size,
               i.compressed_size, static_cast<double>(i.payload_size) / static_cast<double>(i.compressed_size));
   std::printf("protocol blob:   %zu bytes\n", c.protocol_blob.size());
+  // The state hash covers the World; the protocol hash the test driving it.
+  if (!c.protocol_blob.empty())
+    std::printf("protocol hash:   %s\n", hash_hex(protocol_hash(c.protocol_blob)).c_str());
   return 0;
 }
 
@@ -172,7 +178,7 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
     }
     s += "]}\n";
     std::fputs(s.c_str(), stdout);
-    return 0;
+    return r.complete() ? 0 : 1;
   }
   std::printf("file:            %s (run record, %" PRIu64 " bytes)\n", path.c_str(), r.file_size());
   std::printf("format version:  %u (written by breccia %s)\n", r.header().format_version,
@@ -184,6 +190,8 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
               last_step);
   if (r.complete())
     std::printf("status:          complete\n");
+  else if (chunks.empty())
+    std::printf("status:          header only: no chunk, not even the initial checkpoint\n");
   else if (r.tail_error().empty())
     std::printf("status:          not closed (no end chunk): the writer stopped between chunks\n");
   else
@@ -209,7 +217,7 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
                   c.length, c.offset);
     }
   }
-  return 0;
+  return r.complete() ? 0 : 1;
 }
 
 }  // namespace
