@@ -15,7 +15,7 @@ namespace breccia::cli {
 void add_run(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("run", "run a scenario (default: the paper's campaign)");
   struct Opts {
-    std::string scenario, out, record, simd = "auto";
+    std::string scenario, out, record, simd = "auto", test;
     int threads = 1, jobs = 0;
     std::vector<std::string> series;
     std::vector<double> sigma3;
@@ -42,8 +42,15 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign (~30 s)");
   cmd->add_option("--record", o->record, "write a run record of the run");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--test", o->test, "run exactly one test from its spec file (breccia plan; docs/cluster.md)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
-  cmd->callback([o, &exit_code] {
+  cmd->callback([o, cmd, &exit_code] {
+    if (!o->test.empty()) {
+      exit_code = run_test_spec(*cmd, o->test, o->out, o->threads, o->force, o->record,
+                                cmd->count("--checkpoint-every") ? o->checkpoint_every : -1);
+      return;
+    }
     if (o->literal && !o->scenario.empty())
       throw CLI::ValidationError("--literal", "runs the embedded literal campaign: give no scenario with it");
     Scenario sc = !o->scenario.empty() ? load_scenario(o->scenario)

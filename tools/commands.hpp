@@ -15,5 +15,12 @@ void add_plot(CLI::App& app, int& exit_code);     // cmd_plot.cpp
 void add_snapshot(CLI::App& app, int& exit_code); // cmd_snapshot.cpp
 void add_calibrate(CLI::App& app, int& exit_code); // cmd_calibrate.cpp
 void add_table3(CLI::App& app, int& exit_code);    // cmd_table3.cpp
+void add_plan(CLI::App& app, int& exit_code);      // cmd_plan.cpp
+void add_merge(CLI::App& app, int& exit_code);     // cmd_merge.cpp
+
+/// `breccia run --test SPEC` (cmd_run_test.cpp): runs one planned test; the exit code.
+/// `checkpoint_every` < 0: the planned interval.
+int run_test_spec(const CLI::App& run_cmd, const std::string& spec, const std::string& out, int threads, bool force,
+                  const std::string& record, std::int64_t checkpoint_every);
 
 }  // namespace breccia::cli

@@ -17,6 +17,8 @@ BRECCIA_WEAK_CMD(add_plot)
 BRECCIA_WEAK_CMD(add_snapshot)
 BRECCIA_WEAK_CMD(add_calibrate)
 BRECCIA_WEAK_CMD(add_table3)
+BRECCIA_WEAK_CMD(add_plan)
+BRECCIA_WEAK_CMD(add_merge)
 #undef BRECCIA_WEAK_CMD
 }  // namespace breccia::cli
 
@@ -28,7 +30,7 @@ int main(int argc, char** argv) {
   int code = 0;
   c::add_run(app, code);
   for (auto* f : {&c::add_resume, &c::add_inspect, &c::add_replay, &c::add_diff, &c::add_export, &c::add_plot,
-                  &c::add_snapshot, &c::add_calibrate, &c::add_table3})
+                  &c::add_snapshot, &c::add_calibrate, &c::add_table3, &c::add_plan, &c::add_merge})
     if (*f) (*f)(app, code);
   try {
     app.parse(argc, argv);

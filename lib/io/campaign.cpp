@@ -14,11 +14,15 @@
 
 #include "geom/polygon.hpp"
 #include "io/checkpoint.hpp"
+#include "io/file_io.hpp"
 #include "io/protocol_blob.hpp"
 #include "io/protocol_calls.hpp"
+#include "io/merge.hpp"
+#include "io/plan.hpp"
 #include "io/record.hpp"
 #include "io/state_hash.hpp"
 #include "io/table3.hpp"
+#include "io/test_unit.hpp"
 #include "measure/fragments.hpp"
 #include "measure/grading.hpp"
 
@@ -55,6 +59,8 @@ void write_breaks(const World& w, const std::string& path) {
 
 // JSON numbers cannot be NaN or infinite: those are written as null.
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
 
 void write_summary(const TestResult& r, const std::string& path) {
   nlohmann::json j;
@@ -97,12 +103,13 @@ void write_summary(const TestResult& r, const std::string& path) {
   j["state_hash"] = r.state_hash;
   j["warning"] = r.warning;
   j["error"] = r.error;
-  std::ofstream f(path);
-  f << j.dump(2) << "\n";
-  if (!f.flush()) throw std::runtime_error("cannot write " + path);
+  // The build that ran it: `breccia merge` refuses to mix builds.
+  j["layout_hash"] = hex64(layout_hash());
+  j["breccia_version"] = BRECCIA_VERSION_STRING;
+  // Atomic: the summary marks a test's folder complete (lib/io/test_unit.hpp).
+  const std::string text = j.dump(2) + "\n";
+  write_file_atomic(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
 }
-
-}  // namespace
 
 double paper_phi_deg(char series, double s3) {
   static const double p[4] = {0.5, 1.0, 2.0, 4.0};
@@ -254,6 +261,11 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 }
 
 std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt) {
+  // Plan, run each test, merge: the same files and hashes as `breccia plan`,
+  // `breccia run --test` per test and `breccia merge` (docs/cluster.md).
+  const Plan plan = make_plan(sc);
+  fs::create_directories(opt.out_dir);
+  write_plan(plan, opt.out_dir, true);
   struct Job {
     char series;
     double sigma3;
@@ -263,23 +275,20 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     std::atomic<bool> done{false};
   };
   std::vector<std::unique_ptr<Job>> jobs;
-  for (const char se : sc.series)
-    for (const double s3 : sc.sigma3_mpa)
-      for (int k = 0; k < sc.seeds; ++k) {
-        auto j = std::make_unique<Job>();
-        j->series = se;
-        j->sigma3 = s3;
-        j->seed = sc.first_seed + k;
-        jobs.push_back(std::move(j));
-      }
+  for (const auto& t : plan.tests) {
+    auto j = std::make_unique<Job>();
+    j->series = t.series;
+    j->sigma3 = t.sigma3_mpa;
+    j->seed = t.seed_index;
+    jobs.push_back(std::move(j));
+  }
   std::vector<TestResult> results(jobs.size());
-  fs::create_directories(opt.out_dir);
   std::atomic<std::size_t> next{0};
   const int nthreads = std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
   auto worker = [&] {
     for (std::size_t k; (k = next++) < jobs.size();) {
       Job& j = *jobs[k];
-      const BiaxialSpec spec = sc.test_spec(j.series, j.sigma3, j.seed);
+      const PlannedTest& spec = plan.tests[k];
       const std::string name = spec.name;
       try {
         std::string record;
@@ -292,8 +301,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
             record = (p.parent_path() / (p.stem().string() + "_" + name + p.extension().string())).string();
           }
         }
-        results[k] = run_test(spec, sc.shear, opt.out_dir + "/" + name, opt.threads,
-                              opt.checkpoint_every > 0 ? opt.checkpoint_every : sc.checkpoint_every,
+        results[k] = run_planned_test(spec, opt.out_dir + "/" + name, opt.threads,
+                              opt.checkpoint_every > 0 ? opt.checkpoint_every : -1,
                               [&](Stage st, double p) {
                                 j.stage = static_cast<int>(st);
                                 j.progress = p;
@@ -343,7 +352,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     std::fprintf(stderr, "\n");
   }
   for (auto& t : pool) t.join();
-  write_table3(results, opt.out_dir, sc.quick);
+  merge_campaign(opt.out_dir);
   return results;
 }
 

@@ -75,6 +75,9 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 
 
 
+/// Writes a test's summary.json (atomically: it marks the folder complete).
+void write_summary(const TestResult& r, const std::string& path);
+
 /// Runs every test of the scenario; returns the results in (series, sigma3) order.
 std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt);
 

@@ -1,0 +1,89 @@
+#include "io/test_unit.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/file_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace breccia {
+
+TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int threads, std::int64_t checkpoint_every,
+                            const std::function<void(Stage, double)>& on_progress, const std::string& record_path) {
+  fs::create_directories(dir);
+  // A summary or error left by an earlier run must not stand beside this
+  // run's partial files.
+  fs::remove(dir + "/summary.json");
+  fs::remove(dir + "/error.txt");
+  const std::string spec = test_spec_json(t);
+  write_file_atomic(dir + "/spec.json", {reinterpret_cast<const std::uint8_t*>(spec.data()), spec.size()});
+  TestResult r;
+  try {
+    r = run_test(t.spec, t.shear, dir, threads, checkpoint_every >= 0 ? checkpoint_every : t.checkpoint_every,
+                 on_progress, record_path);
+    if (r.seed_index != t.seed_index) {
+      // run_test knows the spec, not which sample of the campaign it is.
+      r.seed_index = t.seed_index;
+      write_summary(r, dir + "/summary.json");
+    }
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    fs::remove(dir + "/summary.json");
+    std::ofstream(dir + "/error.txt") << r.error << "\n";
+  }
+  r.dir = dir;
+  r.name = t.name;
+  r.series = t.series;
+  r.sigma3_mpa = t.sigma3_mpa;
+  r.seed_index = t.seed_index;
+  r.seed = t.seed;
+  return r;
+}
+
+UnitStatus unit_status(const PlannedTest& t, const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return {UnitState::missing, "not run (no folder " + dir + ")"};
+  if (fs::exists(dir + "/error.txt", ec)) {
+    std::ifstream f(dir + "/error.txt");
+    std::string why;
+    std::getline(f, why);
+    return {UnitState::missing, "failed: " + why};
+  }
+  if (!fs::exists(dir + "/summary.json", ec))
+    return {UnitState::missing, "incomplete: no summary.json (stopped, killed or still running)"};
+  // The spec it ran: of this scenario and this build?
+  if (fs::exists(dir + "/spec.json", ec)) {
+    PlannedTest ran;
+    try {
+      ran = read_test_spec(dir + "/spec.json");
+    } catch (const std::exception& e) {
+      return {UnitState::foreign, e.what()};
+    }
+    if (ran.scenario_hash != t.scenario_hash)
+      return {UnitState::foreign, "a run of another scenario (scenario hash " + ran.scenario_hash + ", the plan's " +
+                                      t.scenario_hash + ")"};
+    if (ran.name != t.name) return {UnitState::foreign, "a run of test " + ran.name};
+  } else {
+    return {UnitState::foreign, "no spec.json: not run from a plan of this build"};
+  }
+  nlohmann::json j;
+  try {
+    std::ifstream f(dir + "/summary.json");
+    j = nlohmann::json::parse(f);
+  } catch (const std::exception&) {
+    return {UnitState::missing, "incomplete: summary.json is not valid JSON"};
+  }
+  const std::string layout = j.value("layout_hash", ""), version = j.value("breccia_version", "");
+  if (layout != t.layout_hash)
+    return {UnitState::foreign, "run by a build with another state layout (layout hash " +
+                                    (layout.empty() ? std::string("none") : layout) + ", the plan's " + t.layout_hash + ")"};
+  if (version != t.version)
+    return {UnitState::foreign, "run by breccia " + version + ", the plan is of breccia " + t.version};
+  if (j.value("name", "") != t.name) return {UnitState::foreign, "summary.json is of test " + j.value("name", "")};
+  return {UnitState::complete, {}};
+}
+
+}  // namespace breccia

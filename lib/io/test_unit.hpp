@@ -1,0 +1,36 @@
+// One planned test as a unit of work: run into its own folder, and whether a
+// folder holds a complete run of it. A folder is complete only when its
+// summary.json exists: run_test writes it last, atomically, after curves.csv,
+// breaks.csv, final.brc and peak.brc.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "io/campaign.hpp"
+#include "io/plan.hpp"
+
+namespace breccia {
+
+/// Runs `t` into `dir`: removes a stale summary.json and error.txt, writes
+/// spec.json (the test's spec file) first, runs it (run_test) and returns its
+/// result. A test that throws leaves error.txt with the reason and no
+/// summary.json; the exception's message is in the result's `error`.
+/// `checkpoint_every` < 0: the planned interval.
+TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int threads, std::int64_t checkpoint_every,
+                            const std::function<void(Stage, double)>& on_progress = {},
+                            const std::string& record_path = {});
+
+enum class UnitState {
+  complete,  ///< summary.json of this test, by a build of this layout and version
+  missing,   ///< not run, still running, stopped, killed or failed (`reason` says which)
+  foreign,   ///< a run of another scenario or build: a merge must not mix it in
+};
+struct UnitStatus {
+  UnitState state = UnitState::missing;
+  std::string reason;  ///< for missing and foreign, in words
+};
+
+/// What `dir` holds of the planned test `t`.
+UnitStatus unit_status(const PlannedTest& t, const std::string& dir);
+
+}  // namespace breccia

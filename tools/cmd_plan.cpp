@@ -1,0 +1,69 @@
+// breccia plan [SCENARIO.toml] --out DIR: the campaign as one spec file per
+// test and a manifest (lib/io/plan.hpp), for `breccia run --test` on each (in
+// Snakemake jobs, SLURM array tasks, by hand) and `breccia merge DIR`.
+#include <cstdio>
+
+#include "commands.hpp"
+#include "io/plan.hpp"
+#include "io/scenario.hpp"
+
+namespace breccia::cli {
+
+void add_plan(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("plan", "write one test spec per test of a campaign, and its manifest "
+                                         "(docs/cluster.md)");
+  struct Opts {
+    std::string scenario, out, simd = "auto";
+    std::vector<std::string> series;
+    std::vector<double> sigma3;
+    bool quick = false, literal = false, force = false;
+    int seeds = 0, first_seed = 0;
+    std::int64_t checkpoint_every = -1;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("scenario", o->scenario, "scenario TOML file (default: embedded examples/paper.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "plan folder (default: results/<scenario name>)");
+  cmd->add_flag("--force", o->force, "replace a plan of another scenario or build in --out");
+  cmd->add_option("--series", o->series, "series to plan: A, B, B-inf (repeatable)")
+      ->check(CLI::IsMember({"A", "B", "B-inf"}));
+  cmd->add_option("--seeds", o->seeds, "independent samples per test")->check(CLI::Range(1, 1000));
+  cmd->add_option("--first-seed", o->first_seed, "number of the first sample (1-based)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_flag("--literal", o->literal, "the paper's Tables 1-2 read literally (examples/paper_literal.toml)");
+  cmd->add_option("--sigma3", o->sigma3, "confining pressure in MPa (repeatable)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints of each test")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
+  cmd->callback([o, &exit_code] {
+    if (o->literal && !o->scenario.empty())
+      throw CLI::ValidationError("--literal", "plans the embedded literal campaign: give no scenario with it");
+    // The same scenario as `breccia run` with these options (tools/cmd_run.cpp).
+    Scenario sc = !o->scenario.empty() ? load_scenario(o->scenario)
+                : o->literal           ? paper_literal_scenario()
+                                       : paper_scenario();
+    if (o->quick) sc = quick_scenario(sc);
+    if (!o->series.empty()) {
+      sc.series.clear();
+      for (const auto& s : o->series) sc.series.push_back(series_code(s));
+    }
+    if (o->seeds > 0) sc.seeds = o->seeds;
+    if (o->first_seed > 0) sc.first_seed = o->first_seed - 1;
+    if (!o->sigma3.empty()) sc.sigma3_mpa = o->sigma3;
+    if (o->checkpoint_every >= 0) sc.checkpoint_every = o->checkpoint_every;
+    const SimdLevel simd = o->simd == "scalar" ? SimdLevel::scalar : o->simd == "avx2" ? SimdLevel::avx2
+                         : o->simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
+    sc.series_a.step.simd = sc.series_b.step.simd = sc.series_binf.step.simd = simd;
+    if (o->out.empty()) o->out = "results/" + sc.name;
+    const Plan plan = make_plan(sc);
+    write_plan(plan, o->out, o->force);
+    std::printf("plan: %zu tests of %s (scenario hash %s) in %s\n", plan.tests.size(), sc.name.c_str(),
+                plan.scenario_hash.c_str(), o->out.c_str());
+    std::printf("run each: breccia run --test %s/specs/NAME.json (list: %s/tests.txt); then: breccia merge %s\n",
+                o->out.c_str(), o->out.c_str(), o->out.c_str());
+    exit_code = 0;
+  });
+}
+
+}  // namespace breccia::cli
