@@ -1,0 +1,226 @@
+#!/usr/bin/python3
+"""The campaign past one machine, for real (docs/cluster.md), registered by
+tests/workflow.cmake. One reference campaign (`breccia run --quick`, the
+fixture) is compared with:
+
+  snakemake  the Snakemake workflow on the quick campaign with 2 jobs:
+             table3.csv, table3.md and manifest.json (every state hash and
+             file hash) byte for byte;
+  kill       one test's job killed halfway: `breccia merge` names it missing,
+             running the workflow again runs that test only, and its files are
+             those of the reference;
+  slurm      a one-node SLURM cluster on localhost (tests/slurm_cluster.sh):
+             the quick campaign as a job array (workflow/slurm/campaign.sbatch),
+             merged, compared; resubmitting runs nothing already complete.
+             Exit 77 (skipped) with the reason when the cluster cannot run.
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+SKIP = 77
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+SNAKEFILE = os.path.join(ROOT, "workflow", "Snakefile")
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def run(cmd, timeout=600, **kw):
+    print("$ " + " ".join(cmd), flush=True)
+    return subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=timeout, **kw)
+
+
+def read(path, mode="r"):
+    with open(path, mode) as f:
+        return f.read()
+
+
+def ref_dir(a):
+    return os.path.join(a.work, "reference")
+
+
+def fresh(path):
+    shutil.rmtree(path, ignore_errors=True)
+    os.makedirs(path)
+    return path
+
+
+def manifest_tests(path):
+    return {t["name"]: t for t in json.loads(read(path))["tests"]}
+
+
+def snakemake(a, out, plan_args, log, extra=()):
+    cmd = ["snakemake", "-s", SNAKEFILE, "-j", "2", "--keep-going", "--directory", os.path.dirname(out),
+           "--config", f"out={out}", f"plan_args={plan_args}", f"breccia={a.breccia}", *extra]
+    print("$ " + " ".join(cmd), flush=True)
+    with open(log, "w") as f:
+        return subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT, text=True)
+
+
+def do_reference(a):
+    d = ref_dir(a)
+    shutil.rmtree(d, ignore_errors=True)
+    r = run([a.breccia, "run", "--quick", "--jobs", "2", "--out", d])
+    check(r.returncode == 0, f"breccia run --quick exits 0 (got {r.returncode}: {r.stderr[-400:]})")
+    m = json.loads(read(os.path.join(d, "manifest.json")))
+    check(m["complete"] == m["planned"] == 12 and not m["missing"], "the quick campaign: 12 tests, all complete")
+
+
+def do_snakemake(a):
+    work = fresh(os.path.join(a.work, "snakemake"))
+    out = os.path.join(work, "out")
+    log = os.path.join(work, "snakemake.log")
+    p = snakemake(a, out, "--quick", log)
+    rc = p.wait(timeout=900)
+    check(rc == 0, f"snakemake -j 2 exits 0 (got {rc}; {log})")
+    if rc != 0:
+        print(read(log)[-3000:])
+        return
+    ref = ref_dir(a)
+    for f in ("table3.csv", "table3.md", "manifest.json"):
+        check(read(os.path.join(out, f), "rb") == read(os.path.join(ref, f), "rb"),
+              f"{f} from Snakemake is byte-identical to breccia run --quick's")
+    got, want = manifest_tests(os.path.join(out, "manifest.json")), manifest_tests(os.path.join(ref, "manifest.json"))
+    check(sorted(got) == sorted(want) and all(got[n]["state_hash"] == want[n]["state_hash"] for n in want),
+          f"the {len(want)} state hashes are breccia run's")
+    s = read(log)
+    check(s.count("rule run:") == 12, f"one job per test (rule run ran {s.count('rule run:')} times)")
+
+
+def pid_of_test(spec):
+    """The breccia process running `spec` (started by this test's Snakemake)."""
+    for p in os.listdir("/proc"):
+        if not p.isdigit():
+            continue
+        try:
+            argv = read(f"/proc/{p}/cmdline", "rb").split(b"\0")
+        except OSError:
+            continue
+        if b"--test" in argv and spec.encode() in argv and os.path.basename(argv[0]) == b"breccia":
+            return int(p)
+    return None
+
+
+def do_kill(a):
+    work = fresh(os.path.join(a.work, "kill"))
+    out = os.path.join(work, "out")
+    plan_args = "--quick --series B --sigma3 1 2"
+    victim, other = "B_2MPa", "B_1MPa"
+    spec = os.path.join(out, "specs", victim + ".json")
+    p = snakemake(a, out, plan_args, os.path.join(work, "first.log"))
+    # Halfway: once its curves.csv has 40 rows (of about 100), kill -9 it.
+    curves = os.path.join(out, victim, "curves.csv")
+    pid, killed_at, t0 = None, 0, time.time()
+    while p.poll() is None and time.time() - t0 < 300:
+        pid = pid or pid_of_test(spec)
+        if pid and os.path.exists(curves) and read(curves).count("\n") >= 40:
+            killed_at = read(curves).count("\n")
+            os.kill(pid, signal.SIGKILL)
+            break
+        time.sleep(0.05)
+    check(killed_at > 0, f"{victim}'s job killed halfway (at {killed_at} rows of curves.csv)")
+    rc = p.wait(timeout=600)
+    check(rc != 0, f"Snakemake reports the killed job (exit {rc})")
+    check(os.path.exists(os.path.join(out, other, "summary.json")), f"{other} completed beside it")
+    check(not os.path.exists(os.path.join(out, victim, "summary.json")), f"{victim} has no summary.json")
+    r = run([a.breccia, "merge", out])
+    check(r.returncode == 3, f"breccia merge exits 3 when a test is missing (got {r.returncode})")
+    check(f"missing {victim}: incomplete" in r.stderr, f"merge names {victim} as incomplete ({r.stderr.strip()})")
+    check(f"- {victim}: incomplete" in read(os.path.join(out, "table3.md")), "table3.md names the missing test")
+    keep = os.path.join(out, other, "summary.json")
+    mtime = os.stat(keep).st_mtime_ns
+    log2 = os.path.join(work, "second.log")
+    rc = snakemake(a, out, plan_args, log2).wait(timeout=600)
+    check(rc == 0, f"the workflow run again exits 0 (got {rc})")
+    s = read(log2)
+    check(s.count("rule run:") == 1 and f"wildcards: test={victim}" in s,
+          f"the second run runs {victim} only (rule run {s.count('rule run:')} times)")
+    check(os.stat(keep).st_mtime_ns == mtime, f"{other} was not run again")
+    got = manifest_tests(os.path.join(out, "manifest.json"))
+    want = manifest_tests(os.path.join(ref_dir(a), "manifest.json"))
+    for n in (victim, other):
+        check(got[n] == want[n], f"{n}: state hash and file hashes are the reference's")
+
+
+def do_slurm(a):
+    work = fresh(os.path.join(a.work, "slurm"))
+    cluster = os.path.join(work, "cluster")
+    script = os.path.join(HERE, "slurm_cluster.sh")
+    r = run([script, "start", cluster], timeout=120)
+    if r.returncode == SKIP:
+        print(r.stdout + r.stderr)
+        print("SKIPPED: " + (r.stdout + r.stderr).strip().splitlines()[-1])
+        sys.exit(SKIP)
+    try:
+        check(r.returncode == 0, f"the test cluster starts ({r.stderr.strip()[-400:]})")
+        if r.returncode != 0:
+            return
+        env = dict(os.environ, SLURM_CONF=os.path.join(cluster, "slurm.conf"), BRECCIA=a.breccia)
+        out = os.path.join(work, "out")
+        logs = fresh(os.path.join(work, "logs"))
+        r = run([a.breccia, "plan", "--quick", "--out", out])
+        check(r.returncode == 0, "breccia plan --quick")
+        n = len(read(os.path.join(out, "tests.txt")).split())
+        sbatch = os.path.join(ROOT, "workflow", "slurm", "campaign.sbatch")
+
+        def submit(array):
+            r = run(["sbatch", "--parsable", f"--array={array}", "--chdir", work, "--output",
+                     os.path.join(logs, "%A_%a.out"), sbatch, out], env=env, timeout=60)
+            check(r.returncode == 0, f"sbatch --array={array} ({r.stderr.strip()})")
+            job = r.stdout.strip().split(";")[0]
+            t0 = time.time()
+            while time.time() - t0 < 600:
+                q = run(["squeue", "-h", "-j", job, "-o", "%i %T"], env=env, timeout=30)
+                if q.returncode == 0 and not q.stdout.strip():
+                    break
+                time.sleep(1)
+            check(time.time() - t0 < 600, f"job array {job} finished")
+            return job
+
+        job = submit(f"0-{n - 1}")
+        outs = sorted(os.listdir(logs))
+        check(len(outs) == n, f"{n} array tasks ran ({len(outs)} logs)")
+        r = run([a.breccia, "merge", out])
+        check(r.returncode == 0, f"breccia merge exits 0 (got {r.returncode}: {r.stderr.strip()[-400:]})")
+        ref = ref_dir(a)
+        for f in ("table3.csv", "table3.md", "manifest.json"):
+            check(read(os.path.join(out, f), "rb") == read(os.path.join(ref, f), "rb"),
+                  f"{f} from the SLURM array is byte-identical to breccia run --quick's")
+        # Submitting again runs nothing that is complete.
+        job2 = submit("0,5")
+        again = [read(os.path.join(logs, f"{job2}_{k}.out")) for k in (0, 5)]
+        check(all("nothing to do" in s for s in again), "a resubmitted task of a complete test does nothing")
+    finally:
+        run([script, "stop", cluster], timeout=60)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("check", choices=["reference", "snakemake", "kill", "slurm"])
+    ap.add_argument("--breccia", required=True)
+    ap.add_argument("--work", required=True)
+    a = ap.parse_args()
+    a.breccia = os.path.abspath(a.breccia)
+    a.work = os.path.abspath(a.work)
+    os.makedirs(a.work, exist_ok=True)
+    if a.check in ("snakemake", "kill") and not shutil.which("snakemake"):
+        print("SKIPPED: snakemake is not installed (scripts/bootstrap installs Debian's snakemake)")
+        sys.exit(SKIP)
+    {"reference": do_reference, "snakemake": do_snakemake, "kill": do_kill, "slurm": do_slurm}[a.check](a)
+    print(f"{a.check}: {len(failures)} failed" if failures else f"{a.check}: all checks passed")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
