@@ -1,0 +1,188 @@
+// Tests as units of work (lib/io/plan.hpp, test_unit.hpp, merge.hpp): spec
+// files that round-trip bit-exact, plan + run each + merge giving the
+// campaign's files, missing tests named, mixed scenarios and builds refused.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "io/campaign.hpp"
+#include "io/merge.hpp"
+#include "io/plan.hpp"
+#include "io/protocol_blob.hpp"
+#include "io/test_unit.hpp"
+
+using namespace breccia;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void spit(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+std::string fresh(const std::string& name) {
+  const std::string d = std::string(BRECCIA_BINARY_DIR) + "/" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+// Two short tests: series A of the quick campaign at 1 and 2 MPa.
+Scenario two_tests() {
+  Scenario sc = quick_scenario(paper_scenario());
+  sc.series = {'A'};
+  sc.sigma3_mpa = {1.0, 2.0};
+  return sc;
+}
+
+// Replaces the first `from` in a file by `to`.
+void edit(const std::string& path, const std::string& from, const std::string& to) {
+  std::string s = slurp(path);
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  s.replace(at, from.size(), to);
+  spit(path, s);
+}
+
+}  // namespace
+
+TEST_CASE("plan: one spec per test in campaign order; a spec file gives back the spec bit for bit") {
+  const Scenario sc = two_tests();
+  const Plan plan = make_plan(sc);
+  REQUIRE(plan.tests.size() == 2);
+  CHECK(plan.tests[0].name == "A_1MPa");
+  CHECK(plan.tests[1].name == "A_2MPa");
+  const std::string dir = fresh("test-plan-files");
+  write_plan(plan, dir);
+  CHECK(slurp(dir + "/tests.txt") == "specs/A_1MPa.json\nspecs/A_2MPa.json\n");
+  const Plan back = read_plan(dir);
+  REQUIRE(back.tests.size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const PlannedTest& t = back.tests[k];
+    INFO(t.name);
+    // The spec read back encodes to the bytes of the one the campaign builds.
+    const BiaxialSpec want = sc.test_spec('A', plan.tests[k].sigma3_mpa, 0);
+    CHECK(encode_protocol({t.spec, BiaxialState{}, true}) == encode_protocol({want, BiaxialState{}, true}));
+    CHECK(t.spec_hash == plan.tests[k].spec_hash);
+    CHECK(t.scenario_hash == plan.scenario_hash);
+    CHECK(t.layout_hash == build_layout_hash());
+    CHECK(t.sigma3_mpa == plan.tests[k].sigma3_mpa);
+  }
+  // One changed digit of the blob: refused, naming the file and the hash.
+  const std::string spec = dir + "/specs/A_1MPa.json";
+  std::string text = slurp(spec);
+  const auto at = text.find("\"protocol_blob\": \"") + 40;
+  text[at] = text[at] == '0' ? '1' : '0';
+  spit(dir + "/bad.json", text);
+  CHECK_THROWS_WITH(read_test_spec(dir + "/bad.json"), doctest::Contains("does not match spec_hash"));
+  spit(dir + "/not.json", "{\"format\": \"something else\"}");
+  CHECK_THROWS_WITH(read_test_spec(dir + "/not.json"), doctest::Contains("is not a breccia test spec"));
+}
+
+TEST_CASE("scenario hash: the physics of the campaign, not which tests or which kernel") {
+  const Scenario sc = two_tests();
+  const std::string h = scenario_hash(sc);
+  Scenario other = sc;
+  other.sigma3_mpa = {0.5};
+  other.seeds = 3;
+  other.first_seed = 2;
+  other.series = {'A', 'B'};
+  other.series_a.step.simd = SimdLevel::scalar;
+  CHECK(scenario_hash(other) == h);
+  other.series_b.material.mu = 0.4;
+  CHECK(scenario_hash(other) != h);
+  CHECK(scenario_hash(quick_scenario(paper_literal_scenario())) != h);
+  // A plan folder of another scenario is not replaced without force.
+  const std::string dir = fresh("test-plan-replace");
+  write_plan(make_plan(sc), dir);
+  const std::string before = slurp(dir + "/plan.json");
+  CHECK_THROWS_WITH(write_plan(make_plan(other), dir), doctest::Contains("holds the plan of another scenario"));
+  CHECK(slurp(dir + "/plan.json") == before);
+  write_plan(make_plan(other), dir, true);
+  CHECK(slurp(dir + "/plan.json") != before);
+}
+
+TEST_CASE("plan + run each + merge: the campaign's files; missing tests named; mixed runs refused") {
+  const Scenario sc = two_tests();
+  const Plan plan = make_plan(sc);
+  const std::string dir = fresh("test-plan-units");
+  write_plan(plan, dir);
+  const TestResult r0 = run_planned_test(plan.tests[0], dir + "/A_1MPa", 1, -1);
+  REQUIRE(r0.error.empty());
+  CHECK(unit_status(plan.tests[0], dir + "/A_1MPa").state == UnitState::complete);
+
+  // One test not run, then one stopped halfway (files but no summary).
+  MergeReport rep = merge_campaign(dir);
+  CHECK(rep.results.size() == 1);
+  REQUIRE(rep.missing.size() == 1);
+  CHECK(rep.missing[0].first == "A_2MPa");
+  CHECK(rep.missing[0].second.find("not run") == 0);
+  CHECK(slurp(dir + "/table3.md").find("- A_2MPa: not run") != std::string::npos);
+  fs::create_directories(dir + "/A_2MPa");
+  spit(dir + "/A_2MPa/curves.csv", "step\n0\n");
+  rep = merge_campaign(dir);
+  REQUIRE(rep.missing.size() == 1);
+  CHECK(rep.missing[0].second.find("incomplete: no summary.json") == 0);
+
+  const TestResult r1 = run_planned_test(plan.tests[1], dir + "/A_2MPa", 1, -1);
+  REQUIRE(r1.error.empty());
+  rep = merge_campaign(dir);
+  CHECK(rep.results.size() == 2);
+  CHECK(rep.missing.empty());
+  CHECK(rep.results[0].state_hash == r0.state_hash);
+  CHECK(rep.results[1].phi_peak_deg == r1.phi_peak_deg);  // JSON keeps doubles exactly
+
+  // The campaign path writes the same files, byte for byte.
+  CampaignOptions opt;
+  opt.out_dir = fresh("test-plan-campaign");
+  opt.jobs = 2;
+  const auto res = run_campaign(sc, opt);
+  REQUIRE(res.size() == 2);
+  for (const char* f : {"table3.csv", "table3.md", "manifest.json", "plan.json", "tests.txt", "specs/A_1MPa.json",
+                        "A_1MPa/curves.csv", "A_1MPa/breaks.csv", "A_1MPa/final.brc", "A_2MPa/peak.brc",
+                        "A_2MPa/spec.json"}) {
+    INFO(f);
+    CHECK(slurp(opt.out_dir + "/" + f) == slurp(dir + "/" + f));
+  }
+
+  // A test folder from another scenario: refused, nothing written.
+  const std::string table = slurp(dir + "/table3.csv"), spec = dir + "/A_2MPa/spec.json";
+  const std::string spec_text = slurp(spec);
+  edit(spec, plan.scenario_hash, "0x0123456789abcdef");
+  CHECK_THROWS_WITH_AS(merge_campaign(dir), doctest::Contains("A_2MPa: a run of another scenario"), MergeError);
+  CHECK(slurp(dir + "/table3.csv") == table);
+  spit(spec, spec_text);
+  // A test run by a build of another state layout: refused.
+  const std::string summary = dir + "/A_1MPa/summary.json", summary_text = slurp(summary);
+  edit(summary, build_layout_hash(), "0x0000000000000001");
+  CHECK_THROWS_WITH_AS(merge_campaign(dir), doctest::Contains("another state layout"), MergeError);
+  spit(summary, summary_text);
+  CHECK(merge_campaign(dir).missing.empty());
+}
+
+TEST_CASE("a planned sample's summary says which sample it is") {
+  Scenario sc = quick_scenario(paper_scenario());
+  sc.series = {'A'};
+  sc.sigma3_mpa = {1.0};
+  sc.seeds = 2;
+  const Plan plan = make_plan(sc);
+  REQUIRE(plan.tests.size() == 2);
+  CHECK(plan.tests[1].name == "A_1MPa_s2");
+  const std::string dir = fresh("test-plan-seeds");
+  const TestResult r = run_planned_test(plan.tests[1], dir, 1, -1);
+  REQUIRE(r.error.empty());
+  std::ifstream f(dir + "/summary.json");
+  const auto j = nlohmann::json::parse(f);
+  CHECK(j.at("seed_index").get<int>() == 1);
+  CHECK(j.at("seed").get<std::uint64_t>() == plan.tests[1].seed);
+  CHECK(j.at("layout_hash").get<std::string>() == build_layout_hash());
+}
