@@ -11,7 +11,8 @@ fixture) is compared with:
              those of the reference;
   slurm      a one-node SLURM cluster on localhost (tests/slurm_cluster.sh):
              the quick campaign as a job array (workflow/slurm/campaign.sbatch),
-             merged, compared; resubmitting runs nothing already complete.
+             merged, compared; resubmitting runs nothing already complete;
+             then the Snakemake workflow with workflow/profiles/slurm.
              Exit 77 (skipped) with the reason when the cluster cannot run.
 """
 import argparse
@@ -201,6 +202,26 @@ def do_slurm(a):
         job2 = submit("0,5")
         again = [read(os.path.join(logs, f"{job2}_{k}.out")) for k in (0, 5)]
         check(all("nothing to do" in s for s in again), "a resubmitted task of a complete test does nothing")
+        # Snakemake's own SLURM support with the profile: one SLURM job per test.
+        if shutil.which("snakemake"):
+            sm_out = os.path.join(work, "snakemake", "out")
+            os.makedirs(os.path.dirname(sm_out), exist_ok=True)
+            log = os.path.join(work, "snakemake", "snakemake.log")
+            cmd = ["snakemake", "-s", SNAKEFILE, "--profile", os.path.join(ROOT, "workflow", "profiles", "slurm"),
+                   "--latency-wait", "5", "--directory", os.path.dirname(sm_out), "--config", f"out={sm_out}",
+                   "plan_args=--quick --series A --sigma3 1 2", f"breccia={a.breccia}"]
+            print("$ " + " ".join(cmd), flush=True)
+            # Snakemake's SLURM executor reads USER.
+            sm_env = dict(env, USER=os.environ.get("USER") or "root")
+            with open(log, "w") as f:
+                rc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=sm_env, timeout=600).returncode
+            s = read(log)
+            check(rc == 0, f"snakemake --profile workflow/profiles/slurm exits 0 (got {rc}; {log})")
+            check(s.count("submitted with SLURM jobid") == 2, "each test ran as its own SLURM job")
+            got = manifest_tests(os.path.join(sm_out, "manifest.json")) if rc == 0 else {}
+            want = manifest_tests(os.path.join(ref_dir(a), "manifest.json"))
+            check(all(got.get(n) == want[n] for n in ("A_1MPa", "A_2MPa")),
+                  "their state hashes and file hashes are breccia run --quick's")
     finally:
         run([script, "stop", cluster], timeout=60)
 
