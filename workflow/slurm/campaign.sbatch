@@ -8,8 +8,8 @@
 # BRECCIA: the program (default: breccia on PATH); sbatch passes it on.
 #SBATCH --job-name=breccia
 #SBATCH --cpus-per-task=1
-#SBATCH --mem=2G
-#SBATCH --time=04:00:00
+#SBATCH --mem=500M
+#SBATCH --time=01:00:00
 #SBATCH --output=breccia_%A_%a.out
 set -euo pipefail
 dir=${1:?usage: sbatch --array=0-N workflow/slurm/campaign.sbatch PLAN_DIR}

@@ -10,7 +10,7 @@ rerun-incomplete: true    # a test whose job was killed runs again
 latency-wait: 60          # shared file systems see a job's files late
 printshellcmds: true
 default-resources:
-  - mem_mb=2000
-  - runtime=240           # minutes per test: raise for full-size B tests
+  - mem_mb=500             # a test of the paper peaks near 10 MB
+  - runtime=60            # minutes per test (the paper's B tests: 5-7 on one core)
   # - slurm_partition=standard
   # - slurm_account=myproject
