@@ -12,7 +12,9 @@ fixture) is compared with:
   slurm      a one-node SLURM cluster on localhost (tests/slurm_cluster.sh):
              the quick campaign as a job array (workflow/slurm/campaign.sbatch),
              merged, compared; resubmitting runs nothing already complete;
-             then the Snakemake workflow with workflow/profiles/slurm.
+             then the Snakemake workflow with workflow/profiles/slurm;
+  calibrate  `breccia calibrate --plan-only`, batch by batch, against a local
+             calibration.
              Exit 77 (skipped) with the reason when the cluster cannot run.
 """
 import argparse
@@ -226,9 +228,48 @@ def do_slurm(a):
         run([script, "stop", cluster], timeout=60)
 
 
+def do_calibrate(a):
+    """`breccia calibrate --plan-only`: each evaluation a batch of specs run
+    by `breccia run --test` (as a Snakemake job or array task would), the
+    calibration called again after each; the same fit as a local one."""
+    work = fresh(os.path.join(a.work, "calibrate"))
+    # This bracket gives two ends and one false-position point (3 batches).
+    args = ["calibrate", "--quick", "--only-sk", "--max-evals", "3", "--sk-bracket", "8", "256"]
+    r = run([a.breccia, *args, "--jobs", "2", "--out", os.path.join(work, "local")])
+    check(r.returncode == 0, f"breccia calibrate (local) exits 0 (got {r.returncode}: {r.stderr[-300:]})")
+    out = os.path.join(work, "batches")
+    batches = 0
+    for _ in range(8):
+        r = run([a.breccia, *args, "--plan-only", "--out", out])
+        if r.returncode != 3:
+            break
+        line = next(l for l in r.stdout.splitlines() if l.startswith("calibrate: next batch:"))
+        d = line.split(" planned in ")[1].strip()
+        specs = read(os.path.join(d, "tests.txt")).split()
+        check(os.path.exists(os.path.join(d, "plan.json")) and len(specs) == int(line.split()[3]),
+              f"batch {batches + 1}: {len(specs)} specs planned in {os.path.basename(d)}, none run")
+        check(not any(os.path.exists(os.path.join(d, os.path.basename(s)[:-5], "summary.json")) for s in specs),
+              "--plan-only runs no test")
+        # Two at once, as two scheduler slots would.
+        procs = [subprocess.Popen([a.breccia, "run", "--test", os.path.join(d, s)], stdout=subprocess.DEVNULL)
+                 for s in specs]
+        for s, p in zip(specs, procs):
+            check(p.wait(timeout=600) == 0, f"breccia run --test {s}")
+        batches += 1
+    check(r.returncode == 0, f"the calibration finishes after {batches} batches (exit {r.returncode}: {r.stderr[-300:]})")
+    local = json.loads(read(os.path.join(work, "local", "calibration.json")))
+    planned = json.loads(read(os.path.join(out, "calibration.json")))
+    ev = lambda j: [(e["parameter"], e["value_text"], e["response_deg"]) for e in j["evaluations"]]
+    check(ev(planned) == ev(local) and batches == len(ev(local)),
+          f"one batch per evaluation, the same values and responses as the local calibration ({ev(planned)})")
+    check(planned["stages"] == local["stages"], "the same outcome")
+    check(read(os.path.join(out, "calibrated.toml")) == read(os.path.join(work, "local", "calibrated.toml")),
+          "calibrated.toml byte-identical")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("check", choices=["reference", "snakemake", "kill", "slurm"])
+    ap.add_argument("check", choices=["reference", "snakemake", "kill", "slurm", "calibrate"])
     ap.add_argument("--breccia", required=True)
     ap.add_argument("--work", required=True)
     a = ap.parse_args()
@@ -238,7 +279,8 @@ def main():
     if a.check in ("snakemake", "kill") and not shutil.which("snakemake"):
         print("SKIPPED: snakemake is not installed (scripts/bootstrap installs Debian's snakemake)")
         sys.exit(SKIP)
-    {"reference": do_reference, "snakemake": do_snakemake, "kill": do_kill, "slurm": do_slurm}[a.check](a)
+    {"reference": do_reference, "snakemake": do_snakemake, "kill": do_kill, "slurm": do_slurm,
+     "calibrate": do_calibrate}[a.check](a)
     print(f"{a.check}: {len(failures)} failed" if failures else f"{a.check}: all checks passed")
     sys.exit(1 if failures else 0)
 

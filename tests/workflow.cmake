@@ -22,3 +22,7 @@ foreach(check snakemake kill slurm)
                        SKIP_RETURN_CODE 77 PROCESSORS 2 ENVIRONMENT "OMP_WAIT_POLICY=passive"
                        LABELS end_to_end)
 endforeach()
+# `breccia calibrate --plan-only`: batches of specs, needs no reference.
+add_test(NAME workflow_calibrate COMMAND ${BRECCIA_WF_PYTHON} ${_wf_drv} calibrate ${_wf_args})
+set_tests_properties(workflow_calibrate PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT "OMP_WAIT_POLICY=passive"
+                     LABELS end_to_end)

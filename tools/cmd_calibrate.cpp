@@ -17,7 +17,7 @@ void add_calibrate(CLI::App& app, int& exit_code) {
   struct Opts {
     std::string scenario, out;
     int jobs = 0, threads = 1, max_evals = 8, seeds = 0;
-    bool quick = false, only_sk = false, only_lambda = false;
+    bool quick = false, only_sk = false, only_lambda = false, plan_only = false, cont = false;
     std::vector<double> sk_bracket, lambda_bracket;
   };
   auto o = std::make_shared<Opts>();
@@ -32,6 +32,10 @@ void add_calibrate(CLI::App& app, int& exit_code) {
   cmd->add_flag("--quick", o->quick, "small samples, 4x rate, 5 % strain: a check of the machinery (minutes)");
   cmd->add_flag("--only-sk", o->only_sk, "fit the contact stiffness scale only");
   cmd->add_flag("--only-lambda", o->only_lambda, "fit lambda only (s_k as in the scenario)");
+  cmd->add_flag("--plan-only", o->plan_only,
+                "run no test: merge the batches that are complete, plan the next one and stop (exit 3); run it "
+                "with Snakemake, SLURM or breccia run --test, then call again (docs/cluster.md)");
+  cmd->add_flag("--continue", o->cont, "merge the batches that are complete instead of running them again");
   cmd->add_option("--sk-bracket", o->sk_bracket, "bracket of s_k: LO HI")->expected(2);
   cmd->add_option("--lambda-bracket", o->lambda_bracket, "bracket of lambda: LO HI")->expected(2);
   cmd->callback([o, &exit_code] {
@@ -54,6 +58,8 @@ void add_calibrate(CLI::App& app, int& exit_code) {
     opt.max_evals = o->max_evals;
     opt.seeds = o->seeds;
     opt.progress = isatty(STDERR_FILENO);
+    opt.plan_only = o->plan_only;
+    opt.reuse_complete = o->cont;
     opt.stages = default_calibration_stages();
     if (o->only_sk) opt.stages[1].run = false;
     if (o->only_lambda) opt.stages[0].run = false;
@@ -69,6 +75,14 @@ void add_calibrate(CLI::App& app, int& exit_code) {
       std::fflush(stderr);
     };
     const CalibrationReport rep = calibrate(text, origin, o->quick, opt);
+    if (!rep.pending_dir.empty()) {
+      std::printf("calibrate: next batch: %zu tests planned in %s\n", rep.pending_tests, rep.pending_dir.c_str());
+      std::printf("run them (snakemake -s workflow/Snakefile --config out=%s breccia=..., or breccia run --test "
+                  "for each line of %s/tests.txt), then run this command again\n",
+                  rep.pending_dir.c_str(), rep.pending_dir.c_str());
+      exit_code = 3;
+      return;
+    }
     int unmet = 0;
     for (const auto& out : rep.outcomes) {
       std::printf("%s = %.6g: response %.2f deg, target %.2f +- %.2f deg: %s (%s)\n", out.parameter.c_str(),

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <xxhash.h>
 
+#include "io/merge.hpp"
+#include "io/plan.hpp"
 #include "io/state_hash.hpp"
 
 namespace fs = std::filesystem;
@@ -150,6 +152,14 @@ std::string set_scenario_key(const std::string& toml, const std::string& table, 
   return out;
 }
 
+namespace {
+// plan_only: the evaluation needs a batch of tests that is not complete yet.
+struct PendingBatch {
+  std::string dir;
+  std::size_t tests = 0;
+};
+}  // namespace
+
 std::vector<CalibrationStage> default_calibration_stages() {
   CalibrationStage sk;
   sk.parameter = "contact_stiffness_scale";
@@ -218,6 +228,7 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
     fs::rename(tmp, json_path);
   };
 
+  try {
   for (const CalibrationStage& stage : stages) {
     if (!stage.run) continue;
     CalibrationOutcome out;
@@ -258,7 +269,30 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
       CalibrationEval ev;
       ev.parameter = stage.parameter;
       ev.value = std::stod(vt);
-      ev.tests = run_campaign(sc, co);
+      if (opt.plan_only || opt.reuse_complete) {
+        // A batch run elsewhere (Snakemake, SLURM): merged when complete.
+        const Plan plan = make_plan(sc);
+        bool complete = false, same = false;
+        if (fs::exists(co.out_dir + "/plan.json")) {
+          // The same batch: the same tests, spec for spec.
+          const Plan old = read_plan(co.out_dir);
+          same = old.tests.size() == plan.tests.size() &&
+                 std::equal(old.tests.begin(), old.tests.end(), plan.tests.begin(),
+                            [](const PlannedTest& x, const PlannedTest& y) { return x.spec_hash == y.spec_hash; });
+          if (same) {
+            MergeReport m = merge_campaign(co.out_dir);
+            complete = m.missing.empty() && m.results.size() == plan.tests.size();
+            if (complete) ev.tests = std::move(m.results);
+          }
+        }
+        if (!complete && opt.plan_only) {
+          if (!same) write_plan(plan, co.out_dir, true);
+          throw PendingBatch{co.out_dir, plan.tests.size()};
+        }
+        if (!complete) ev.tests = run_campaign(sc, co);
+      } else {
+        ev.tests = run_campaign(sc, co);
+      }
       ev.response = stage.table == "material" ? mean_phi(ev.tests, 'A', lo3) - mean_phi(ev.tests, 'A', hi3)
                                               : mean_phi(ev.tests, 'B', 1.0);
       cache.items.emplace_back(stage.parameter, vt, th, ev);
@@ -327,6 +361,13 @@ CalibrationReport calibrate(const std::string& toml, const std::string& origin, 
     if (out.bracketed) text = set_scenario_key(text, stage.table, stage.parameter, value_text(best_v));
     rep.outcomes.push_back(out);
     write_json();
+  }
+  } catch (const PendingBatch& p) {
+    // plan_only: what is known so far is in calibration.json; the batch waits.
+    write_json();
+    rep.pending_dir = p.dir;
+    rep.pending_tests = p.tests;
+    return rep;
   }
   rep.scenario_text = text;
   const std::string ready = opt.out_dir + "/calibrated.toml";

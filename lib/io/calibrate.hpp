@@ -57,6 +57,14 @@ struct CalibrationOptions {
   int seeds = 0;            ///< samples per test (0: the scenario's)
   bool progress = false;
   std::vector<CalibrationStage> stages;  ///< empty: the two stages above with their defaults
+  /// Each evaluation is a batch of test specs in OUT/runs/<parameter>_<value>
+  /// (a plan folder, docs/cluster.md). plan_only: run no test; a batch whose
+  /// tests are all complete is merged, the first one that is not is planned
+  /// and the calibration stops (CalibrationReport::pending_dir), to be run by
+  /// Snakemake, SLURM or `breccia run --test`, and called again.
+  bool plan_only = false;
+  /// --continue: a batch whose tests are all complete is merged, not run again.
+  bool reuse_complete = false;
   std::function<void(const std::string&)> log;  ///< one line per evaluation
 };
 
@@ -64,6 +72,8 @@ struct CalibrationReport {
   std::vector<CalibrationOutcome> outcomes;
   std::vector<CalibrationEval> evals;
   std::string scenario_text;  ///< with the fitted values: calibrated.toml
+  std::string pending_dir;    ///< plan_only: the batch planned and waiting ("" when finished)
+  std::size_t pending_tests = 0;
 };
 
 /// The two stages with the paper's targets and our brackets.
