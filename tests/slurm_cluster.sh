@@ -59,6 +59,8 @@ start)
   [ -n "$dir" ] || { echo "usage: $0 start DIR" >&2; exit 2; }
   need || exit $SKIP
   dir=$(mkdir -p "$dir" && cd "$dir" && pwd)
+  # Daemons left by a run that was killed before its stop (a ctest timeout).
+  stop_daemons
   rm -rf "$dir/run" "$dir/state" "$dir/spool" "$dir/log"
   mkdir -p "$dir/run" "$dir/state" "$dir/spool" "$dir/log" "$dir/munge"
   chmod 700 "$dir/munge"
