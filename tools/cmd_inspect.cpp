@@ -14,32 +14,20 @@
 #include "io/record.hpp"
 #include "io/state_hash.hpp"
 
+#include <nlohmann/json.hpp>
+
 namespace breccia::cli {
 namespace {
 
-std::string json_str(std::string_view s) {
-  std::string o = "\"";
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += ch;
-    } else if (c < 0x20 || c >= 0x7f) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += ch;
-    }
-  }
-  return o + "\"";
-}
+using Json = nlohmann::ordered_json;
 
-std::string json_num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+// JSON numbers cannot be NaN or infinite: those are written as null.
+Json num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// Paths and messages need not be UTF-8: invalid bytes become U+FFFD.
+void print_json(const Json& j) {
+  std::fputs(j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str(), stdout);
+  std::fputs("\n", stdout);
 }
 
 struct Counts {
@@ -68,13 +56,11 @@ std::string protocol_stage(const std::string& blob) {
   }
 }
 
-std::string counts_json(const Counts& c) {
-  char b[512];
-  std::snprintf(b, sizeof b,
-                "{\"bodies\": %zu, \"bonds\": %zu, \"bonds_intact\": %zu, \"bonds_broken\": %zu, \"contacts\": %zu, "
-                "\"wall_contacts\": %zu, \"walls\": %zu, \"breaks\": %zu}",
-                c.bodies, c.bonds, c.intact, c.bonds - c.intact, c.contacts, c.wall_contacts, c.walls, c.breaks);
-  return b;
+Json counts_json(const Counts& c) {
+  return {{"bodies", c.bodies},   {"bonds", c.bonds},
+          {"bonds_intact", c.intact}, {"bonds_broken", c.bonds - c.intact},
+          {"contacts", c.contacts}, {"wall_contacts", c.wall_contacts},
+          {"walls", c.walls},     {"breaks", c.breaks}};
 }
 
 void print_counts(const Counts& c) {
@@ -97,14 +83,20 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   const Counts n = count(c.world);
   const std::string stage = protocol_stage(c.protocol_blob);
   if (json) {
-    std::printf("{\"file\": %s, \"kind\": \"checkpoint\", \"format_version\": %u, \"library_version\": %s, "
-                "\"layout_hash\": \"%s\", \"step\": %" PRId64 ", \"time\": %s, \"state_hash\": \"%s\", "
-                "\"stage\": %s, \"counts\": %s, \"sizes\": {\"file\": %" PRIu64 ", \"payload\": %" PRIu64
-                ", \"compressed\": %" PRIu64 ", \"protocol_blob\": %zu}}\n",
-                json_str(path).c_str(), i.format_version, json_str(i.library_version).c_str(),
-                hex64(i.layout_hash).c_str(), i.step, json_num(i.time).c_str(), hash_hex(i.state_hash).c_str(),
-                stage.empty() ? "null" : json_str(stage).c_str(), counts_json(n).c_str(), file_size, i.payload_size,
-                i.compressed_size, c.protocol_blob.size());
+    Json j;
+    j["file"] = path;
+    j["kind"] = "checkpoint";
+    j["format_version"] = i.format_version;
+    j["library_version"] = i.library_version;
+    j["layout_hash"] = hex64(i.layout_hash);
+    j["step"] = i.step;
+    j["time"] = num(i.time);
+    j["state_hash"] = hash_hex(i.state_hash);
+    j["stage"] = stage.empty() ? Json(nullptr) : Json(stage);
+    j["counts"] = counts_json(n);
+    j["sizes"] = {{"file", file_size}, {"payload", i.payload_size}, {"compressed", i.compressed_size},
+                  {"protocol_blob", c.protocol_blob.size()}};
+    print_json(j);
     return 0;
   }
   std::printf("file:            %s (checkpoint, %" PRIu64 " bytes)\n", path.c_str(), file_size);
@@ -136,42 +128,39 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
   }
   const std::int64_t last_step = chunks.empty() ? 0 : chunks.back().step;
   if (json) {
-    std::string s = "{\"file\": " + json_str(path) + ", \"kind\": \"record\", \"format_version\": " +
-                    std::to_string(r.header().format_version) + ", \"library_version\": " +
-                    json_str(r.header().library_version) + ", \"hash_every\": " +
-                    std::to_string(r.header().hash_every) + ", \"checkpoint_every\": " +
-                    std::to_string(r.header().checkpoint_every) + ", \"complete\": " +
-                    (r.complete() ? "true" : "false") + ", \"tail_error\": " +
-                    (r.tail_error().empty() ? std::string("null") : json_str(r.tail_error())) +
-                    ", \"valid_end\": " + std::to_string(r.valid_end()) + ", \"file_size\": " +
-                    std::to_string(r.file_size()) + ", \"last_step\": " + std::to_string(last_step);
-    if (have_last) {
-      s += ", \"step\": " + std::to_string(last.info.step) + ", \"time\": " + json_num(last.info.time) +
-           ", \"state_hash\": \"" + hash_hex(last.info.state_hash) + "\", \"counts\": " + counts_json(count(last.world));
-    } else {
-      s += ", \"step\": null, \"time\": null, \"state_hash\": null";
-    }
-    s += ", \"chunk_counts\": {\"checkpoint\": " + std::to_string(by_type[1]) + ", \"call\": " +
-         std::to_string(by_type[2]) + ", \"hash\": " + std::to_string(by_type[3]) + ", \"end\": " +
-         std::to_string(by_type[4]) + "}, \"checkpoints\": [";
+    Json j;
+    j["file"] = path;
+    j["kind"] = "record";
+    j["format_version"] = r.header().format_version;
+    j["library_version"] = r.header().library_version;
+    j["hash_every"] = r.header().hash_every;
+    j["checkpoint_every"] = r.header().checkpoint_every;
+    j["complete"] = r.complete();
+    j["tail_error"] = r.tail_error().empty() ? Json(nullptr) : Json(r.tail_error());
+    j["valid_end"] = r.valid_end();
+    j["file_size"] = r.file_size();
+    j["last_step"] = last_step;
+    j["step"] = have_last ? Json(last.info.step) : Json(nullptr);
+    j["time"] = have_last ? num(last.info.time) : Json(nullptr);
+    j["state_hash"] = have_last ? Json(hash_hex(last.info.state_hash)) : Json(nullptr);
+    if (have_last) j["counts"] = counts_json(count(last.world));
+    j["chunk_counts"] = {{"checkpoint", by_type[1]}, {"call", by_type[2]}, {"hash", by_type[3]}, {"end", by_type[4]}};
+    Json ck = Json::array();
     for (std::size_t k = 0; k < cks.size(); ++k) {
       const ChunkRef& c = chunks[cks[k]];
       const CheckpointInfo i = r.checkpoint_info(c);
-      s += (k ? ", " : "") + std::string("{\"index\": ") + std::to_string(k) + ", \"step\": " + std::to_string(c.step) +
-           ", \"time\": " + json_num(i.time) + ", \"state_hash\": \"" + hash_hex(i.state_hash) +
-           "\", \"offset\": " + std::to_string(c.offset) + ", \"bytes\": " + std::to_string(c.length) + "}";
+      ck.push_back({{"index", k}, {"step", c.step}, {"time", num(i.time)}, {"state_hash", hash_hex(i.state_hash)},
+                    {"offset", c.offset}, {"bytes", c.length}});
     }
-    s += "], \"chunks\": [";
-    for (std::size_t k = 0; k < chunks.size(); ++k) {
-      const ChunkRef& c = chunks[k];
-      s += (k ? ", " : "") + std::string("{\"type\": \"") + chunk_type_name(c.type) + "\", \"step\": " +
-           std::to_string(c.step) + ", \"offset\": " + std::to_string(c.offset) + ", \"length\": " +
-           std::to_string(c.length);
-      if (c.type == ChunkType::call) s += ", \"name\": " + json_str(r.call(c).name);
-      s += "}";
+    j["checkpoints"] = std::move(ck);
+    Json ch = Json::array();
+    for (const ChunkRef& c : chunks) {
+      Json e = {{"type", chunk_type_name(c.type)}, {"step", c.step}, {"offset", c.offset}, {"length", c.length}};
+      if (c.type == ChunkType::call) e["name"] = r.call(c).name;
+      ch.push_back(std::move(e));
     }
-    s += "]}\n";
-    std::fputs(s.c_str(), stdout);
+    j["chunks"] = std::move(ch);
+    print_json(j);
     return 0;
   }
   std::printf("file:            %s (run record, %" PRIu64 " bytes)\n", path.c_str(), r.file_size());

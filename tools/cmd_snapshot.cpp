@@ -4,7 +4,6 @@
 // force. The state is written as JSON and drawn by tools/plot/breccia_plot.py;
 // --json and --rose-csv keep that data (breccia plot reads it for the roses
 // and the grading curves).
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +11,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "commands.hpp"
@@ -20,6 +20,8 @@
 #include "io/record.hpp"
 #include "measure/fabric.hpp"
 #include "measure/sample.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace breccia::cli {
 
@@ -30,57 +32,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A JSON document written by hand: the arrays are long and flat.
+/// The state document, built with nlohmann-json (NaN and infinities become
+/// null; strings that are not UTF-8 get U+FFFD) behind a small builder: one
+/// object level open at a time below the top.
 class Json {
  public:
-  std::string s = "{";
-  void key(const char* k) {
-    if (s.size() > 1 && s.back() != '{') s += ",\n";
-    s += '"';
-    s += k;
-    s += "\": ";
-  }
-  void num(const char* k, double v) {
-    key(k);
-    put(v);
-  }
-  void str(const char* k, const std::string& v) {
-    key(k);
-    s += '"';
-    for (const char c : v) {
-      if (c == '"' || c == '\\') s += '\\';
-      if (static_cast<unsigned char>(c) < 0x20) continue;
-      s += c;
-    }
-    s += '"';
-  }
+  void num(const char* k, double v) { cur()[k] = std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; }
+  void count(const char* k, std::int64_t v) { cur()[k] = v; }
+  void str(const char* k, const std::string& v) { cur()[k] = v; }
   template <class T>
   void arr(const char* k, const std::vector<T>& v) {
-    key(k);
-    s += '[';
-    for (std::size_t n = 0; n < v.size(); ++n) {
-      if (n) s += ',';
-      put(static_cast<double>(v[n]));
+    auto a = nlohmann::ordered_json::array();
+    for (const T x : v) {
+      if constexpr (std::is_floating_point_v<T>)
+        a.push_back(std::isfinite(x) ? nlohmann::ordered_json(x) : nullptr);
+      else
+        a.push_back(x);
     }
-    s += ']';
+    cur()[k] = std::move(a);
   }
-  void open(const char* k) {
-    key(k);
-    s += '{';
-  }
-  void close() { s += '}'; }
-  std::string done() { return s + "}\n"; }
+  void open(const char* k) { open_ = k; root_[k] = nlohmann::ordered_json::object(); }
+  void close() { open_.clear(); }
+  std::string done() const { return root_.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n"; }
 
  private:
-  void put(double v) {
-    if (!std::isfinite(v)) {
-      s += "null";
-      return;
-    }
-    char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, v);
-    s.append(b, r.ptr);
-  }
+  nlohmann::ordered_json& cur() { return open_.empty() ? root_ : root_[open_]; }
+  nlohmann::ordered_json root_ = nlohmann::ordered_json::object();
+  std::string open_;
 };
 
 /// Everything the pictures and the campaign figures need from one state.
@@ -89,7 +67,7 @@ std::string state_json(const World& w, const std::string& path, int bins) {
   const Fragments fr = world_fragments(w);
   Json j;
   j.str("file", path);
-  j.num("step", static_cast<double>(w.step));
+  j.count("step", w.step);
   j.num("time_s", w.time);
   // Bodies: centroid, base, fragment, area, and the world-frame polygon as a
   // slice [vbegin, vbegin + vcount) of the flat vertex arrays.
@@ -207,7 +185,7 @@ std::string state_json(const World& w, const std::string& path, int bins) {
   j.num("a_t", an.a_t);
   j.num("theta_t", an.theta_t);
   j.num("f0", an.f0);
-  j.num("contacts", an.n);
+  j.count("contacts", an.n);
   j.close();
   // Grading: before shearing every base particle is whole (one fragment per
   // base particle, its sub-particles' areas summed); after, the fragments.
@@ -235,14 +213,14 @@ std::string state_json(const World& w, const std::string& path, int bins) {
   std::size_t intact = 0;
   for (std::size_t k = 0; k < d.size(); ++k) intact += d.intact(k);
   j.open("counts");
-  j.num("bodies", static_cast<double>(b.size()));
-  j.num("vertices", static_cast<double>(b.vertex_count()));
-  j.num("contacts", static_cast<double>(c.size()));
-  j.num("wall_contacts", static_cast<double>(wc.size()));
-  j.num("bonds", static_cast<double>(d.size()));
-  j.num("bonds_intact", static_cast<double>(intact));
-  j.num("fragments", fr.count);
-  j.num("base_particles", n_base);
+  j.count("bodies", static_cast<std::int64_t>(b.size()));
+  j.count("vertices", static_cast<std::int64_t>(b.vertex_count()));
+  j.count("contacts", static_cast<std::int64_t>(c.size()));
+  j.count("wall_contacts", static_cast<std::int64_t>(wc.size()));
+  j.count("bonds", static_cast<std::int64_t>(d.size()));
+  j.count("bonds_intact", static_cast<std::int64_t>(intact));
+  j.count("fragments", fr.count);
+  j.count("base_particles", n_base);
   j.close();
   return j.done();
 }

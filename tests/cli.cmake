@@ -1,0 +1,14 @@
+# The CLI end to end as a user meets it (tests/check_cli.py): the files a run
+# writes, interruption and resume, progress, conventions, install.
+if(NOT TARGET breccia_cli)
+  return()
+endif()
+find_program(BRECCIA_CLI_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BRECCIA_CLI_PYTHON)
+  return()
+endif()
+foreach(check outputs)
+  add_test(NAME cli_${check} COMMAND ${BRECCIA_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py ${check}
+           --breccia $<TARGET_FILE:breccia_cli> --work ${CMAKE_BINARY_DIR}/cli-tests --source ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_${check} PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endforeach()
