@@ -166,7 +166,109 @@ def do_outputs(a):
     check_csv_file(os.path.join(d, "rose.csv"))
 
 
-CHECKS = {"outputs": do_outputs}
+def same_results(a_dir, b_dir, test):
+    """curves.csv and breaks.csv byte for byte, summary.json but for the wall time."""
+    for f in ["curves.csv", "breaks.csv"]:
+        pa, pb = os.path.join(a_dir, test, f), os.path.join(b_dir, test, f)
+        check(os.path.isfile(pa) and open(pa).read() == open(pb).read(), f"{test}/{f} is the uninterrupted run's")
+    sa = check_json_file(os.path.join(a_dir, test, "summary.json"))
+    sb = check_json_file(os.path.join(b_dir, test, "summary.json"))
+    if sa and sb:
+        sa.pop("wall_seconds")
+        sb.pop("wall_seconds")
+        check(sa == sb, f"{test}/summary.json is the uninterrupted run's (but for wall_seconds)")
+
+
+SIGMA3 = ["--sigma3", "1", "--sigma3", "2", "--sigma3", "3", "--jobs", "1"]
+TESTS = ["B_1MPa", "B_2MPa", "B_3MPa"]
+
+
+def reference(a):
+    ref = os.path.join(a.work, "ref")
+    shutil.rmtree(ref, ignore_errors=True)
+    r = run([a.breccia, "run", small(a), "--out", ref] + SIGMA3)
+    check(r.returncode == 0, "the uninterrupted run exits 0")
+    return ref
+
+
+def interrupt(a, sig, out):
+    """Starts a run, signals it once its first test is 1000 steps in (its first
+    periodic checkpoint), returns (rc, stdout, stderr)."""
+    import signal
+    import time
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [a.breccia, "run", small(a), "--out", out, "--checkpoint-every", "1000"] + SIGMA3
+    print("$ " + " ".join(cmd) + f"  (then {sig.name})")
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = os.path.join(out, "B_1MPa", "checkpoint.json")
+    t0 = time.time()
+    while time.time() - t0 < 60 and p.poll() is None:
+        if os.path.isfile(first):
+            break
+        time.sleep(0.005)
+    p.send_signal(sig)
+    so, se = p.communicate(timeout=120)
+    print(so + "[stderr] " + se)
+    return p.returncode, so, se
+
+
+def do_interrupt(a):
+    """SIGINT and SIGTERM: each test leaves a checkpoint, the exact resume commands
+    are printed, the exit status is 128 + the signal; resumed, the tests end as
+    the uninterrupted run does."""
+    import re
+    import signal
+    ref = reference(a)
+    for sig, code in [(signal.SIGINT, 130), (signal.SIGTERM, 143)]:
+        out = os.path.join(a.work, sig.name)
+        rc, so, se = interrupt(a, sig, out)
+        check(rc == code, f"{sig.name}: exit status {code} (is {rc})")
+        check(not os.path.exists(os.path.join(out, "table3.csv")), f"{sig.name}: no table3 of a partial campaign")
+        cmds = re.findall(r"^  breccia (resume \S+)$", se, re.M)
+        want = [f"resume {out}/{t}/checkpoint.brc" for t in TESTS]
+        check(cmds == want, f"{sig.name}: one `breccia resume` per test, exactly ({cmds})")
+        log = open(os.path.join(out, "breccia.log")).read()
+        check("stopped by signal" in log, f"{sig.name}: the log says the campaign was stopped")
+        for c in cmds:
+            r = run([a.breccia] + c.split())
+            check(r.returncode == 0 and "finished" in r.stdout, f"{sig.name}: breccia {c} finishes the test")
+        for t in TESTS:
+            same_results(out, ref, t)
+
+
+def do_resume(a):
+    """Resuming continues the test in its own folder; --steps pauses it again;
+    a finished test is refused with the reason and nothing is written."""
+    import signal
+    ref = reference(a)
+    out = os.path.join(a.work, "paused")
+    interrupt(a, signal.SIGINT, out)
+    ck = os.path.join(out, "B_1MPa", "checkpoint.brc")
+    step0 = json.load(open(os.path.join(out, "B_1MPa", "checkpoint.json")))["step"]
+    r = run([a.breccia, "resume", ck, "--steps", "700"])
+    check(r.returncode == 0 and f"stopped at step {step0 + 700}" in r.stdout, "--steps 700 pauses 700 steps later")
+    check(json.load(open(os.path.join(out, "B_1MPa", "checkpoint.json")))["step"] == step0 + 700,
+          "the checkpoint and its tracker moved on by 700 steps")
+    check(not os.path.exists(os.path.join(out, "B_1MPa", "summary.json")), "no summary before the end")
+    r = run([a.breccia, "resume", ck, "--out", os.path.join(a.work, "elsewhere")])
+    check(r.returncode != 0 and "own folder" in r.stderr, "--out is refused for a campaign test")
+    r = run([a.breccia, "resume", ck], cwd=a.work)
+    check(r.returncode == 0, "resume to the end exits 0")
+    check(not os.path.exists(os.path.join(a.work, "final.brc")), "nothing is written in the working folder")
+    same_results(out, ref, "B_1MPa")
+    final = os.path.join(out, "B_1MPa", "final.brc")
+    before = sorted(os.listdir(os.path.join(out, "B_1MPa")))
+    for extra in [["--steps", "1000"], []]:
+        r = run([a.breccia, "resume", final] + extra, cwd=a.work)
+        check(r.returncode != 0 and "finished" in r.stderr and "final_strain" in r.stderr,
+              f"resume {' '.join(extra)} of a finished test is refused, saying why")
+    r = run([a.breccia, "resume", ck])
+    check(r.returncode != 0 and "finished" in r.stderr, "resuming an old checkpoint of a finished test is refused")
+    check(sorted(os.listdir(os.path.join(out, "B_1MPa"))) == before and
+          not os.path.exists(os.path.join(a.work, "final.brc")), "the refusals wrote nothing")
+
+
+CHECKS = {"outputs": do_outputs, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():

@@ -1,7 +1,10 @@
 // breccia resume CKPT [--steps N | --until-stage S] [--out DIR]: continue a run
-// from a checkpoint. Loads it (the file is fully validated first); a biaxial
-// test's checkpoint resumes its protocol (stage, controllers) exactly, any other
-// runs plain steps. Writes DIR/final.brc and prints state_hash=<16 hex>.
+// from a checkpoint. Loads it (the file is fully validated first). A campaign
+// test's checkpoint (checkpoint.json beside it) continues the test in its own
+// folder: its curves.csv, breaks.csv, and at its end summary.json, final.brc.
+// Any other biaxial test's checkpoint resumes its protocol (stage,
+// controllers) exactly, any other state runs plain steps; those write
+// DIR/final.brc. A finished test is refused, saying why. Prints state_hash=<16 hex>.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -9,9 +12,12 @@
 #include <string>
 
 #include "commands.hpp"
+#include "io/campaign.hpp"
 #include "io/checkpoint.hpp"
+#include "io/interrupt.hpp"
 #include "io/protocol_blob.hpp"
 #include "io/state_hash.hpp"
+#include "io/test_tracker.hpp"
 
 namespace breccia::cli {
 namespace {
@@ -24,7 +30,58 @@ struct ResumeOptions {
   int threads = 0;                    ///< 0: as saved (not physics: the bits do not depend on it)
   std::string until_stage;            ///< biaxial tests: run until this stage begins
   bool steps_given = false;
+  bool out_given = false;
 };
+
+namespace fs = std::filesystem;
+
+/// A campaign test from its checkpoint and tracker, in its folder, to its end
+/// or --steps more; stopped again (a signal, --steps), it says how to go on.
+int resume_campaign_test(const ResumeOptions& o, const LoadedCheckpoint& c, const ProtocolImage& p) {
+  if (o.out_given)
+    throw std::invalid_argument("--out: " + o.checkpoint + " is a campaign test's checkpoint; the test goes on in "
+                                "its own folder (its curves.csv, breaks.csv and summary.json are there)");
+  if (!o.until_stage.empty())
+    throw std::invalid_argument("--until-stage: not for a campaign test's checkpoint (use --steps N)");
+  const std::string dir = fs::path(o.checkpoint).parent_path().string();
+  TestControl ctl;
+  ctl.resume_from = o.checkpoint;
+  if (o.steps_given) ctl.stop_at_step = c.world.step + o.steps;
+  install_stop_handlers();
+  const TestResult r = run_test(p.spec, p.shear, dir.empty() ? "." : dir,
+                                o.threads > 0 ? o.threads : c.world.config.threads, o.checkpoint_every, {}, {},
+                                kRecordCheckpointEvery, ctl);
+  if (!r.paused_at.empty()) {
+    std::printf("%s: stopped at step %lld (resumed at step %lld); to go on:\n  breccia resume %s\n", r.name.c_str(),
+                static_cast<long long>(r.steps), static_cast<long long>(c.world.step), r.paused_at.c_str());
+    std::printf("state_hash=%s\n", r.state_hash.c_str());
+    return stop_exit_code();
+  }
+  std::printf("%s: finished (resumed at step %lld): phi_peak=%.2f deg at strain %.4f, %lld steps, summary %s/summary.json\n",
+              r.name.c_str(), static_cast<long long>(c.world.step), r.phi_peak_deg, r.axial_strain_at_peak,
+              static_cast<long long>(r.steps), r.dir.c_str());
+  std::printf("state_hash=%s\n", r.state_hash.c_str());
+  return 0;
+}
+
+/// A biaxial test that has reached its end cannot be continued: say why.
+void refuse_finished(const ResumeOptions& o, const LoadedCheckpoint& c, const ProtocolImage& p) {
+  const bool done = p.state.stage == Stage::done || (p.state.stage == Stage::shear && !p.shear);
+  const fs::path summary = fs::path(o.checkpoint).parent_path() / "summary.json";
+  std::error_code ec;
+  const bool tracked = fs::exists(tracker_path(o.checkpoint), ec);
+  if (!done && !(tracked && fs::exists(summary, ec))) return;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "%s: the test %s is finished (%s at step %lld): there is nothing to resume, and %s cannot extend it "
+                "(its curves, peak and summary are those of a test that ends at shear.final_strain = %g). To shear "
+                "further, run its scenario again with a larger [shear] final_strain.",
+                o.checkpoint.c_str(), p.spec.name.c_str(),
+                done ? (p.shear ? "stage done" : "compacted, no shearing") : "summary.json written",
+                static_cast<long long>(c.world.step), o.steps_given ? "--steps" : "resuming",
+                p.spec.shear.final_strain);
+  throw std::invalid_argument(b);
+}
 
 Stage parse_stage(const std::string& s) {
   if (s == "compaction") return Stage::compaction;
@@ -66,6 +123,12 @@ void advance(World& w, std::string& protocol_blob, const ResumeOptions& o) {
 
 int run_resume(const ResumeOptions& o) {
   LoadedCheckpoint c = load_checkpoint(o.checkpoint);
+  if (c.protocol_blob.rfind("BIAX", 0) == 0) {
+    const ProtocolImage p = decode_protocol(c.protocol_blob);
+    refuse_finished(o, c, p);
+    std::error_code ec;
+    if (fs::exists(tracker_path(o.checkpoint), ec)) return resume_campaign_test(o, c, p);
+  }
   if (o.threads > 0) c.world.config.threads = o.threads;
   std::filesystem::create_directories(o.out);
   if (c.protocol_blob.rfind("BIAX", 0) == 0) {
@@ -92,12 +155,14 @@ void add_resume(CLI::App& app, int& exit_code) {
   cmd->add_option("--until-stage", o->until_stage, "biaxial test: run until this stage begins")
       ->check(CLI::IsMember({"shear", "done"}))
       ->excludes(steps);
-  cmd->add_option("--out", o->out, "output folder for final.brc")->capture_default_str();
+  auto* out = cmd->add_option("--out", o->out, "output folder for final.brc (not for a campaign test's checkpoint: "
+                              "it goes on in its own folder)")->capture_default_str();
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "also write OUT/checkpoint.brc every N steps")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", o->threads, "OpenMP threads (default: as saved)")->check(CLI::Range(1, 256));
-  cmd->callback([o, steps, &exit_code] {
+  cmd->callback([o, steps, out, &exit_code] {
     o->steps_given = steps->count() > 0;
+    o->out_given = out->count() > 0;
     exit_code = run_resume(*o);
   });
 }

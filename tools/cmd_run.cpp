@@ -22,6 +22,7 @@ void add_run(CLI::App& app, int& exit_code) {
     bool quick = false, literal = false, force = false;
     int seeds = 0, first_seed = 0;
     std::int64_t checkpoint_every = 0;
+    double progress_every = 30.0;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("scenario", o->scenario, "scenario TOML file (default: embedded examples/paper.toml)")
@@ -42,6 +43,9 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign (~30 s)");
   cmd->add_option("--record", o->record, "write a run record of the run");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--progress-every", o->progress_every,
+                  "seconds between progress lines off a terminal and in OUT/breccia.log")
+      ->check(CLI::Range(0.01, 1e6))->capture_default_str();
   cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
   cmd->callback([o, &exit_code] {
     if (o->literal && !o->scenario.empty())
@@ -71,10 +75,21 @@ void add_run(CLI::App& app, int& exit_code) {
     opt.jobs = o->jobs;
     opt.threads = o->threads;
     opt.progress = isatty(STDERR_FILENO);
+    opt.plain_progress = !opt.progress;
+    opt.progress_every = o->progress_every;
     opt.record_path = o->record;
     opt.checkpoint_every = o->checkpoint_every;
+    install_stop_handlers();
     const auto res = run_campaign(sc, opt);
     int failed = 0;
+    if (stop_exit_code() != 0) {
+      // Stopped by a signal: how to go on, test by test.
+      std::fprintf(stderr, "breccia: stopped by signal %d; to go on:\n", stop_exit_code() - 128);
+      for (const auto& r : res)
+        if (!r.paused_at.empty()) std::fprintf(stderr, "  breccia resume %s\n", r.paused_at.c_str());
+      exit_code = stop_exit_code();
+      return;
+    }
     for (const auto& r : res) {
       if (!r.error.empty()) {
         std::fprintf(stderr, "breccia: test %s failed: %s\n", r.name.c_str(), r.error.c_str());

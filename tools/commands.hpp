@@ -16,4 +16,9 @@ void add_snapshot(CLI::App& app, int& exit_code); // cmd_snapshot.cpp
 void add_calibrate(CLI::App& app, int& exit_code); // cmd_calibrate.cpp
 void add_table3(CLI::App& app, int& exit_code);    // cmd_table3.cpp
 
+// stop_signals.cpp: SIGINT/SIGTERM ask running tests to stop with a checkpoint.
+void install_stop_handlers();
+/// 128 + the signal that asked to stop (130 SIGINT, 143 SIGTERM), 0 if none did.
+int stop_exit_code();
+
 }  // namespace breccia::cli

@@ -14,11 +14,14 @@
 
 #include "geom/polygon.hpp"
 #include "io/checkpoint.hpp"
+#include "io/interrupt.hpp"
 #include "io/protocol_blob.hpp"
+#include "io/progress.hpp"
 #include "io/protocol_calls.hpp"
 #include "io/record.hpp"
 #include "io/state_hash.hpp"
 #include "io/table3.hpp"
+#include "io/test_tracker.hpp"
 #include "measure/fragments.hpp"
 #include "measure/grading.hpp"
 
@@ -113,9 +116,34 @@ double paper_phi_deg(char series, double s3) {
   return std::nan("");
 }
 
+namespace {
+
+/// curves.csv of a resumed test: the rows before the checkpoint's step kept
+/// (the loop writes the row at that step again), the rest dropped.
+void truncate_curves(const std::string& path, std::int64_t step) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": missing: cannot continue the test's curves");
+  std::string text, line;
+  std::getline(in, line);
+  if (line != sample_csv_header())
+    throw std::runtime_error(path + ": its header is not this version's curves.csv header: cannot continue it");
+  text = line + "\n";
+  while (std::getline(in, line)) {
+    if (line.empty() || std::stoll(line.substr(0, line.find(','))) >= step) break;
+    text += line + "\n";
+  }
+  in.close();
+  std::ofstream out(path, std::ios::trunc);
+  out << text;
+  if (!out.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
 TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
                     std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress,
-                    const std::string& record_path, std::int64_t record_checkpoint_every) {
+                    const std::string& record_path, std::int64_t record_checkpoint_every,
+                    const TestControl& ctl) {
   const auto t_start = std::chrono::steady_clock::now();
   TestResult r;
   r.dir = dir;
@@ -131,31 +159,67 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   fs::create_directories(dir);
   BiaxialSpec s = spec;
   s.step.threads = threads;
-  BiaxialTest test(s);
-  r.warning = test.warning();
+  std::error_code ec;
+  if (ctl.resume_from.empty()) fs::remove(dir + "/summary.json", ec);  // a stale one would say the test is done
+  // A fresh test, or one resumed from its checkpoint with what was tracked
+  // up to it (checkpoint.json beside it).
+  std::unique_ptr<BiaxialTest> test_ptr;
+  TestTracker tk;
+  if (ctl.resume_from.empty()) {
+    test_ptr = std::make_unique<BiaxialTest>(s);
+  } else {
+    if (!record_path.empty()) throw std::invalid_argument("a resumed test cannot write a run record");
+    LoadedCheckpoint c = load_checkpoint(ctl.resume_from);
+    const ProtocolImage p = decode_protocol(c.protocol_blob);
+    tk = load_tracker(tracker_path(ctl.resume_from));
+    if (tk.step != c.world.step)
+      throw std::runtime_error(tracker_path(ctl.resume_from) + " is of step " + std::to_string(tk.step) + ", " +
+                               ctl.resume_from + " of step " + std::to_string(c.world.step) +
+                               ": not a pair written together");
+    c.world.config.threads = threads;
+    test_ptr = std::make_unique<BiaxialTest>(p.spec, std::move(c.world), p.state);
+    truncate_curves(dir + "/curves.csv", tk.step);
+  }
+  BiaxialTest& test = *test_ptr;
+  if (ctl.resume_from.empty()) tk.warning = test.warning();
+  r.warning = tk.warning;
   World& w = test.world();
   r.bodies = static_cast<int>(w.bodies.size());
   r.bonds = static_cast<int>(w.bonds.size());
-  std::ofstream curves(dir + "/curves.csv");
-  curves << sample_csv_header() << "\n";
+  std::ofstream curves(dir + "/curves.csv", ctl.resume_from.empty() ? std::ios::trunc : std::ios::app);
+  if (ctl.resume_from.empty()) curves << sample_csv_header() << "\n";
   // Every 0.1 % of axial strain in shear; every 500 steps in compaction.
   const std::int64_t shear_every =
       s.output_every > 0 ? s.output_every
                          : std::max<std::int64_t>(1, std::llround(0.001 / (s.shear.strain_rate * s.step.dt)));
   const std::int64_t comp_every = s.output_every > 0 ? s.output_every : 500;
   const auto sieves = log_spaced_sieves(0.25 * s.generation.d_min, 1.5 * s.generation.d_max, 16);
-  const GradingCurve before = fragment_grading(w, sieves);
-  double best = -1.0, sum_res = 0.0, max_dil = 0.0, last_vol = 0.0;
-  int n_res = 0;
-  bool first_shear = true, first_row_done = false;
-  double lat_sum = 0.0;
-  int lat_n = 0;
+  if (ctl.resume_from.empty()) tk.before = fragment_grading(w, sieves);
   const double s3 = s.compaction.sigma3;
   // The state at the peak, for the figures: copied (cheap) at each new
-  // maximum, compressed once at the end.
+  // maximum, compressed when a checkpoint is written and at the end.
   std::unique_ptr<World> peak_world;
   std::string peak_blob;
+  bool peak_saved = true;
+  if (!ctl.resume_from.empty() && tk.best_sin_phi >= 0.0) {
+    LoadedCheckpoint pk = load_checkpoint(dir + "/peak.brc");
+    peak_world = std::make_unique<World>(std::move(pk.world));
+    peak_blob = std::move(pk.protocol_blob);
+  }
+  const double wall_before = tk.wall_seconds;
   auto blob = [&] { return encode_protocol({test.spec(), test.state(), shear}); };
+  auto save_point = [&](const std::string& path) {
+    // The tracker first: a checkpoint is only resumed with a tracker of its step.
+    tk.step = w.step;
+    tk.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    save_tracker(tracker_path(path), tk);
+    save_checkpoint(path, w, blob());
+    if (peak_world && !peak_saved) {
+      save_checkpoint(dir + "/peak.brc", *peak_world, peak_blob);
+      peak_saved = true;
+    }
+    curves.flush();
+  };
   std::unique_ptr<RecordWriter> rec;
   if (!record_path.empty()) {
     if (s.boundary.kind == BoundaryKind::flexible)
@@ -171,44 +235,56 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       const Sample smp = test.sample();
       curves << sample_csv_row(smp) << "\n";
       if (st == Stage::shear) {
-        if (first_shear) {
-          r.z_initial = smp.z;
-          first_shear = false;
+        if (tk.first_shear) {
+          tk.z_initial = smp.z;
+          tk.first_shear = false;
         }
         const double e = smp.geom.axial_strain;
         const double lat = std::fabs(smp.geom.sxx_boundary - s3) / s3;
-        if (first_row_done) {
-          r.lateral_error_max = std::max(r.lateral_error_max, lat);
-          lat_sum += lat;
-          ++lat_n;
+        if (tk.first_row_done) {
+          tk.lateral_error_max = std::max(tk.lateral_error_max, lat);
+          tk.lateral_sum += lat;
+          ++tk.lateral_n;
         } else {
           // Height at the start of shearing, for the damping-stress estimate.
-          r.damping_stress_ratio =
+          tk.damping_stress_ratio =
               s.material.density * s.step.damp_t * s.shear.strain_rate * smp.geom.height * smp.geom.height / 8.0 / s3;
-          first_row_done = true;
+          tk.first_row_done = true;
         }
-        if (e <= s.shear.final_strain / 3.0) r.bonds_broken_pct_third = smp.bonds_broken_pct;
+        if (e <= s.shear.final_strain / 3.0) tk.bonds_broken_pct_third = smp.bonds_broken_pct;
         // Compression peaks only: with stiff contacts the first samples of
         // shearing can have the lateral stress above the axial one.
-        if (smp.geom.syy_boundary > smp.geom.sxx_boundary && smp.sin_phi_boundary > best) {
-          best = smp.sin_phi_boundary;
-          r.lateral_error_at_peak = lat;
-          r.axial_strain_at_peak = e;
+        if (smp.geom.syy_boundary > smp.geom.sxx_boundary && smp.sin_phi_boundary > tk.best_sin_phi) {
+          tk.best_sin_phi = smp.sin_phi_boundary;
+          tk.lateral_error_at_peak = lat;
+          tk.axial_strain_at_peak = e;
           peak_world = std::make_unique<World>(w);
           peak_blob = blob();
+          peak_saved = false;
         }
         if (e >= 0.9 * s.shear.final_strain) {
-          sum_res += smp.sin_phi_boundary;
-          ++n_res;
+          tk.sum_residual += smp.sin_phi_boundary;
+          ++tk.n_residual;
         }
-        max_dil = std::min(max_dil, smp.geom.volumetric_strain);
-        last_vol = smp.geom.volumetric_strain;
-        r.z_final = smp.z;
+        tk.max_dilation = std::min(tk.max_dilation, smp.geom.volumetric_strain);
+        tk.last_volumetric = smp.geom.volumetric_strain;
+        tk.z_final = smp.z;
       }
       if (on_progress) on_progress(st, test.progress());
     }
-    if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0)
-      save_checkpoint(dir + "/checkpoint.brc", w, blob());
+    // A stop request (a signal) or the step asked for: a checkpoint to resume from.
+    if (stop_signal() != 0 || (ctl.stop_at_step >= 0 && w.step >= ctl.stop_at_step)) {
+      const std::string ck = dir + "/checkpoint.brc";
+      save_point(ck);
+      curves.close();
+      write_breaks(w, dir + "/breaks.csv");
+      r.steps = w.step;
+      r.state_hash = hash_hex(state_hash(w));
+      r.paused_at = ck;
+      r.wall_seconds = tk.wall_seconds;
+      return r;
+    }
+    if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0) save_point(dir + "/checkpoint.brc");
     test.step();
     if (rec) {
       // A stage change edits walls and friction outside the step: journal it.
@@ -216,8 +292,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       rec->after_step(w, {});
     }
     if (st == Stage::compaction && test.state().stage != Stage::compaction) {
-      r.compaction_steps = w.step;
-      r.compaction_converged = test.state().compaction_converged;
+      tk.compaction_steps = w.step;
+      tk.compaction_converged = test.state().compaction_converged;
     }
   }
   {
@@ -229,13 +305,22 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   }
   curves.close();
   const GradingCurve after = fragment_grading(w, sieves);
-  r.marsal_bg = marsal_bg(before, after);
-  r.hardin_br = hardin_br(before, after, sieves.front() * 1.0001);
-  r.phi_peak_deg = best >= 0.0 ? deg(best) : 0.0;
-  r.phi_residual_deg = n_res ? deg(sum_res / n_res) : r.phi_peak_deg;
-  r.volumetric_strain_final = last_vol;
-  r.lateral_error_mean = lat_n ? lat_sum / lat_n : 0.0;
-  r.max_dilation = max_dil;
+  r.marsal_bg = marsal_bg(tk.before, after);
+  r.hardin_br = hardin_br(tk.before, after, sieves.front() * 1.0001);
+  r.phi_peak_deg = tk.best_sin_phi >= 0.0 ? deg(tk.best_sin_phi) : 0.0;
+  r.phi_residual_deg = tk.n_residual ? deg(tk.sum_residual / tk.n_residual) : r.phi_peak_deg;
+  r.axial_strain_at_peak = tk.axial_strain_at_peak;
+  r.volumetric_strain_final = tk.last_volumetric;
+  r.lateral_error_max = tk.lateral_error_max;
+  r.lateral_error_mean = tk.lateral_n ? tk.lateral_sum / tk.lateral_n : 0.0;
+  r.lateral_error_at_peak = tk.lateral_error_at_peak;
+  r.damping_stress_ratio = tk.damping_stress_ratio;
+  r.bonds_broken_pct_third = tk.bonds_broken_pct_third;
+  r.z_initial = tk.z_initial;
+  r.z_final = tk.z_final;
+  r.compaction_steps = tk.compaction_steps;
+  r.compaction_converged = tk.compaction_converged;
+  r.max_dilation = tk.max_dilation;
   r.breaks = static_cast<int>(w.breaks.size());
   for (const auto& e : w.breaks) {
     if (e.mode == BreakMode::tension) ++r.breaks_tension;
@@ -247,8 +332,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   if (rec) rec->close();
   write_breaks(w, dir + "/breaks.csv");
   save_checkpoint(dir + "/final.brc", w, blob());
-  if (peak_world) save_checkpoint(dir + "/peak.brc", *peak_world, peak_blob);
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (peak_world && !peak_saved) save_checkpoint(dir + "/peak.brc", *peak_world, peak_blob);
+  r.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   write_summary(r, dir + "/summary.json");
   return r;
 }
@@ -258,9 +343,10 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     char series;
     double sigma3;
     int seed = 0;
-    std::atomic<int> stage{0};
+    TestProgress limits;  ///< the test's step counts (the atomics below hold its progress)
+    std::atomic<int> stage{-1};
     std::atomic<double> progress{0.0};
-    std::atomic<bool> done{false};
+    std::atomic<std::int64_t> compaction_done{0};
   };
   std::vector<std::unique_ptr<Job>> jobs;
   for (const char se : sc.series)
@@ -270,17 +356,37 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
         j->series = se;
         j->sigma3 = s3;
         j->seed = sc.first_seed + k;
+        const BiaxialSpec sp = sc.test_spec(se, s3, j->seed);
+        j->limits.compaction_min = sp.compaction.min_steps;
+        j->limits.compaction_max = std::max<std::int64_t>(1, sp.compaction.max_steps);
+        j->limits.shear_steps =
+            sc.shear ? std::llround(sp.shear.final_strain / (sp.shear.strain_rate * sp.step.dt)) : 0;
         jobs.push_back(std::move(j));
       }
   std::vector<TestResult> results(jobs.size());
   fs::create_directories(opt.out_dir);
+  // The campaign's log (like LAMMPS's log.lammps): what ran, progress every
+  // opt.progress_every seconds, each test's result, how it ended.
+  std::mutex log_mu;
+  std::ofstream log(opt.out_dir + "/breccia.log", std::ios::app);
+  auto log_line = [&](const std::string& line) {
+    std::lock_guard lk(log_mu);
+    log << line << "\n";
+    log.flush();
+  };
+  log_line("breccia " BRECCIA_VERSION_STRING ": campaign " + sc.name + ", " + std::to_string(jobs.size()) +
+           " tests into " + opt.out_dir);
   std::atomic<std::size_t> next{0};
+  std::atomic<int> workers_left{0};
   const int nthreads = std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
   auto worker = [&] {
+    // After a stop request the tests not begun yet are still generated, to
+    // write a checkpoint at step 0: every test can be resumed the same way.
     for (std::size_t k; (k = next++) < jobs.size();) {
       Job& j = *jobs[k];
       const BiaxialSpec spec = sc.test_spec(j.series, j.sigma3, j.seed);
       const std::string name = spec.name;
+      j.stage = 0;
       try {
         std::string record;
         if (!opt.record_path.empty()) {
@@ -295,6 +401,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
         results[k] = run_test(spec, sc.shear, opt.out_dir + "/" + name, opt.threads,
                               opt.checkpoint_every > 0 ? opt.checkpoint_every : sc.checkpoint_every,
                               [&](Stage st, double p) {
+                                if (st == Stage::compaction)
+                                  j.compaction_done = std::llround(p * static_cast<double>(j.limits.compaction_max));
                                 j.stage = static_cast<int>(st);
                                 j.progress = p;
                               },
@@ -306,44 +414,81 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
       results[k].sigma3_mpa = j.sigma3;
       results[k].seed_index = j.seed;
       results[k].name = spec.name;
-      j.done = true;
+      const TestResult& r = results[k];
+      log_line(name + ": " + (!r.error.empty()       ? "failed: " + r.error
+                              : !r.paused_at.empty() ? "stopped at step " + std::to_string(r.steps) + ", checkpoint " +
+                                                           r.paused_at
+                                                     : "done, " + std::to_string(r.steps) + " steps, state_hash=" +
+                                                           r.state_hash));
+      j.stage = 2;
     }
+    --workers_left;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(nthreads, static_cast<int>(jobs.size())); ++t) pool.emplace_back(worker);
-  if (opt.progress) {
-    // A live status line: each test's stage and progress, and the time left
-    // estimated from the mean progress so far.
-    for (;;) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-      double sum = 0.0;
-      int done = 0;
-      std::string line;
-      for (const auto& j : jobs) {
-        const double p = j->done ? 1.0 : (j->stage == 1 ? 0.1 + 0.9 * j->progress : 0.1 * j->progress);
-        sum += p;
-        done += j->done ? 1 : 0;
-        if (!j->done && (j->stage > 0 || j->progress > 0)) {
-          char b[64];
-          std::snprintf(b, sizeof b, " %s_%g%s:%s %.0f%%", series_name(j->series), j->sigma3,
-                        sc.seeds > 1 || sc.first_seed > 0 ? ("s" + std::to_string(j->seed + 1)).c_str() : "",
-                        j->stage == 1 ? "shear" : "compact", 100.0 * j->progress);
-          line += b;
-        }
+  auto status = [&](bool with_tests) {
+    std::vector<TestProgress> tp;
+    int done = 0;
+    std::string line;
+    for (const auto& j : jobs) {
+      TestProgress t = j->limits;
+      t.stage = j->stage;
+      t.compaction_done = j->compaction_done;
+      t.shear_fraction = t.stage == 1 ? j->progress.load() : 0.0;
+      tp.push_back(t);
+      done += t.stage == 2 ? 1 : 0;
+      if (with_tests && (t.stage == 0 || t.stage == 1)) {
+        char b[64];
+        std::snprintf(b, sizeof b, " %s_%g%s:%s %.0f%%", series_name(j->series), j->sigma3,
+                      sc.seeds > 1 || sc.first_seed > 0 ? ("s" + std::to_string(j->seed + 1)).c_str() : "",
+                      t.stage == 1 ? "shear" : "compact", 100.0 * j->progress);
+        line += b;
       }
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double frac = sum / static_cast<double>(jobs.size());
-      const double left = frac > 0.01 ? el * (1.0 - frac) / frac : 0.0;
-      std::fprintf(stderr, "\r\033[K[%d/%zu tests] %.0f s, ~%.0f s left |%s", done, jobs.size(), el, left,
-                   line.substr(0, 160).c_str());
-      std::fflush(stderr);
-      if (done == static_cast<int>(jobs.size())) break;
     }
-    std::fprintf(stderr, "\n");
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    char head[64];
+    std::snprintf(head, sizeof head, "[%d/%zu tests] ", done, jobs.size());
+    return head + time_left_text(el, estimate_steps(tp)) + (line.empty() ? "" : " |" + line.substr(0, 160));
+  };
+  std::vector<std::thread> pool;
+  const int nworkers = std::min<int>(nthreads, static_cast<int>(jobs.size()));
+  workers_left = nworkers;
+  for (int t = 0; t < nworkers; ++t) pool.emplace_back(worker);
+  // A live status line on a terminal; off one, a plain line every
+  // progress_every seconds; the same plain line in the log.
+  const auto every = std::chrono::duration<double>(opt.progress_every > 0 ? opt.progress_every : 1e9);
+  auto last_plain = t0;
+  bool live_shown = false;
+  while (workers_left > 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(opt.progress ? 500 : 50));
+    if (workers_left == 0) break;
+    if (opt.progress) {
+      std::fprintf(stderr, "\r\033[K%s", status(true).c_str());
+      std::fflush(stderr);
+      live_shown = true;
+    }
+    if (std::chrono::steady_clock::now() - last_plain >= every) {
+      last_plain = std::chrono::steady_clock::now();
+      const std::string line = status(true);
+      if (opt.plain_progress) std::fprintf(stderr, "breccia: %s\n", line.c_str());
+      log_line(line);
+    }
   }
+  if (live_shown) std::fprintf(stderr, "\r\033[K%s\n", status(false).c_str());
   for (auto& t : pool) t.join();
+  const bool complete = std::all_of(results.begin(), results.end(), [](const TestResult& r) {
+    return r.paused_at.empty();
+  });
+  if (!complete) {
+    log_line(std::string("stopped") + (stop_signal() ? " by signal " + std::to_string(stop_signal()) : "") +
+             " after " + std::to_string(static_cast<long long>(
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())) +
+             " s: no table3 (the campaign is not complete)");
+    return results;
+  }
   write_table3(results, opt.out_dir, sc.quick);
+  log_line("finished in " + std::to_string(static_cast<long long>(std::llround(
+                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()))) +
+           " s: " + opt.out_dir + "/table3.md");
   return results;
 }
 

@@ -15,7 +15,9 @@ struct CampaignOptions {
   std::string out_dir = "results/paper";
   int jobs = 0;            ///< tests at once (0: the number of cores)
   int threads = 1;         ///< OpenMP threads inside each test
-  bool progress = false;   ///< a live status line on stderr
+  bool progress = false;   ///< a live status line on stderr (a terminal)
+  bool plain_progress = false;  ///< a plain progress line on stderr every progress_every seconds
+  double progress_every = 30.0; ///< seconds between plain lines, on stderr and in OUT/breccia.log
   std::string record_path; ///< run record FILE (one per test, the test name added; "" for none)
   std::int64_t checkpoint_every = 0;
 };
@@ -52,6 +54,9 @@ struct TestResult {
   std::string state_hash;
   std::string dir;
   std::string error;  ///< non-empty if the test failed
+  /// Non-empty when the test stopped before its end (a signal, or
+  /// TestControl::stop_at_step): the checkpoint to resume it from.
+  std::string paused_at;
   std::string warning;  ///< e.g. a time step above the safe fraction
 };
 
@@ -66,12 +71,21 @@ double paper_phi_deg(char series, double sigma3_mpa);
 inline constexpr std::int64_t kRecordHashEvery = 100;
 inline constexpr std::int64_t kRecordCheckpointEvery = 10000;
 
+/// Resuming and pausing a test. A paused test leaves DIR/checkpoint.brc with
+/// DIR/checkpoint.json (what was tracked so far, io/test_tracker.hpp), its
+/// curves.csv and breaks.csv so far, and no summary.json.
+struct TestControl {
+  std::string resume_from;         ///< a checkpoint of this test in its DIR ("" for a fresh test)
+  std::int64_t stop_at_step = -1;  ///< pause at this step (-1: run to the end)
+};
+
 /// With `record_path`, also writes a run record of the test (a state hash
 /// every kRecordHashEvery steps, a checkpoint every kRecordCheckpointEvery).
 TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
                     std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress,
                     const std::string& record_path = {},
-                    std::int64_t record_checkpoint_every = kRecordCheckpointEvery);
+                    std::int64_t record_checkpoint_every = kRecordCheckpointEvery,
+                    const TestControl& control = {});
 
 
 
