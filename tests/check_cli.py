@@ -268,7 +268,27 @@ def do_resume(a):
           not os.path.exists(os.path.join(a.work, "final.brc")), "the refusals wrote nothing")
 
 
-CHECKS = {"outputs": do_outputs, "interrupt": do_interrupt, "resume": do_resume}
+def do_progress(a):
+    """Off a terminal: plain progress lines on stderr every --progress-every
+    seconds (no carriage returns, no escape codes), the same in OUT/breccia.log."""
+    import re
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    r = run([a.breccia, "run", small(a), "--out", out, "--progress-every", "0.05"])
+    check(r.returncode == 0, "run exits 0")
+    pat = re.compile(r"^breccia: \[[01]/1 tests\] [0-9.]+ s, ~[0-9.?]+ s left( \| B_2MPa:(compact step \d+|shear \d+%))?$")
+    lines = [l for l in r.stderr.splitlines() if "tests]" in l]
+    check(len(lines) >= 2, f"plain progress lines on stderr ({len(lines)})")
+    check(all(pat.match(l) for l in lines), "each is one plain line: tests done, elapsed, time left, the test")
+    check("\r" not in r.stderr and "\033" not in r.stderr, "no carriage return or escape code off a terminal")
+    log = open(os.path.join(out, "breccia.log")).read().splitlines()
+    check(log and log[0].startswith("breccia ") and "campaign small" in log[0], "the log names the campaign")
+    check(sum(1 for l in log if "tests]" in l) >= 2, "the log has the progress lines")
+    check(any(l.startswith("B_2MPa: done") and "state_hash=" in l for l in log), "the log has the test's result")
+    check(log[-1].startswith("finished in"), "the log ends with how the campaign ended")
+
+
+CHECKS = {"outputs": do_outputs, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():

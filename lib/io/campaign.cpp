@@ -343,6 +343,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     char series;
     double sigma3;
     int seed = 0;
+    std::string name;
     TestProgress limits;  ///< the test's step counts (the atomics below hold its progress)
     std::atomic<int> stage{-1};
     std::atomic<double> progress{0.0};
@@ -357,6 +358,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
         j->sigma3 = s3;
         j->seed = sc.first_seed + k;
         const BiaxialSpec sp = sc.test_spec(se, s3, j->seed);
+        j->name = sp.name;
         j->limits.compaction_min = sp.compaction.min_steps;
         j->limits.compaction_max = std::max<std::int64_t>(1, sp.compaction.max_steps);
         j->limits.shear_steps =
@@ -437,10 +439,13 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
       tp.push_back(t);
       done += t.stage == 2 ? 1 : 0;
       if (with_tests && (t.stage == 0 || t.stage == 1)) {
-        char b[64];
-        std::snprintf(b, sizeof b, " %s_%g%s:%s %.0f%%", series_name(j->series), j->sigma3,
-                      sc.seeds > 1 || sc.first_seed > 0 ? ("s" + std::to_string(j->seed + 1)).c_str() : "",
-                      t.stage == 1 ? "shear" : "compact", 100.0 * j->progress);
+        // Compaction by its steps (its length is not known in advance), shearing by its strain.
+        char b[96];
+        if (t.stage == 0)
+          std::snprintf(b, sizeof b, " %s:compact step %lld", j->name.c_str(),
+                        static_cast<long long>(t.compaction_done));
+        else
+          std::snprintf(b, sizeof b, " %s:shear %.0f%%", j->name.c_str(), 100.0 * t.shear_fraction);
         line += b;
       }
     }

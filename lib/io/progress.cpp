@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 namespace breccia {
 
@@ -48,12 +49,14 @@ StepEstimate estimate_steps(std::span<const TestProgress> tests) {
 }
 
 std::string time_left_text(double elapsed_s, const StepEstimate& e) {
-  char b[96];
-  if (e.done <= 0.0 || elapsed_s <= 0.0)
-    std::snprintf(b, sizeof b, "%.0f s, ~? s left", elapsed_s);
-  else
-    std::snprintf(b, sizeof b, "%.0f s, ~%.0f s left", elapsed_s, e.left * elapsed_s / e.done);
-  return b;
+  // Seconds to a tenth below 10 s, whole seconds above.
+  auto sec = [](double t) {
+    char b[32];
+    std::snprintf(b, sizeof b, t < 10.0 ? "%.1f s" : "%.0f s", t);
+    return std::string(b);
+  };
+  if (e.done <= 0.0 || elapsed_s <= 0.0) return sec(elapsed_s) + ", ~? s left";
+  return sec(elapsed_s) + ", ~" + sec(e.left * elapsed_s / e.done) + " left";
 }
 
 }  // namespace breccia
