@@ -288,7 +288,59 @@ def do_progress(a):
     check(log[-1].startswith("finished in"), "the log ends with how the campaign ended")
 
 
-CHECKS = {"outputs": do_outputs, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+def do_conventions(a):
+    """Usage errors exit 2 with a message a user can read; help and --version."""
+    r = run([a.breccia, "rnu"])
+    check(r.returncode == 2 and "Did you mean 'run'?" in r.stderr, "a mistyped command: the closest one, exit 2")
+    r = run([a.breccia, "xyzzy"])
+    check(r.returncode == 2 and "not a command" in r.stderr and "Did you" not in r.stderr, "an unknown command, exit 2")
+    r = run([a.breccia, "help", "run"])
+    check(r.returncode == 0 and "Usage: breccia run" in r.stdout and "--sigma3" in r.stdout, "breccia help run")
+    r = run([a.breccia, "help"])
+    check(r.returncode == 0 and "resume" in r.stdout, "breccia help lists the commands")
+    for args, what in [(["run", "--sigma3", "abc"], "'abc' is not a positive number (MPa)"),
+                       (["run", "--sigma3", "0"], "'0' is not a positive number (MPa)"),
+                       (["run", "--checkpoint-every", "-1"], "'-1' is not a whole number >= 0"),
+                       (["run", "--jobs", "x"], "--jobs"), ([], "subcommand"),
+                       (["run", "--no-such-option"], "no-such-option")]:
+        r = run([a.breccia] + args)
+        check(r.returncode == 2 and what in r.stderr and len(r.stderr) < 400,
+              f"breccia {' '.join(args)}: exit 2, a short message with {what!r}")
+    r = run([a.breccia, "--version"])
+    v = r.stdout
+    check(r.returncode == 0 and all(k in v for k in ["breccia 0.", "compiler:", "SIMD:", "compiled scalar",
+                                                       "this CPU runs", "OpenMP", "C API ABI: 1"]),
+          "--version: the build (compiler, SIMD compiled and detected, OpenMP, ABI)")
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    missing = os.path.join(a.work, "no-such-folder")
+    r = run([a.breccia, "run", small(a), "--out", out, "--record", os.path.join(missing, "r.brr")])
+    check(r.returncode == 2 and "does not exist" in r.stderr and not os.path.exists(out),
+          "--record into a missing folder: exit 2 before anything runs, nothing written")
+    r = run([a.breccia, "run", small(a), "--out", out, "--sigma3", "3"])
+    check(r.returncode == 0 and "no paper value" in r.stdout and "nan" not in r.stdout.lower(),
+          "sigma3 with no paper value: 'no paper value'")
+    md = open(os.path.join(out, "table3.md")).read()
+    check("nan" not in md.lower() and "| 3 |" in md, "table3.md: no nan for a test with no paper value")
+    r = run([a.breccia, "run", small(a), "--out", out])
+    check(r.returncode == 2 and "--force" in r.stderr, "a folder with results is refused without --force")
+    r = run([a.breccia, "snapshot", os.path.join(out, "B_3MPa", "final.brc"), "-o", os.path.join(missing, "x.png")])
+    check(r.returncode == 2 and "does not exist" in r.stderr and "Traceback" not in r.stderr,
+          "snapshot -o into a missing folder: a clear error, no traceback")
+    comp = os.path.join(a.work, "compaction.toml")
+    text = open(small(a)).read().replace('sigma3_mpa = [2.0]', 'sigma3_mpa = [2.0]\nstages = ["compaction"]')
+    open(comp, "w").write(text)
+    cout = os.path.join(a.work, "compaction")
+    shutil.rmtree(cout, ignore_errors=True)
+    r = run([a.breccia, "run", comp, "--out", cout])
+    check(r.returncode == 0 and "compacted to 2 MPa" in r.stdout and "phi" not in r.stdout,
+          "a compaction-only scenario reports no friction angle")
+    check(not os.path.exists(os.path.join(cout, "table3.md")), "and writes no Table 3")
+    r = run([a.breccia, "run", comp, "--out", cout])
+    check(r.returncode == 2 and "--force" in r.stderr, "its folder is refused without --force too")
+
+
+CHECKS = {"outputs": do_outputs, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():

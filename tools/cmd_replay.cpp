@@ -28,7 +28,7 @@ void add_replay(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("record", o->record, "run record (.brr)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--from-checkpoint", o->from, "start from embedded checkpoint K (0 = the initial state)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_integer())
       ->capture_default_str();
   cmd->callback([o, &exit_code] {
     const RecordReader rec(o->record);

@@ -151,14 +151,14 @@ void add_resume(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ResumeOptions>();
   cmd->add_option("checkpoint", o->checkpoint, "checkpoint (.brc)")->required()->check(CLI::ExistingFile);
   auto* steps = cmd->add_option("--steps", o->steps, "steps to run (biaxial test default: to its end)")
-                    ->check(CLI::NonNegativeNumber);
+                    ->check(non_negative_integer());
   cmd->add_option("--until-stage", o->until_stage, "biaxial test: run until this stage begins")
       ->check(CLI::IsMember({"shear", "done"}))
       ->excludes(steps);
   auto* out = cmd->add_option("--out", o->out, "output folder for final.brc (not for a campaign test's checkpoint: "
                               "it goes on in its own folder)")->capture_default_str();
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "also write OUT/checkpoint.brc every N steps")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_integer());
   cmd->add_option("--threads", o->threads, "OpenMP threads (default: as saved)")->check(CLI::Range(1, 256));
   cmd->callback([o, steps, out, &exit_code] {
     o->steps_given = steps->count() > 0;

@@ -39,10 +39,10 @@ void add_run(CLI::App& app, int& exit_code) {
                   "number of the first sample (1-based): run samples K..K+seeds-1, e.g. to add samples later")
       ->check(CLI::Range(1, 1000000));
   cmd->add_flag("--literal", o->literal, "the paper's Tables 1-2 read literally (examples/paper_literal.toml)");
-  cmd->add_option("--sigma3", o->sigma3, "confining pressure in MPa (repeatable)")->check(CLI::PositiveNumber);
+  cmd->add_option("--sigma3", o->sigma3, "confining pressure in MPa (repeatable)")->check(positive_number("MPa"));
   cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign (~30 s)");
   cmd->add_option("--record", o->record, "write a run record of the run");
-  cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints")->check(non_negative_integer());
   cmd->add_option("--progress-every", o->progress_every,
                   "seconds between progress lines off a terminal and in OUT/breccia.log")
       ->check(CLI::Range(0.01, 1e6))->capture_default_str();
@@ -50,6 +50,7 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     if (o->literal && !o->scenario.empty())
       throw CLI::ValidationError("--literal", "runs the embedded literal campaign: give no scenario with it");
+    require_parent_folder(o->record, "--record");
     Scenario sc = !o->scenario.empty() ? load_scenario(o->scenario)
                 : o->literal           ? paper_literal_scenario()
                                        : paper_scenario();
@@ -63,9 +64,10 @@ void add_run(CLI::App& app, int& exit_code) {
     // Each scenario gets its own folder, so that one run never overwrites another's.
     if (o->out.empty()) o->out = "results/" + sc.name;
     std::error_code ec;
-    if (!o->force && std::filesystem::exists(o->out + "/table3.csv", ec))
-      throw CLI::ValidationError("--out", o->out + " already holds a campaign's results (table3.csv): choose "
-                                 "another --out, or add --force to write over them");
+    for (const char* f : {"table3.csv", "breccia.log"})
+      if (!o->force && std::filesystem::exists(o->out + "/" + f, ec))
+        throw CLI::ValidationError("--out", o->out + " already holds a campaign's results (" + f + "): choose "
+                                   "another --out, or add --force to write over them");
     if (!o->sigma3.empty()) sc.sigma3_mpa = o->sigma3;
     const SimdLevel simd = o->simd == "scalar" ? SimdLevel::scalar : o->simd == "avx2" ? SimdLevel::avx2
                          : o->simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
@@ -100,6 +102,13 @@ void add_run(CLI::App& app, int& exit_code) {
       if (!r.compaction_converged)
         std::fprintf(stderr, "breccia: warning: test %s: compaction stopped at max_steps before reaching "
                      "sigma3 within tolerance (raise compaction.max_steps)\n", r.name.c_str());
+      if (!sc.shear) {
+        // Compaction only: no friction angle to report.
+        std::printf("%s: compacted to %g MPa%s, %lld steps, %.1f s, state_hash=%s\n", r.name.c_str(), r.sigma3_mpa,
+                    r.compaction_converged ? "" : " (not converged)", static_cast<long long>(r.steps),
+                    r.wall_seconds, r.state_hash.c_str());
+        continue;
+      }
       const double paper = paper_phi_deg(r.series, r.sigma3_mpa);
       char pp[32] = "no paper value";
       if (std::isfinite(paper)) std::snprintf(pp, sizeof pp, "paper %.1f", paper);
@@ -109,7 +118,8 @@ void add_run(CLI::App& app, int& exit_code) {
                   r.axial_strain_at_peak, r.bonds_broken_pct, static_cast<long long>(r.steps), r.wall_seconds,
                   r.state_hash.c_str());
     }
-    std::printf("results: %s/table3.md, %s/table3.csv\n", o->out.c_str(), o->out.c_str());
+    if (sc.shear) std::printf("results: %s/table3.md, %s/table3.csv\n", o->out.c_str(), o->out.c_str());
+    else std::printf("results: %s/<test>/curves.csv, final.brc (compaction only: no table3)\n", o->out.c_str());
     if (res.size() == 1 && res[0].error.empty()) std::printf("state_hash=%s\n", res[0].state_hash.c_str());
     exit_code = failed ? 1 : 0;
   });

@@ -269,6 +269,9 @@ void add_snapshot(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     if (o->out.empty() && o->json.empty() && o->rose.empty())
       throw CLI::ValidationError("snapshot", "nothing to write: give -o OUT.png, --json OUT or --rose-csv OUT");
+    require_parent_folder(o->out, "-o");
+    require_parent_folder(o->json, "--json");
+    require_parent_folder(o->rose, "--rose-csv");
     const LoadedCheckpoint c = load_any_state(o->file);
     exit_code = 0;
     if (!o->rose.empty()) write_text(o->rose, rose_csv(c.world, o->bins));

@@ -16,6 +16,15 @@ void add_snapshot(CLI::App& app, int& exit_code); // cmd_snapshot.cpp
 void add_calibrate(CLI::App& app, int& exit_code); // cmd_calibrate.cpp
 void add_table3(CLI::App& app, int& exit_code);    // cmd_table3.cpp
 
+// cli_conventions.cpp: option checks with readable messages, the command
+// closest to a mistyped one ("" if none is within 2 edits), the --version text.
+CLI::Validator positive_number(const std::string& unit = "");
+CLI::Validator non_negative_integer();
+std::string closest_command(const CLI::App& app, const std::string& word);
+std::string build_description();
+/// A usage error (exit 2) unless the folder `path` would be written into exists.
+void require_parent_folder(const std::string& path, const std::string& option);
+
 // stop_signals.cpp: SIGINT/SIGTERM ask running tests to stop with a checkpoint.
 void install_stop_handlers();
 /// 128 + the signal that asked to stop (130 SIGINT, 143 SIGTERM), 0 if none did.

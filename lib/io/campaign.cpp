@@ -490,10 +490,11 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
              " s: no table3 (the campaign is not complete)");
     return results;
   }
-  write_table3(results, opt.out_dir, sc.quick);
+  // Table 3 is of friction angles: a campaign without shearing has none.
+  if (sc.shear) write_table3(results, opt.out_dir, sc.quick);
   log_line("finished in " + std::to_string(static_cast<long long>(std::llround(
                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()))) +
-           " s: " + opt.out_dir + "/table3.md");
+           " s" + (sc.shear ? ": " + opt.out_dir + "/table3.md" : std::string()));
   return results;
 }
 
