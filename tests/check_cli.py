@@ -109,11 +109,16 @@ def do_outputs(a):
     for root, _, files in os.walk(out):
         for f in files:
             (jsons if f.endswith(".json") else csvs if f.endswith(".csv") else []).append(os.path.join(root, f))
-    check(len(jsons) == 2, f"one summary.json per test ({len(jsons)})")
+    summaries = [p for p in jsons if p.endswith("summary.json")]
+    check(len(summaries) == 2, f"one summary.json per test ({len(summaries)})")
+    for p in jsons:
+        if p.endswith("checkpoint.json"):  # the tracker beside the periodic checkpoint
+            j = check_json_file(p)
+            check(j is not None and j["step"] > 0, f"{p}: a tracker of its checkpoint's step")
     check(len(csvs) == 5, f"curves.csv and breaks.csv per test and table3.csv ({len(csvs)})")
     for p in sorted(csvs):
         check_csv_file(p)
-    for p in sorted(jsons):
+    for p in sorted(summaries):
         j = check_json_file(p)
         if j is None:
             continue
@@ -141,6 +146,22 @@ def do_outputs(a):
             check(j["kind"] == "record" and j["complete"] and len(j["chunks"]) > 2, f"inspect --json {rec}")
         except (ValueError, KeyError) as e:
             check(False, f"inspect --json {rec} is JSON ({e})")
+    # One vocabulary: export's breaks.csv is the test's; docs/outputs.md names
+    # every column and key.
+    exp = os.path.join(d, "export")
+    run([a.breccia, "export", os.path.join(out, "B_2MPa", "final.brc"), "--csv", exp])
+    heads = [open(os.path.join(x, "breaks.csv")).readline() for x in (exp, os.path.join(out, "B_2MPa"))]
+    check(heads[0] == heads[1], f"one breaks.csv layout ({heads[0].strip()})")
+    import re
+    doc = open(os.path.join(a.source, "docs", "outputs.md")).read()
+    named = set(re.findall(r"`([a-z0-9_]+)`", doc))
+    for f in ["B_2MPa/curves.csv", "B_2MPa/breaks.csv", "table3.csv"]:
+        cols = open(os.path.join(out, f)).readline().strip().split(",")
+        missing = [c for c in cols if c not in named]
+        check(not missing, f"docs/outputs.md names every column of {f} (missing {missing})")
+    keys = list(strict_json(open(os.path.join(out, "B_2MPa", "summary.json")).read()))
+    missing = [k for k in keys if k not in named]
+    check(not missing, f"docs/outputs.md names every key of summary.json (missing {missing})")
     # A path with a quote, a backslash and non-ASCII letters comes back as it was.
     odd = os.path.join(d, 'résumé "q" \\ ü\tx')
     os.makedirs(odd)

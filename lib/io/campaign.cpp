@@ -14,6 +14,7 @@
 
 #include "geom/polygon.hpp"
 #include "io/checkpoint.hpp"
+#include "io/export_csv.hpp"
 #include "io/interrupt.hpp"
 #include "io/protocol_blob.hpp"
 #include "io/progress.hpp"
@@ -41,19 +42,6 @@ GradingCurve fragment_grading(const World& w, std::span<const double> sieves) {
   std::vector<GradingItem> items;
   for (const double a : area) items.push_back({equivalent_diameter(a), a});
   return grading_curve(items, sieves);
-}
-
-void write_breaks(const World& w, const std::string& path) {
-  std::ofstream f(path);
-  f << "step,time_s,bond,base,body_i,body_j,mode,sigma_tension_pa,sigma_compression_pa,tau_pa,sigma_n_pa\n";
-  static const char* mode[] = {"none", "tension", "compression", "shear"};
-  char buf[512];
-  for (const auto& e : w.breaks) {
-    std::snprintf(buf, sizeof buf, "%lld,%.9g,%d,%d,%d,%d,%s,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(e.step),
-                  e.time, e.bond, e.base, e.i, e.j, mode[static_cast<int>(e.mode) & 3], e.sigma_tension,
-                  e.sigma_compression, e.tau, e.sigma_n);
-    f << buf;
-  }
 }
 
 // JSON numbers cannot be NaN or infinite: those are written as null.
@@ -277,7 +265,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       const std::string ck = dir + "/checkpoint.brc";
       save_point(ck);
       curves.close();
-      write_breaks(w, dir + "/breaks.csv");
+      write_breaks_csv(w, dir + "/breaks.csv");
       r.steps = w.step;
       r.state_hash = hash_hex(state_hash(w));
       r.paused_at = ck;
@@ -330,7 +318,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   r.steps = w.step;
   r.state_hash = hash_hex(state_hash(w));
   if (rec) rec->close();
-  write_breaks(w, dir + "/breaks.csv");
+  write_breaks_csv(w, dir + "/breaks.csv");
   save_checkpoint(dir + "/final.brc", w, blob());
   if (peak_world && !peak_saved) save_checkpoint(dir + "/peak.brc", *peak_world, peak_blob);
   r.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

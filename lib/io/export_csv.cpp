@@ -78,6 +78,20 @@ const char* break_mode_name(BreakMode m) {
   return "unknown";
 }
 
+const char* breaks_csv_header() {
+  return "step,time_s,bond,base,body_i,body_j,mode,sigma_tension_pa,sigma_compression_pa,tau_pa,sigma_n_pa";
+}
+
+void write_breaks_csv(const World& w, const std::string& path) {
+  Csv c(path, breaks_csv_header());
+  for (const BreakEvent& e : w.breaks) {
+    c << e.step << e.time << e.bond << e.base << e.i << e.j << break_mode_name(e.mode) << e.sigma_tension
+      << e.sigma_compression << e.tau << e.sigma_n;
+    c.end_row();
+  }
+  c.close();
+}
+
 std::vector<std::string> export_csv(const World& w, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -134,17 +148,8 @@ std::vector<std::string> export_csv(const World& w, const std::string& dir) {
     }
     c.close();
   }
-  {
-    out.push_back(dir + "/breaks.csv");
-    Csv c(out.back(),
-          "step,time_s,bond,base,i,j,mode,sigma_tension_Pa,sigma_compression_Pa,tau_Pa,sigma_n_Pa");
-    for (const BreakEvent& e : w.breaks) {
-      c << e.step << e.time << e.bond << e.base << e.i << e.j << break_mode_name(e.mode) << e.sigma_tension
-        << e.sigma_compression << e.tau << e.sigma_n;
-      c.end_row();
-    }
-    c.close();
-  }
+  out.push_back(dir + "/breaks.csv");
+  write_breaks_csv(w, out.back());
   return out;
 }
 

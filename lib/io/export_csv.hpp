@@ -15,4 +15,9 @@ std::vector<std::string> export_csv(const World& w, const std::string& dir);
 
 const char* break_mode_name(BreakMode m);
 
+/// breaks.csv, the one layout of break events (export and campaign tests alike;
+/// docs/outputs.md): one row per event in the order they happened.
+const char* breaks_csv_header();
+void write_breaks_csv(const World& w, const std::string& path);
+
 }  // namespace breccia

@@ -373,9 +373,12 @@ class World:
         return n.value
 
     def sample(self):
+        """The curves.csv row as a dict: the same names (units in the suffix), in
+        the same order, the values as the C struct holds them (not rounded)."""
         s = P.Sample()
         call("brc_world_get_sample", self._h, ctypes.byref(s))
-        return _struct_dict(s)
+        d = _struct_dict(s)
+        return {name: d[SAMPLE_FIELDS[name]] for name in sample_csv_header().split(",")}
 
     def sample_csv(self):
         n = P.i32()
@@ -383,6 +386,24 @@ class World:
         b = ctypes.create_string_buffer(n.value + 1)
         call("brc_world_get_sample_csv", self._h, b, n.value + 1, ctypes.byref(n))
         return b.value.decode()
+
+
+# curves.csv's column -> the field of struct brc_sample (docs/outputs.md). The
+# struct also has s1_boundary and s3_boundary, the larger and smaller of the
+# two boundary stresses, which curves.csv leaves out.
+SAMPLE_FIELDS = {
+    "step": "step", "time_s": "time", "stage": "stage", "axial_strain": "axial_strain",
+    "volumetric_strain": "volumetric_strain", "width_m": "width", "height_m": "height", "area_m2": "area",
+    "sxx_boundary_pa": "sxx_boundary", "syy_boundary_pa": "syy_boundary", "sin_phi_boundary": "sin_phi_boundary",
+    "sxx_pa": "sxx", "syy_pa": "syy", "sxy_pa": "sxy", "s1_pa": "s1", "s3_pa": "s3", "sin_phi": "sin_phi",
+    "stress_angle_rad": "stress_angle", "z": "z", "z_no_rattlers": "z_no_rattlers", "contacts": "contacts",
+    "rattlers": "rattlers", "fragments": "fragments", "fabric_a": "fabric_a", "fabric_theta_rad": "fabric_theta",
+    "a_n": "a_n", "a_t": "a_t", "eq7": "eq7", "bonds_broken_pct": "bonds_broken_pct",
+    "particles_broken_pct": "particles_broken_pct", "breaks_tension": "breaks_tension",
+    "breaks_compression": "breaks_compression", "breaks_shear": "breaks_shear",
+    "kinetic_energy_j": "kinetic_energy", "max_overlap_rel": "max_overlap_rel",
+    "mean_overlap_rel": "mean_overlap_rel", "unbalanced": "unbalanced",
+}
 
 
 def sample_csv_header():

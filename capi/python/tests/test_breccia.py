@@ -215,6 +215,12 @@ class Protocol(unittest.TestCase):
             row = t.sample_csv().split(",")
             self.assertEqual(len(header), len(row))
             self.assertEqual(int(row[0]), s["step"])
+            # One vocabulary: sample()'s keys are curves.csv's header, in order,
+            # and each value is the row's (which prints 6 to 9 significant digits).
+            self.assertEqual(list(s.keys()), header)
+            for name, cell in zip(header, row):
+                self.assertAlmostEqual(float(cell), float(s[name]), delta=1e-5 * abs(float(cell)) + 1e-300,
+                                       msg=name)
             with self.assertRaises(breccia.StateError):
                 t.record_start("x.brr")
 
