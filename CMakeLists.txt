@@ -86,6 +86,12 @@ if(BRECCIA_TOOL_SOURCES)
   add_executable(breccia_cli ${BRECCIA_TOOL_SOURCES})
   set_target_properties(breccia_cli PROPERTIES OUTPUT_NAME breccia)
   target_link_libraries(breccia_cli PRIVATE breccia_core CLI11::CLI11)
+  # breccia(1), made from the CLI's help (cmake/man_page.cmake).
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/man/breccia.1
+    COMMAND ${CMAKE_COMMAND} -DBRECCIA=$<TARGET_FILE:breccia_cli> -DOUT=${CMAKE_BINARY_DIR}/man/breccia.1
+            -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/man_page.cmake
+    DEPENDS breccia_cli ${CMAKE_SOURCE_DIR}/cmake/man_page.cmake VERBATIM)
+  add_custom_target(breccia_man ALL DEPENDS ${CMAKE_BINARY_DIR}/man/breccia.1)
 endif()
 
 # ---- tests: each tests/test_*.cpp is one doctest program ----------------------

@@ -4,6 +4,18 @@
 # Everything is in the install component `breccia`, so
 #   cmake --install build --prefix /opt/breccia --component breccia
 # installs exactly the C API. The binding sources go to share/breccia/.
+#
+# The program (component `cli`): bin/breccia, the plotting scripts it runs
+# (share/breccia/plot, where it looks for them), its man page made from its
+# help, and docs/outputs.md.
+if(TARGET breccia_cli)
+  install(TARGETS breccia_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+  install(FILES ${CMAKE_SOURCE_DIR}/tools/plot/breccia_plot.py ${CMAKE_SOURCE_DIR}/tools/plot/campaign_figures.py
+                ${CMAKE_SOURCE_DIR}/tools/plot/plot_style.py ${CMAKE_SOURCE_DIR}/tools/plot/snapshot_figure.py
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/breccia/plot COMPONENT cli)
+  install(FILES ${CMAKE_BINARY_DIR}/man/breccia.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT cli)
+  install(FILES ${CMAKE_SOURCE_DIR}/docs/outputs.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT cli)
+endif()
 if(NOT TARGET breccia)
   return()
 endif()
@@ -51,9 +63,12 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/capi/fortran/breccia.f90)
   install(FILES ${CMAKE_SOURCE_DIR}/capi/fortran/breccia.f90
     DESTINATION ${CMAKE_INSTALL_DATADIR}/breccia/fortran COMPONENT breccia)
 endif()
+# The Python package where Debian's python3 looks (lib/python3/dist-packages:
+# importable at once for the prefix /usr; for another, that folder under it on
+# PYTHONPATH). It finds <prefix>/lib/libbreccia.so from there.
 if(EXISTS ${CMAKE_SOURCE_DIR}/capi/python/breccia/__init__.py)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/capi/python/breccia
-    DESTINATION ${CMAKE_INSTALL_DATADIR}/breccia/python COMPONENT breccia
+    DESTINATION lib/python3/dist-packages COMPONENT breccia
     PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
 endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/capi/julia/Breccia.jl/Project.toml)

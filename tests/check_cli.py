@@ -361,7 +361,43 @@ def do_conventions(a):
     check(r.returncode == 2 and "--force" in r.stderr, "its folder is refused without --force too")
 
 
-CHECKS = {"outputs": do_outputs, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+def do_install(a):
+    """cmake --install to a prefix; from there the CLI runs a test, draws its
+    figures (the installed plotting scripts), has a man page, and Python
+    imports the installed package, which loads the installed library."""
+    import re
+    prefix = fresh(a.work, "prefix")
+    r = run([a.cmake, "--install", a.build, "--prefix", prefix])
+    check(r.returncode == 0, "cmake --install exits 0")
+    for f in ["bin/breccia", "share/breccia/plot/breccia_plot.py", "share/man/man1/breccia.1",
+              "lib/python3/dist-packages/breccia/__init__.py", "include/breccia/breccia.h"]:
+        check(os.path.isfile(os.path.join(prefix, f)), f"installed {f}")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("BRECCIA_") and k != "PYTHONPATH"}
+    exe = os.path.join(prefix, "bin", "breccia")
+    want = re.search(r"project\(breccia VERSION ([0-9.]+)", open(os.path.join(a.source, "CMakeLists.txt")).read())[1]
+    r = run([exe, "--version"], env=env, cwd=prefix)
+    check(r.returncode == 0 and r.stdout.startswith(f"breccia {want}\n"), f"installed breccia --version is {want}")
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    r = run([exe, "run", small(a), "--out", out], env=env, cwd=prefix)
+    check(r.returncode == 0, "the installed CLI runs a test")
+    r = run([exe, "plot", out], env=env, cwd=prefix)
+    check(r.returncode == 0 and os.path.isfile(os.path.join(out, "figures", "fig3_sin_phi.png")),
+          "the installed CLI draws the figures with the installed scripts")
+    man = open(os.path.join(prefix, "share/man/man1/breccia.1")).read()
+    check(man.startswith(".TH BRECCIA 1") and all(f".SS {c}\n" in man for c in ["run", "resume", "plot"])
+          and "--sigma3" in man, "the man page has every command's help")
+    penv = dict(env, PYTHONPATH=os.path.join(prefix, "lib", "python3", "dist-packages"), PYTHONDONTWRITEBYTECODE="1")
+    r = run([a.python, "-c", "import breccia; print(breccia.__version__); print(breccia.version()); "
+             "print(breccia.library_path)"], env=penv, cwd=a.work)
+    lines = r.stdout.split()
+    check(r.returncode == 0 and len(lines) == 3, "python3 -c 'import breccia' from the prefix")
+    if len(lines) == 3:
+        check(lines[0] == want and lines[1] == want, f"breccia.__version__ and the library's version are {want}")
+        check(os.path.realpath(lines[2]).startswith(os.path.realpath(prefix)), "it loads the installed library")
+
+
+CHECKS = {"outputs": do_outputs, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():
@@ -370,6 +406,9 @@ def main():
     p.add_argument("--breccia", required=True)
     p.add_argument("--work", required=True)
     p.add_argument("--source", required=True)
+    p.add_argument("--build", help="the build folder (install)")
+    p.add_argument("--cmake", default="cmake")
+    p.add_argument("--python", default=sys.executable)
     a = p.parse_args()
     a.breccia = os.path.abspath(a.breccia)
     a.work = os.path.abspath(os.path.join(a.work, a.check))

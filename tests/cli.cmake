@@ -7,8 +7,11 @@ find_program(BRECCIA_CLI_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT BRECCIA_CLI_PYTHON)
   return()
 endif()
-foreach(check outputs interrupt resume progress conventions)
+foreach(check outputs interrupt resume progress conventions install)
   add_test(NAME cli_${check} COMMAND ${BRECCIA_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py ${check}
-           --breccia $<TARGET_FILE:breccia_cli> --work ${CMAKE_BINARY_DIR}/cli-tests --source ${CMAKE_SOURCE_DIR})
+           --breccia $<TARGET_FILE:breccia_cli> --work ${CMAKE_BINARY_DIR}/cli-tests --source ${CMAKE_SOURCE_DIR}
+           --build ${CMAKE_BINARY_DIR} --cmake ${CMAKE_COMMAND})
   set_tests_properties(cli_${check} PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
+# Installing runs every component's install rules: not at once with capi_install.
+set_tests_properties(cli_install PROPERTIES RESOURCE_LOCK capi_install)

@@ -25,6 +25,7 @@ BRECCIA_WEAK_CMD(add_table3)
 int main(int argc, char** argv) {
   namespace c = breccia::cli;
   CLI::App app{"breccia: 2D DEM of breakable convex polygon particles"};
+  app.name("breccia");  // not argv[0]: the help (and the man page made from it) reads the same anywhere
   app.require_subcommand(1);
   app.set_version_flag("--version", std::function<std::string()>(c::build_description),
                        "the version and the build (compiler, SIMD, OpenMP, C API ABI)");

@@ -15,6 +15,8 @@ from .errors import (BrcError, BufferTooSmall, FileError, InternalError, Invalid
 from .world import STAGES, Scenario, World, replay, sample_csv_header
 
 ABI_VERSION = constants.ABI_VERSION
+# The package's version: the project's (CMakeLists.txt), checked by the ctest cli_install.
+__version__ = "0.1.0"
 
 
 def version():
@@ -36,7 +38,7 @@ def status_name(status):
     return _cdll.brc_status_name(int(status)).decode()
 
 
-__all__ = ["World", "Scenario", "replay", "sample_csv_header", "version", "abi_version", "build_info",
+__all__ = ["__version__", "World", "Scenario", "replay", "sample_csv_header", "version", "abi_version", "build_info",
            "status_name", "library_path", "constants", "STAGES", "BrcError", "InvalidArgument", "OutOfRange",
            "BufferTooSmall", "InvalidHandle", "FileError", "StateError", "ReplayMismatch", "OutOfMemory",
            "InternalError", "ABI_VERSION"]

@@ -17,7 +17,7 @@ def _candidates():
     root = os.path.normpath(os.path.join(here, "..", "..", ".."))  # capi/python/breccia -> repo root
     for build in ("build", "build-capi", "build-debug", "build-asan", "build-clang"):
         yield os.path.join(root, build, "lib", "libbreccia.so")
-    # installed: <prefix>/share/breccia/python/breccia -> <prefix>/lib
+    # installed: <prefix>/lib/python3/dist-packages/breccia -> <prefix>/lib
     prefix = os.path.normpath(os.path.join(here, "..", "..", "..", ".."))
     yield os.path.join(prefix, "lib", "libbreccia.so")
     found = ctypes.util.find_library("breccia")
