@@ -29,7 +29,8 @@ void add_export(CLI::App& app, int& exit_code) {
     }
     if (!o->vtk.empty())  // export_vtk.hpp: every checkpoint of a record, and series.pvd
       for (const VtkFiles& f : export_vtk_series({o->file}, o->vtk))
-        std::printf("wrote %s, %s, %s\n", f.bodies.c_str(), f.contacts.c_str(), f.bonds.c_str());
+        std::printf("wrote %s, %s, %s, %s, %s\n", f.bodies.c_str(), f.contacts.c_str(), f.bonds.c_str(),
+                    f.walls.c_str(), f.centroids.c_str());
     exit_code = 0;
   });
 }

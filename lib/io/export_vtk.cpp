@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <numeric>
+#include <numbers>
 #include <set>
 #include <system_error>
 
@@ -58,7 +59,8 @@ void data_array(std::string& s, const char* type, const char* name, int comps, c
 
 struct Doc {
   std::string s;
-  Doc(double time, std::int64_t step, std::size_t points, std::size_t lines, std::size_t polys) {
+  Doc(double time, std::int64_t step, std::size_t points, std::size_t lines, std::size_t polys,
+      std::size_t verts = 0) {
     s = "<?xml version=\"1.0\"?>\n"
         "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
         "  <PolyData>\n"
@@ -69,7 +71,7 @@ struct Doc {
     s += "</DataArray>\n      <DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">";
     put(s, step);
     s += "</DataArray>\n    </FieldData>\n";
-    s += "    <Piece NumberOfPoints=\"" + std::to_string(points) + "\" NumberOfVerts=\"0\" NumberOfLines=\"" +
+    s += "    <Piece NumberOfPoints=\"" + std::to_string(points) + "\" NumberOfVerts=\"" + std::to_string(verts) + "\" NumberOfLines=\"" +
          std::to_string(lines) + "\" NumberOfStrips=\"0\" NumberOfPolys=\"" + std::to_string(polys) + "\">\n";
   }
   void points(const std::vector<double>& xyz) {
@@ -327,6 +329,93 @@ std::string vtp_bonds(const World& w) {
   return d.finish();
 }
 
+std::string vtp_walls(const World& w) {
+  // A wall is the line dot(p, n) = offset; drawn as the segment spanning the
+  // bodies' extent along it, plus a tenth of that on each side.
+  const Bodies& b = w.bodies;
+  const std::size_t n = w.walls.size();
+  std::vector<double> pts, nrm, off, vel, fn, ft, stress, target;
+  std::vector<std::int32_t> id(n), contacts(n), mode(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Wall& wl = w.walls[k];
+    const Vec2 t = perp(wl.normal);
+    double lo = 0.0, hi = 0.0;
+    bool any = false;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const Rot q{b.qc[i], b.qs[i]};
+      for (int v = b.vbegin[i]; v < b.vbegin[i] + b.vcount[i]; ++v) {
+        const double s_t = dot(centroid(b, i) + rotate(q, b.local[v]), t);
+        lo = any ? std::min(lo, s_t) : s_t;
+        hi = any ? std::max(hi, s_t) : s_t;
+        any = true;
+      }
+    }
+    const double pad = any ? 0.1 * (hi - lo) : 0.5 * wl.length;
+    if (!any) lo = hi = 0.0;
+    const Vec2 base = wl.offset * wl.normal;
+    xyz(pts, base + (lo - pad) * t);
+    xyz(pts, base + (hi + pad) * t);
+    id[k] = static_cast<std::int32_t>(k);
+    contacts[k] = wl.contacts;
+    mode[k] = static_cast<std::int32_t>(wl.mode);
+    xyz(nrm, wl.normal);
+    off.push_back(wl.offset);
+    vel.push_back(wl.velocity);
+    fn.push_back(wl.force_n);
+    ft.push_back(wl.force_t);
+    stress.push_back(wl.stress);
+    target.push_back(wl.target_stress);
+  }
+  Doc d(w.time, w.step, 2 * n, n, 0);
+  d.points(pts);
+  d.s += "      <CellData Scalars=\"stress\" Vectors=\"normal\">\n";
+  data_array(d.s, "Int32", "wall_id", 1, id);
+  data_array(d.s, "Int32", "mode", 1, mode);
+  data_array(d.s, "Float64", "normal", 3, nrm);
+  data_array(d.s, "Float64", "offset", 1, off);
+  data_array(d.s, "Float64", "velocity", 1, vel);
+  data_array(d.s, "Float64", "force_n", 1, fn);
+  data_array(d.s, "Float64", "force_t", 1, ft);
+  data_array(d.s, "Float64", "stress", 1, stress);
+  data_array(d.s, "Float64", "target_stress", 1, target);
+  data_array(d.s, "Int32", "contacts", 1, contacts);
+  d.end("CellData");
+  d.cells("Lines", std::vector<std::int64_t>(n, 2));
+  return d.finish();
+}
+
+std::string vtp_centroids(const World& w) {
+  // One vertex per body with its data as point data: what ParaView's Glyph
+  // filter needs (arrows by velocity, discs scaled by radius).
+  const Bodies& b = w.bodies;
+  const std::size_t n = b.size();
+  const Fragments fr = world_fragments(w);
+  const auto stress = body_stresses(w);
+  std::vector<double> pts, vel, radius, pmean;
+  std::vector<std::int32_t> id(n), frag(fr.label.begin(), fr.label.end());
+  std::iota(id.begin(), id.end(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    xyz(pts, centroid(b, i));
+    xyz(vel, {b.vx[i], b.vy[i]});
+    radius.push_back(std::sqrt(b.area[i] / std::numbers::pi));
+    const Principal p = principal(stress[i]);
+    pmean.push_back(0.5 * (p.s1 + p.s3));
+  }
+  Doc d(w.time, w.step, n, 0, 0, n);
+  d.points(pts);
+  d.s += "      <PointData Scalars=\"base\" Vectors=\"velocity\">\n";
+  data_array(d.s, "Int32", "body_id", 1, id);
+  data_array(d.s, "Int32", "base", 1, b.base);
+  data_array(d.s, "Int32", "fragment", 1, frag);
+  data_array(d.s, "Float64", "velocity", 3, vel);
+  data_array(d.s, "Float64", "angular_velocity", 1, b.w);
+  data_array(d.s, "Float64", "radius", 1, radius);
+  data_array(d.s, "Float64", "mean_stress", 1, pmean);
+  d.end("PointData");
+  d.cells("Verts", std::vector<std::int64_t>(n, 1));
+  return d.finish();
+}
+
 VtkFiles export_vtk(const World& w, const std::string& dir, const std::string& stem) {
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -338,6 +427,10 @@ VtkFiles export_vtk(const World& w, const std::string& dir, const std::string& s
   write_text(f.bodies, vtp_bodies(w));
   write_text(f.contacts, vtp_contacts(w));
   write_text(f.bonds, vtp_bonds(w));
+  f.walls = (fs::path(dir) / (stem + "_walls.vtp")).string();
+  f.centroids = (fs::path(dir) / (stem + "_centroids.vtp")).string();
+  write_text(f.walls, vtp_walls(w));
+  write_text(f.centroids, vtp_centroids(w));
   f.n_bodies = w.bodies.size();
   f.n_points = w.bodies.vertex_count();
   f.n_contacts = w.contacts.size() + w.wall_contacts.size();
@@ -402,6 +495,8 @@ std::vector<VtkFiles> export_vtk_series(const std::vector<std::string>& files, c
     pvd.push_back({f.time, 0, fs::path(f.bodies).filename().string()});
     pvd.push_back({f.time, 1, fs::path(f.contacts).filename().string()});
     pvd.push_back({f.time, 2, fs::path(f.bonds).filename().string()});
+    pvd.push_back({f.time, 3, fs::path(f.walls).filename().string()});
+    pvd.push_back({f.time, 4, fs::path(f.centroids).filename().string()});
   }
   write_pvd((fs::path(dir) / "series.pvd").string(), pvd);
   return out;

@@ -23,7 +23,8 @@ std::vector<Tensor2> body_stresses(const World& w);
 
 /// What one export wrote.
 struct VtkFiles {
-  std::string bodies, contacts, bonds;  ///< paths of the three .vtp files
+  std::string bodies, contacts, bonds;  ///< paths of the .vtp files
+  std::string walls, centroids;
   std::size_t n_bodies = 0, n_points = 0, n_contacts = 0, n_bonds = 0;  ///< contacts include wall contacts
   std::int64_t step = 0;
   double time = 0.0;  ///< s
@@ -33,13 +34,19 @@ struct VtkFiles {
 std::string vtp_bodies(const World& w);
 std::string vtp_contacts(const World& w);
 std::string vtp_bonds(const World& w);
+/// The walls as segments across the assembly (cell data: id, normal, offset,
+/// velocity, forces N, stress Pa, contacts).
+std::string vtp_walls(const World& w);
+/// One vertex per body at its centroid, its data as point data (for glyphs).
+std::string vtp_centroids(const World& w);
 
-/// Writes DIR/STEM_bodies.vtp, DIR/STEM_contacts.vtp and DIR/STEM_bonds.vtp
+/// Writes DIR/STEM_bodies.vtp, _contacts.vtp, _bonds.vtp, _walls.vtp and _centroids.vtp
 /// (creating DIR). Throws FileError.
 VtkFiles export_vtk(const World& w, const std::string& dir, const std::string& stem);
 
 /// One entry of a .pvd collection: a file (relative to the .pvd), its time and
-/// its part (0 bodies, 1 contacts, 2 bonds: ParaView shows parts as blocks).
+/// its part (0 bodies, 1 contacts, 2 bonds, 3 walls, 4 centroids: ParaView
+/// shows parts as blocks).
 struct PvdEntry {
   double time = 0.0;  ///< s
   int part = 0;

@@ -398,8 +398,8 @@ def rose_figure(tests, out, kind):
     kinds = sorted({t.state_kind for t in with_state})
     at = " / ".join(when.get(k, k) for k in kinds) or "no state"
     titles = {"normals": "Contact normals: density E(θ) per sector (1/rad)",
-              "fn": "Mean normal contact force per sector (kN, per m of thickness)",
-              "ft": "Mean tangential contact force per sector, |f_t| (kN, per m of thickness)"}
+              "fn": "Mean normal contact force per sector (kN/m: per metre of thickness)",
+              "ft": "Mean tangential contact force per sector, |f_t| (kN/m: per metre of thickness)"}
     fits = {"normals": r"line: eq. 3, $[1 + a\cos 2(\theta-\theta_a)]/2\pi$",
             "fn": r"line: eq. 4, $f_0[1 + a_n\cos 2(\theta-\theta_n)]$",
             "ft": r"bars: blue $f_t > 0$, red $f_t < 0$; line: eq. 5, $|f_0 a_t \sin 2(\theta-\theta_t)|$"}

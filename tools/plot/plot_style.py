@@ -75,6 +75,10 @@ def save(fig, path):
     return path
 
 
-def note(fig, text):
-    """A small explanatory line under the panels (room for it is made by the layout)."""
-    fig.supxlabel(text, fontsize=9, color="#444444")
+def note(fig, text, fontsize=9):
+    """Explanatory lines under the panels (room for them is made by the layout),
+    wrapped to the figure's width: one long line is cut off at both edges."""
+    import textwrap
+    # A 9 pt character of DejaVu Sans is about 0.55 em wide on average; keep a margin.
+    per_line = int(0.9 * fig.get_figwidth() * 72 / (0.55 * fontsize))
+    fig.supxlabel(textwrap.fill(text, per_line), fontsize=fontsize, color="#444444")

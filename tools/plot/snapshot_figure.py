@@ -18,7 +18,7 @@ _PALETTE = np.vstack([plt.cm.tab20(np.linspace(0, 1, 20)), plt.cm.Pastel1(np.lin
 
 
 def kilo(v):
-    """A force in kN, without an exponent."""
+    """A force per metre of thickness in kN/m, without an exponent."""
     return f"{v / 1e3:.0f}" if v >= 1e5 else f"{v / 1e3:.3g}"
 
 
@@ -66,7 +66,7 @@ def draw_state(ax, st, color="base", forces=True, legend_ax=None):
         ax.add_collection(LineCollection(segs, linewidths=0.2 + 4.0 * fn[on] / fmax, colors="black", alpha=0.85,
                                          capstyle="round", zorder=3))
         handles.append(Line2D([], [], color="black", lw=2.0,
-                              label=f"force chain: centroid to\ncentroid, width ∝ normal\nforce (widest {kilo(fmax)} kN)"))
+                              label=f"force chain: centroid to\ncentroid, width ∝ normal\nforce (widest {kilo(fmax)} kN/m)"))
     # Broken bonds: the shared edge the bond sat on, coloured by failure mode.
     d = st["bonds"]
     mode = np.asarray(d["mode"], dtype=int)

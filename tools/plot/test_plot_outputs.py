@@ -219,15 +219,80 @@ def do_vtk(a):
         check(name in arr and arr[name].GetNumberOfTuples() == nd, f"bonds: cell array {name}")
     if "intact" in arr:
         check(int(vtk_to_numpy(arr["intact"]).sum()) == counts["bonds_intact"], "bonds: intact flags as inspect says")
+    # The walls, as segments that span the bodies (a wall is dot(p, n) = offset).
+    nwalls = counts["walls"]
+    wl = read("final_walls.vtp")
+    check(wl.GetNumberOfLines() == nwalls == 4 and wl.GetNumberOfPoints() == 2 * nwalls, f"walls: {nwalls} lines")
+    arr = arrays(wl)
+    for name, comps in {"wall_id": 1, "mode": 1, "normal": 3, "offset": 1, "velocity": 1, "force_n": 1,
+                        "force_t": 1, "stress": 1, "target_stress": 1, "contacts": 1}.items():
+        check(name in arr and arr[name].GetNumberOfTuples() == nwalls and arr[name].GetNumberOfComponents() == comps,
+              f"walls: cell array {name}")
+    if "normal" in arr and "offset" in arr:
+        import numpy as np
+        pts = vtk_to_numpy(wl.GetPoints().GetData())
+        nrm, off = vtk_to_numpy(arr["normal"]), vtk_to_numpy(arr["offset"])
+        on_line = all(abs(float(np.dot(pts[2 * k + e], nrm[k])) - off[k]) < 1e-9 * max(1.0, abs(off[k]))
+                      for k in range(nwalls) for e in (0, 1))
+        check(on_line, "walls: both ends on the wall's line")
+        bpts = vtk_to_numpy(b.GetPoints().GetData())
+        covers = all(
+            min(float(np.dot(pts[2 * k], [-nrm[k][1], nrm[k][0], 0])), float(np.dot(pts[2 * k + 1], [-nrm[k][1], nrm[k][0], 0])))
+            <= float((bpts @ np.array([-nrm[k][1], nrm[k][0], 0])).min()) for k in range(nwalls))
+        check(covers, "walls: each segment spans the bodies")
+    # Point data for glyphs: one vertex per body at its centroid.
+    ce = read("final_centroids.vtp")
+    check(ce.GetNumberOfVerts() == nb and ce.GetNumberOfPoints() == nb, f"centroids: {nb} vertices")
+    pd = ce.GetPointData()
+    parr = {pd.GetArrayName(k): pd.GetArray(k) for k in range(pd.GetNumberOfArrays())}
+    for name, comps in {"body_id": 1, "base": 1, "fragment": 1, "velocity": 3, "angular_velocity": 1,
+                        "radius": 1, "mean_stress": 1}.items():
+        check(name in parr and parr[name].GetNumberOfTuples() == nb and parr[name].GetNumberOfComponents() == comps,
+              f"centroids: point array {name}")
+    check(pd.GetVectors() is not None and pd.GetVectors().GetName() == "velocity",
+          "centroids: velocity is the active vector (for Glyph)")
     pvd = ET.parse(os.path.join(out, "series.pvd")).getroot()
     sets = pvd.findall("./Collection/DataSet")
-    check(pvd.get("type") == "Collection" and len(sets) == 3, "series.pvd: a collection of the 3 parts")
+    check(pvd.get("type") == "Collection" and len(sets) == 5 and sorted(int(x.get("part")) for x in sets) == list(range(5)),
+          "series.pvd: a collection of the 5 parts")
     check(all(os.path.isfile(os.path.join(out, s.get("file"))) for s in sets), "series.pvd: its files exist")
+
+
+def do_captions(a):
+    """Every caption fits its figure (the layout wraps it) and every force is
+    labelled per metre of thickness (kN/m)."""
+    import re
+    import matplotlib
+    matplotlib.use("Agg")
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, here)
+    import plot_style as ps
+    long = ("Over fragments, counting the unbonded sub-particle contacts that carry force (two fragments touching at "
+            "two points count twice); dashed: rattlers (fewer than 2 contacts, removed until none is left) dropped.")
+    for ncols in (1, 3):
+        fig, axes = ps.figure(1, ncols)
+        for ax in axes[0]:
+            ax.plot([0, 1], [0, 1])
+        ps.note(fig, long)
+        fig.canvas.draw()
+        box = fig._supxlabel.get_window_extent(fig.canvas.get_renderer())
+        W, H = fig.canvas.get_width_height()
+        check(box.x0 >= 0 and box.x1 <= W and box.y0 >= 0, f"a long caption fits a figure of {ncols} panel(s) "
+              f"({box.x0:.0f}..{box.x1:.0f} of {W} px)")
+    bad = []
+    for f in sorted(os.listdir(here)):
+        if f.endswith(".py") and f != os.path.basename(__file__):
+            for n, line in enumerate(open(os.path.join(here, f)), 1):
+                if re.search(r"\bk?N\b(?!/m)(?! m\b)", line) and ("label" in line or "title" in line or '"' in line):
+                    if re.search(r"[(\s]k?N[)\s,]", line):
+                        bad.append(f"{f}:{n}: {line.strip()}")
+    check(not bad, "forces in figures are per metre of thickness (kN/m): " + "; ".join(bad))
 
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("check", choices=["run", "figures", "not_campaign", "missing_package", "snapshot", "vtk"])
+    p.add_argument("check", choices=["run", "figures", "not_campaign", "missing_package", "snapshot", "vtk",
+                                     "captions"])
     p.add_argument("--breccia", required=True)
     p.add_argument("--work", required=True)
     a = p.parse_args()
