@@ -397,7 +397,49 @@ def do_install(a):
         check(os.path.realpath(lines[2]).startswith(os.path.realpath(prefix)), "it loads the installed library")
 
 
-CHECKS = {"outputs": do_outputs, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+def do_dumps(a):
+    """--dump-every N: VTK of the state every N steps and at the end, with a
+    series.pvd ParaView can follow; the run record ends with its last step in
+    full, so exporting the record reaches it."""
+    import xml.etree.ElementTree as ET
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    rec = os.path.join(a.work, "small.brr")
+    r = run([a.breccia, "run", small(a), "--out", out, "--dump-every", "2000", "--record", rec])
+    check(r.returncode == 0, "run --dump-every exits 0")
+    summ = json.load(open(os.path.join(out, "B_2MPa", "summary.json")))
+    last, dt = summ["steps"], summ["calibration"]["dt_s"]
+    want = sorted(set(range(0, last + 1, 2000)) | {last})
+    vdir = os.path.join(out, "B_2MPa", "vtk")
+    pvd = ET.parse(os.path.join(vdir, "series.pvd")).getroot()
+    sets = pvd.findall("./Collection/DataSet")
+    check(len(sets) == 5 * len(want), f"series.pvd: 5 parts at each of the steps {want} ({len(sets)} entries)")
+    steps = sorted({int(x.get("file").split("_")[2]) for x in sets})
+    check(steps == want, f"dumps at {want} (at {steps})")
+    ok = True
+    for x in sets:
+        f = os.path.join(vdir, x.get("file"))
+        step = int(x.get("file").split("_")[2])
+        ok &= os.path.isfile(f) and abs(float(x.get("timestep")) - step * dt) <= 1e-9 * max(1.0, step * dt)
+        if os.path.isfile(f):
+            ET.parse(f)  # well-formed XML
+    check(ok, "each entry's file exists and its time is step x dt")
+    final_bodies = ET.parse(os.path.join(vdir, f"B_2MPa_{last}_bodies.vtp")).getroot()
+    check(int(final_bodies.find("./PolyData/Piece").get("NumberOfPolys")) == summ["bodies"],
+          "the last dump has every body")
+    r = run([a.breccia, "inspect", "--json", rec])
+    j = strict_json(r.stdout)
+    check(j["checkpoints"][-1]["step"] == last and j["complete"], "the record's last checkpoint is the test's last step")
+    vexp = os.path.join(a.work, "export")
+    shutil.rmtree(vexp, ignore_errors=True)
+    r = run([a.breccia, "export", rec, "--vtk", vexp])
+    check(r.returncode == 0 and os.path.isfile(os.path.join(vexp, f"small_{last}_bodies.vtp")),
+          "export --vtk of the record includes its last step")
+    r = run([a.breccia, "replay", rec])
+    check(r.returncode == 0 and "identical" in r.stdout, "the record still replays bit-identically")
+
+
+CHECKS = {"outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():

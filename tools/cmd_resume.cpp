@@ -29,6 +29,7 @@ struct ResumeOptions {
   std::int64_t checkpoint_every = 0;  ///< 0: only final.brc
   int threads = 0;                    ///< 0: as saved (not physics: the bits do not depend on it)
   std::string until_stage;            ///< biaxial tests: run until this stage begins
+  std::int64_t dump_every = 0;  ///< campaign tests: VTK dumps as `run --dump-every`
   bool steps_given = false;
   bool out_given = false;
 };
@@ -47,6 +48,7 @@ int resume_campaign_test(const ResumeOptions& o, const LoadedCheckpoint& c, cons
   TestControl ctl;
   ctl.resume_from = o.checkpoint;
   if (o.steps_given) ctl.stop_at_step = c.world.step + o.steps;
+  ctl.dump_every = o.dump_every;
   install_stop_handlers();
   const TestResult r = run_test(p.spec, p.shear, dir.empty() ? "." : dir,
                                 o.threads > 0 ? o.threads : c.world.config.threads, o.checkpoint_every, {}, {},
@@ -158,6 +160,8 @@ void add_resume(CLI::App& app, int& exit_code) {
   auto* out = cmd->add_option("--out", o->out, "output folder for final.brc (not for a campaign test's checkpoint: "
                               "it goes on in its own folder)")->capture_default_str();
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "also write OUT/checkpoint.brc every N steps")
+      ->check(non_negative_integer());
+  cmd->add_option("--dump-every", o->dump_every, "a campaign test: VTK every N steps into its vtk/ (as run)")
       ->check(non_negative_integer());
   cmd->add_option("--threads", o->threads, "OpenMP threads (default: as saved)")->check(CLI::Range(1, 256));
   cmd->callback([o, steps, out, &exit_code] {

@@ -23,6 +23,7 @@ void add_run(CLI::App& app, int& exit_code) {
     int seeds = 0, first_seed = 0;
     std::int64_t checkpoint_every = 0;
     double progress_every = 30.0;
+    std::int64_t dump_every = 0;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("scenario", o->scenario, "scenario TOML file (default: embedded examples/paper.toml)")
@@ -46,6 +47,9 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_option("--progress-every", o->progress_every,
                   "seconds between progress lines off a terminal and in OUT/breccia.log")
       ->check(CLI::Range(0.01, 1e6))->capture_default_str();
+  cmd->add_option("--dump-every", o->dump_every,
+                  "VTK of the state every N steps and at the end, OUT/<test>/vtk/ with series.pvd (ParaView)")
+      ->check(non_negative_integer());
   cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
   cmd->callback([o, &exit_code] {
     if (o->literal && !o->scenario.empty())
@@ -81,6 +85,7 @@ void add_run(CLI::App& app, int& exit_code) {
     opt.progress_every = o->progress_every;
     opt.record_path = o->record;
     opt.checkpoint_every = o->checkpoint_every;
+    opt.dump_every = o->dump_every;
     install_stop_handlers();
     const auto res = run_campaign(sc, opt);
     int failed = 0;

@@ -15,6 +15,7 @@
 #include "geom/polygon.hpp"
 #include "io/checkpoint.hpp"
 #include "io/export_csv.hpp"
+#include "io/export_vtk.hpp"
 #include "io/interrupt.hpp"
 #include "io/protocol_blob.hpp"
 #include "io/progress.hpp"
@@ -124,6 +125,32 @@ void truncate_curves(const std::string& path, std::int64_t step) {
   std::ofstream out(path, std::ios::trunc);
   out << text;
   if (!out.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+/// A periodic dump: DIR/vtk/NAME_<step>_*.vtp, and DIR/vtk/series.pvd listing
+/// every dump in the folder (a resumed test's earlier ones too), so ParaView
+/// can follow a running test.
+void dump_vtk(const World& w, const std::string& dir, const std::string& name, double dt) {
+  const std::string vdir = dir + "/vtk";
+  export_vtk(w, vdir, name + "_" + std::to_string(w.step));
+  std::vector<std::pair<std::int64_t, std::string>> dumps;
+  const std::string pre = name + "_", post = "_bodies.vtp";
+  for (const auto& e : fs::directory_iterator(vdir)) {
+    const std::string f = e.path().filename().string();
+    if (f.size() > pre.size() + post.size() && f.rfind(pre, 0) == 0 && f.ends_with(post)) {
+      const std::string mid = f.substr(pre.size(), f.size() - pre.size() - post.size());
+      if (!mid.empty() && mid.find_first_not_of("0123456789") == std::string::npos)
+        dumps.emplace_back(std::stoll(mid), pre + mid);
+    }
+  }
+  std::sort(dumps.begin(), dumps.end());
+  std::vector<PvdEntry> pvd;
+  for (const auto& [step, stem] : dumps) {
+    int part = 0;
+    for (const char* kind : {"_bodies", "_contacts", "_bonds", "_walls", "_centroids"})
+      pvd.push_back({static_cast<double>(step) * dt, part++, stem + kind + ".vtp"});
+  }
+  write_pvd(vdir + "/series.pvd", pvd);
 }
 
 }  // namespace
@@ -273,6 +300,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       return r;
     }
     if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0) save_point(dir + "/checkpoint.brc");
+    if (ctl.dump_every > 0 && w.step % ctl.dump_every == 0) dump_vtk(w, dir, spec.name, s.step.dt);
     test.step();
     if (rec) {
       // A stage change edits walls and friction outside the step: journal it.
@@ -317,9 +345,15 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   }
   r.steps = w.step;
   r.state_hash = hash_hex(state_hash(w));
-  if (rec) rec->close();
+  if (rec) {
+    // The record ends with its final state in full, so that export and
+    // snapshot of the record reach the test's last step.
+    if (w.step % record_checkpoint_every != 0) rec->write_checkpoint(w, blob());
+    rec->close();
+  }
   write_breaks_csv(w, dir + "/breaks.csv");
   save_checkpoint(dir + "/final.brc", w, blob());
+  if (ctl.dump_every > 0 && w.step % ctl.dump_every != 0) dump_vtk(w, dir, spec.name, s.step.dt);
   if (peak_world && !peak_saved) save_checkpoint(dir + "/peak.brc", *peak_world, peak_blob);
   r.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   write_summary(r, dir + "/summary.json");
@@ -368,6 +402,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
            " tests into " + opt.out_dir);
   std::atomic<std::size_t> next{0};
   std::atomic<int> workers_left{0};
+  TestControl dump_control;
+  dump_control.dump_every = opt.dump_every;
   const int nthreads = std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
   auto worker = [&] {
     // After a stop request the tests not begun yet are still generated, to
@@ -396,7 +432,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
                                 j.stage = static_cast<int>(st);
                                 j.progress = p;
                               },
-                              record);
+                              record, kRecordCheckpointEvery, dump_control);
       } catch (const std::exception& e) {
         results[k].error = e.what();
       }

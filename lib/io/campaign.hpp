@@ -20,6 +20,7 @@ struct CampaignOptions {
   double progress_every = 30.0; ///< seconds between plain lines, on stderr and in OUT/breccia.log
   std::string record_path; ///< run record FILE (one per test, the test name added; "" for none)
   std::int64_t checkpoint_every = 0;
+  std::int64_t dump_every = 0;  ///< TestControl::dump_every of every test
 };
 
 struct TestResult {
@@ -77,6 +78,8 @@ inline constexpr std::int64_t kRecordCheckpointEvery = 10000;
 struct TestControl {
   std::string resume_from;         ///< a checkpoint of this test in its DIR ("" for a fresh test)
   std::int64_t stop_at_step = -1;  ///< pause at this step (-1: run to the end)
+  /// VTK of the state every N steps and at the end into DIR/vtk/ (0: none).
+  std::int64_t dump_every = 0;
 };
 
 /// With `record_path`, also writes a run record of the test (a state hash
