@@ -15,3 +15,15 @@ foreach(check outputs interrupt resume progress conventions install dumps)
 endforeach()
 # Installing runs every component's install rules: not at once with capi_install.
 set_tests_properties(cli_install PROPERTIES RESOURCE_LOCK capi_install)
+# Every snippet in README.md and docs/ compiled or run, every command line's
+# options checked against the CLI's help (tests/check_docs.py).
+if(TARGET breccia)
+  set(_docs_fc "")
+  if(CMAKE_Fortran_COMPILER)
+    set(_docs_fc --fc ${CMAKE_Fortran_COMPILER})
+  endif()
+  add_test(NAME docs_snippets COMMAND ${BRECCIA_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
+           --source ${CMAKE_SOURCE_DIR} --breccia $<TARGET_FILE:breccia_cli> --lib $<TARGET_FILE:breccia>
+           --work ${CMAKE_BINARY_DIR}/docs-snippets --cc ${CMAKE_C_COMPILER} ${_docs_fc})
+  set_tests_properties(docs_snippets PROPERTIES TIMEOUT 300)
+endif()
