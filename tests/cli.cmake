@@ -14,7 +14,9 @@ foreach(check outputs interrupt resume progress conventions install dumps)
   set_tests_properties(cli_${check} PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
 # Installing runs every component's install rules: not at once with capi_install.
-set_tests_properties(cli_install PROPERTIES RESOURCE_LOCK capi_install)
+# They build and load plain (uninstrumented) programs against the library: the
+# ASan suite leaves them out (CMakePresets.json, label end_to_end).
+set_tests_properties(cli_install PROPERTIES RESOURCE_LOCK capi_install LABELS end_to_end)
 # Every snippet in README.md and docs/ compiled or run, every command line's
 # options checked against the CLI's help (tests/check_docs.py).
 if(TARGET breccia)
@@ -25,5 +27,5 @@ if(TARGET breccia)
   add_test(NAME docs_snippets COMMAND ${BRECCIA_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
            --source ${CMAKE_SOURCE_DIR} --breccia $<TARGET_FILE:breccia_cli> --lib $<TARGET_FILE:breccia>
            --work ${CMAKE_BINARY_DIR}/docs-snippets --cc ${CMAKE_C_COMPILER} ${_docs_fc})
-  set_tests_properties(docs_snippets PROPERTIES TIMEOUT 300)
+  set_tests_properties(docs_snippets PROPERTIES TIMEOUT 300 LABELS end_to_end)
 endif()
