@@ -127,8 +127,12 @@ TEST_CASE("export_vtk_series: parent-folder stems for equal names, a .pvd in tim
   CHECK(out[0].n_bodies == 3);
   CHECK(out[0].n_contacts == 2);
   const std::string pvd = slurp((root / "vtk" / "series.pvd").string());
-  CHECK(count(pvd, "<DataSet ") == 6);
+  CHECK(count(pvd, "<DataSet ") == 10);  // 2 states x 5 parts (bodies, contacts, bonds, walls, centroids)
   CHECK(pvd.find("timestep=\"1\" group=\"\" part=\"0\" file=\"A_1MPa_final_bodies.vtp\"") < pvd.find("B_1MPa"));
-  for (const auto& f : out) CHECK(fs::is_regular_file(f.contacts));
+  for (const auto& f : out) {
+    CHECK(fs::is_regular_file(f.contacts));
+    CHECK(fs::is_regular_file(f.walls));
+    CHECK(fs::is_regular_file(f.centroids));
+  }
   fs::remove_all(root);
 }
