@@ -91,7 +91,11 @@ void add_run(CLI::App& app, int& exit_code) {
     int failed = 0;
     if (stop_exit_code() != 0) {
       // Stopped by a signal: how to go on, test by test.
-      std::fprintf(stderr, "breccia: stopped by signal %d; to go on:\n", stop_exit_code() - 128);
+      std::string finished;
+      for (const auto& r : res)
+        if (r.paused_at.empty()) finished += (finished.empty() ? "" : ", ") + r.name;
+      std::fprintf(stderr, "breccia: stopped by signal %d%s; to go on:\n", stop_exit_code() - 128,
+                   finished.empty() ? "" : ("; finished: " + finished).c_str());
       for (const auto& r : res)
         if (!r.paused_at.empty()) std::fprintf(stderr, "  breccia resume %s\n", r.paused_at.c_str());
       exit_code = stop_exit_code();

@@ -446,14 +446,14 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
                                                            r.paused_at
                                                      : "done, " + std::to_string(r.steps) + " steps, state_hash=" +
                                                            r.state_hash));
-      j.stage = 2;
+      j.stage = r.paused_at.empty() ? 2 : 3;  // finished (or failed), or stopped with a checkpoint
     }
     --workers_left;
   };
   const auto t0 = std::chrono::steady_clock::now();
   auto status = [&](bool with_tests) {
     std::vector<TestProgress> tp;
-    int done = 0;
+    int done = 0, stopped = 0;
     std::string line;
     for (const auto& j : jobs) {
       TestProgress t = j->limits;
@@ -462,6 +462,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
       t.shear_fraction = t.stage == 1 ? j->progress.load() : 0.0;
       tp.push_back(t);
       done += t.stage == 2 ? 1 : 0;
+      stopped += t.stage == 3 ? 1 : 0;
       if (with_tests && (t.stage == 0 || t.stage == 1)) {
         // Compaction by its steps (its length is not known in advance), shearing by its strain.
         char b[96];
@@ -476,6 +477,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     char head[64];
     std::snprintf(head, sizeof head, "[%d/%zu tests] ", done, jobs.size());
+    if (stopped > 0) return head + std::to_string(stopped) + " stopped with a checkpoint";
     return head + time_left_text(el, estimate_steps(tp)) + (line.empty() ? "" : " |" + line.substr(0, 160));
   };
   std::vector<std::thread> pool;

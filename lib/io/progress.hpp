@@ -10,7 +10,7 @@
 namespace breccia {
 
 struct TestProgress {
-  int stage = -1;                       ///< -1 not started, 0 compaction, 1 shear, 2 finished
+  int stage = -1;                       ///< -1 not started, 0 compaction, 1 shear, 2 finished, 3 stopped
   std::int64_t compaction_done = 0;     ///< steps of compaction so far (all of them once past it)
   std::int64_t compaction_min = 0;      ///< compaction.min_steps
   std::int64_t compaction_max = 1;      ///< compaction.max_steps
