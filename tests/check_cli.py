@@ -255,6 +255,11 @@ def do_interrupt(a):
             check(r.returncode == 0 and "finished" in r.stdout, f"{sig.name}: breccia {c} finishes the test")
         for t in TESTS:
             same_results(out, ref, t)
+        # The last resumed test completes the campaign's Table 3.
+        for f in ["table3.csv", "table3.md"]:
+            pa, pb = os.path.join(out, f), os.path.join(ref, f)
+            check(os.path.isfile(pa) and open(pa).read() == open(pb).read(),
+                  f"{sig.name}: {f} once every test is resumed is the uninterrupted run's")
 
 
 def do_resume(a):

@@ -63,6 +63,11 @@ int resume_campaign_test(const ResumeOptions& o, const LoadedCheckpoint& c, cons
               r.name.c_str(), static_cast<long long>(c.world.step), r.phi_peak_deg, r.axial_strain_at_peak,
               static_cast<long long>(r.steps), r.dir.c_str());
   std::printf("state_hash=%s\n", r.state_hash.c_str());
+  // The last test of a stopped campaign to finish completes its Table 3.
+  const std::string campaign = fs::path(r.dir).parent_path().string();
+  if (!campaign.empty() && !fs::exists(campaign + "/table3.csv") && complete_table3(campaign))
+    std::printf("every test of %s is finished: %s/table3.md, %s/table3.csv\n", campaign.c_str(), campaign.c_str(),
+                campaign.c_str());
   return 0;
 }
 

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <numbers>
 #include <thread>
+#include <tuple>
 #include <unistd.h>
 
 #include "geom/polygon.hpp"
@@ -95,6 +96,79 @@ void write_summary(const TestResult& r, const std::string& path) {
 }
 
 }  // namespace
+
+TestResult read_summary(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open");
+  const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw std::runtime_error(path + ": not JSON");
+  auto d = [&](const nlohmann::json& o, const char* k) {
+    return o.contains(k) && o[k].is_number() ? o[k].get<double>() : std::nan("");
+  };
+  TestResult r;
+  try {
+    r.name = j.at("name").get<std::string>();
+    r.series = series_code(j.at("series").get<std::string>());
+    r.sigma3_mpa = d(j, "sigma3_mpa");
+    r.seed_index = j.at("seed_index").get<int>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.phi_peak_deg = d(j, "phi_peak_deg");
+    r.axial_strain_at_peak = d(j, "axial_strain_at_peak");
+    r.phi_residual_deg = d(j, "phi_residual_deg");
+    r.bonds_broken_pct = d(j, "bonds_broken_pct");
+    r.bonds_broken_pct_third = d(j, "bonds_broken_pct_at_third_of_strain");
+    r.particles_broken_pct = d(j, "particles_broken_pct");
+    r.volumetric_strain_final = d(j, "volumetric_strain_final");
+    r.max_dilation = d(j, "max_dilation");
+    r.max_overlap_rel = d(j, "max_overlap_rel");
+    r.stiffness_scale = d(j.at("calibration"), "contact_stiffness_scale");
+    r.strength_scale = d(j.at("calibration"), "strength_scale");
+    r.lateral_error_max = d(j.at("lateral_stress_error"), "max");
+    r.lateral_error_mean = d(j.at("lateral_stress_error"), "mean");
+    r.lateral_error_at_peak = d(j.at("lateral_stress_error"), "at_peak");
+    r.steps = j.at("steps").get<std::int64_t>();
+    r.compaction_steps = j.at("compaction_steps").get<std::int64_t>();
+    r.compaction_converged = j.at("compaction_converged").get<bool>();
+    r.breaks = j.at("breaks_total").get<int>();
+    r.wall_seconds = d(j, "wall_seconds");
+    r.state_hash = j.at("state_hash").get<std::string>();
+    r.warning = j.at("warning").get<std::string>();
+    r.error = j.at("error").get<std::string>();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  r.dir = fs::path(path).parent_path().string();
+  return r;
+}
+
+bool complete_table3(const std::string& out_dir) {
+  // The log's first line: "breccia V: campaign NAME, N tests into OUT".
+  std::ifstream log(out_dir + "/breccia.log");
+  std::string head;
+  std::getline(log, head);
+  const auto c = head.find(": campaign "), t = head.find(" tests into ");
+  if (c == std::string::npos || t == std::string::npos) return false;
+  const std::string mid = head.substr(c + 11, t - c - 11);
+  const auto comma = mid.rfind(", ");
+  if (comma == std::string::npos) return false;
+  const std::string name = mid.substr(0, comma);
+  const long long n = std::atoll(mid.c_str() + comma + 2);
+  std::vector<TestResult> results;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+    if (!e.is_directory() || !fs::exists(e.path() / "curves.csv")) continue;
+    if (!fs::exists(e.path() / "summary.json")) return false;  // a test not finished yet
+    results.push_back(read_summary((e.path() / "summary.json").string()));
+  }
+  if (static_cast<long long>(results.size()) != n) return false;
+  // Table 3's order: series as the campaign lists them (A, B, B-inf), then sigma3, then sample.
+  auto rank = [](char s) { return s == 'A' ? 0 : s == 'B' ? 1 : 2; };
+  std::sort(results.begin(), results.end(), [&](const TestResult& a, const TestResult& b) {
+    return std::tuple(rank(a.series), a.sigma3_mpa, a.seed_index) < std::tuple(rank(b.series), b.sigma3_mpa, b.seed_index);
+  });
+  write_table3(results, out_dir, name.ends_with("-quick"));
+  return true;
+}
 
 double paper_phi_deg(char series, double s3) {
   static const double p[4] = {0.5, 1.0, 2.0, 4.0};

@@ -92,6 +92,16 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 
 
 
+/// A test's summary.json read back (what Table 3 needs of it). Throws
+/// std::runtime_error naming the file.
+TestResult read_summary(const std::string& path);
+
+/// When every test of the campaign in `out_dir` (as many as its breccia.log
+/// says) has its summary.json, writes its table3.csv and table3.md from them
+/// and returns true; else false and writes nothing (e.g. after a test stopped
+/// by a signal was resumed, once the last one ends).
+bool complete_table3(const std::string& out_dir);
+
 /// Runs every test of the scenario; returns the results in (series, sigma3) order.
 std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& opt);
 
