@@ -466,7 +466,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   // The campaign's log (like LAMMPS's log.lammps): what ran, progress every
   // opt.progress_every seconds, each test's result, how it ended.
   std::mutex log_mu;
-  std::ofstream log(opt.out_dir + "/breccia.log", std::ios::app);
+  std::ofstream log(opt.out_dir + "/breccia.log", std::ios::trunc);
   auto log_line = [&](const std::string& line) {
     std::lock_guard lk(log_mu);
     log << line << "\n";
