@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 namespace breccia {
 
 TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int threads, std::int64_t checkpoint_every,
-                            const std::function<void(Stage, double)>& on_progress, const std::string& record_path) {
+                            const std::function<void(Stage, double)>& on_progress, const std::string& record_path,
+                            std::int64_t record_checkpoint_every, const TestControl& control) {
   fs::create_directories(dir);
   // A summary or error left by an earlier run must not stand beside this
   // run's partial files.
@@ -24,8 +25,8 @@ TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int th
   TestResult r;
   try {
     r = run_test(t.spec, t.shear, dir, threads, checkpoint_every >= 0 ? checkpoint_every : t.checkpoint_every,
-                 on_progress, record_path);
-    if (r.seed_index != t.seed_index) {
+                 on_progress, record_path, record_checkpoint_every, control);
+    if (r.seed_index != t.seed_index && r.paused_at.empty()) {
       // run_test knows the spec, not which sample of the campaign it is.
       r.seed_index = t.seed_index;
       write_summary(r, dir + "/summary.json");

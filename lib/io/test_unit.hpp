@@ -18,7 +18,9 @@ namespace breccia {
 /// `checkpoint_every` < 0: the planned interval.
 TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int threads, std::int64_t checkpoint_every,
                             const std::function<void(Stage, double)>& on_progress = {},
-                            const std::string& record_path = {});
+                            const std::string& record_path = {},
+                            std::int64_t record_checkpoint_every = kRecordCheckpointEvery,
+                            const TestControl& control = {});
 
 enum class UnitState {
   complete,  ///< summary.json of this test, by a build of this layout and version

@@ -1,0 +1,469 @@
+#!/usr/bin/python3
+"""End-to-end checks of the `breccia` CLI as a user meets it (registered by
+tests/cli.cmake, one ctest per check).
+
+    check_cli.py CHECK --breccia EXE --work DIR --source SRC
+
+Each check runs examples/small.toml (about a second) or less. Exit 0 pass, 1 fail.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok:   " if cond else "FAIL: ") + what)
+    if not cond:
+        failures.append(what)
+    return cond
+
+
+def run(cmd, timeout=300, **kw):
+    print("$ " + " ".join(cmd))
+    r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=timeout, **kw)
+    if r.stdout.strip():
+        print(r.stdout.strip()[-3000:])
+    if r.stderr.strip():
+        print("[stderr] " + r.stderr.strip()[-3000:])
+    return r
+
+
+def fresh(work, name):
+    d = os.path.join(work, name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    return d
+
+
+def strict_json(text):
+    """json.loads that refuses NaN and Infinity (Python accepts them; JSON does not)."""
+    def bad(c):
+        raise ValueError("not JSON: " + c)
+    return json.loads(text, parse_constant=bad)
+
+
+def check_json_file(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = strict_json(f.read())
+    except ValueError as e:
+        check(False, f"{path} is JSON ({e})")
+        return None
+    check(True, f"{path} is JSON")
+    return doc
+
+
+# Columns that hold words, not numbers.
+TEXT_COLUMNS = {"mode", "series", "state_hash"}
+
+
+def check_csv_file(path):
+    """A header of unique names, every row as long as it, every cell a finite number
+    (or a word in a text column, or empty for no value). Returns the rows as dicts."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not check(len(rows) >= 1, f"{path} has a header"):
+        return []
+    head = rows[0]
+    check(len(set(head)) == len(head), f"{path}: column names are unique")
+    ok = True
+    for n, r in enumerate(rows[1:], 2):
+        if len(r) != len(head):
+            ok = check(False, f"{path}:{n} has {len(r)} cells for {len(head)} columns")
+            break
+        for name, cell in zip(head, r):
+            if name in TEXT_COLUMNS or cell == "":  # empty: no value (e.g. no paper value)
+                continue
+            try:
+                v = float(cell)
+            except ValueError:
+                v = float("nan")
+            if not math.isfinite(v):
+                ok = check(False, f"{path}:{n} column {name} is not a finite number: {cell!r}")
+                break
+        if not ok:
+            break
+    check(ok, f"{path}: {len(rows) - 1} rows of finite numbers")
+    return [dict(zip(head, r)) for r in rows[1:]]
+
+
+def small(a):
+    return os.path.join(a.source, "examples", "small.toml")
+
+
+def do_outputs(a):
+    """Every JSON and CSV file a run writes parses; summaries say which test they are."""
+    d = fresh(a.work, "run")
+    out = os.path.join(d, "run")
+    r = run([a.breccia, "run", small(a), "--out", out, "--record", os.path.join(d, "small.brr"),
+             "--checkpoint-every", "1000", "--sigma3", "2", "--sigma3", "3"])
+    check(r.returncode == 0, "breccia run exits 0")
+    jsons, csvs = [], []
+    for root, _, files in os.walk(out):
+        for f in files:
+            (jsons if f.endswith(".json") else csvs if f.endswith(".csv") else []).append(os.path.join(root, f))
+    summaries = [p for p in jsons if p.endswith("summary.json")]
+    check(len(summaries) == 2, f"one summary.json per test ({len(summaries)})")
+    for p in jsons:
+        if p.endswith("checkpoint.json"):  # the tracker beside the periodic checkpoint
+            j = check_json_file(p)
+            check(j is not None and j["step"] > 0, f"{p}: a tracker of its checkpoint's step")
+    check(len(csvs) == 5, f"curves.csv and breaks.csv per test and table3.csv ({len(csvs)})")
+    for p in sorted(csvs):
+        check_csv_file(p)
+    for p in sorted(summaries):
+        j = check_json_file(p)
+        if j is None:
+            continue
+        test = os.path.basename(os.path.dirname(p))
+        s3 = float(test.split("_")[1].replace("MPa", ""))
+        check(j.get("series") == "B", f"{test}: series is B ({j.get('series')})")
+        check(j.get("sigma3_mpa") == s3, f"{test}: sigma3_mpa is {s3} ({j.get('sigma3_mpa')})")
+        check(j.get("name") == test, f"{test}: name is the folder's")
+        # The paper has no B at 3 MPa: null, never NaN.
+        check((j.get("paper_phi_deg") is None) == (s3 == 3.0), f"{test}: paper_phi_deg {j.get('paper_phi_deg')}")
+    # The JSON the other commands print or write.
+    for f in ["B_2MPa/final.brc", "B_2MPa/checkpoint.brc"]:
+        r = run([a.breccia, "inspect", "--json", os.path.join(out, f)])
+        try:
+            j = strict_json(r.stdout)
+            check(j["kind"] == "checkpoint" and j["stage"] in ("shear", "done"), f"inspect --json {f}")
+        except (ValueError, KeyError) as e:
+            check(False, f"inspect --json {f} is JSON ({e})")
+    recs = [os.path.join(d, f) for f in os.listdir(d) if f.endswith(".brr")]
+    check(len(recs) == 2, "one run record per test")
+    for rec in recs:
+        r = run([a.breccia, "inspect", "--json", "--chunks", rec])
+        try:
+            j = strict_json(r.stdout)
+            check(j["kind"] == "record" and j["complete"] and len(j["chunks"]) > 2, f"inspect --json {rec}")
+        except (ValueError, KeyError) as e:
+            check(False, f"inspect --json {rec} is JSON ({e})")
+    # One vocabulary: export's breaks.csv is the test's; docs/outputs.md names
+    # every column and key.
+    exp = os.path.join(d, "export")
+    run([a.breccia, "export", os.path.join(out, "B_2MPa", "final.brc"), "--csv", exp])
+    heads = [open(os.path.join(x, "breaks.csv")).readline() for x in (exp, os.path.join(out, "B_2MPa"))]
+    check(heads[0] == heads[1], f"one breaks.csv layout ({heads[0].strip()})")
+    import re
+    doc = open(os.path.join(a.source, "docs", "outputs.md")).read()
+    named = set(re.findall(r"`([a-z0-9_]+)`", doc))
+    for f in ["B_2MPa/curves.csv", "B_2MPa/breaks.csv", "table3.csv"]:
+        cols = open(os.path.join(out, f)).readline().strip().split(",")
+        missing = [c for c in cols if c not in named]
+        check(not missing, f"docs/outputs.md names every column of {f} (missing {missing})")
+    keys = list(strict_json(open(os.path.join(out, "B_2MPa", "summary.json")).read()))
+    missing = [k for k in keys if k not in named]
+    check(not missing, f"docs/outputs.md names every key of summary.json (missing {missing})")
+    # A path with a quote, a backslash and non-ASCII letters comes back as it was.
+    odd = os.path.join(d, 'résumé "q" \\ ü\tx')
+    os.makedirs(odd)
+    brc = os.path.join(odd, "final.brc")
+    shutil.copy(os.path.join(out, "B_2MPa", "final.brc"), brc)
+    r = run([a.breccia, "inspect", "--json", brc])
+    try:
+        check(strict_json(r.stdout)["file"] == brc, "inspect --json: an odd path round-trips")
+    except ValueError as e:
+        check(False, f"inspect --json with an odd path is JSON ({e})")
+    oj = os.path.join(odd, "state.json")
+    run([a.breccia, "snapshot", brc, "--json", oj])
+    j = check_json_file(oj)
+    check(j is not None and j["file"] == brc, "snapshot --json: an odd path round-trips")
+    sj = os.path.join(d, "state.json")
+    r = run([a.breccia, "snapshot", os.path.join(out, "B_2MPa", "final.brc"), "--json", sj,
+             "--rose-csv", os.path.join(d, "rose.csv")])
+    check(r.returncode == 0, "snapshot --json exits 0")
+    j = check_json_file(sj)
+    if j:
+        check(isinstance(j["counts"]["bodies"], int) and j["counts"]["bodies"] == len(j["bodies"]["x"]),
+              "snapshot JSON: counts are integers and match the arrays")
+    check_csv_file(os.path.join(d, "rose.csv"))
+
+
+def same_results(a_dir, b_dir, test):
+    """curves.csv and breaks.csv byte for byte, summary.json but for the wall time."""
+    for f in ["curves.csv", "breaks.csv"]:
+        pa, pb = os.path.join(a_dir, test, f), os.path.join(b_dir, test, f)
+        check(os.path.isfile(pa) and open(pa).read() == open(pb).read(), f"{test}/{f} is the uninterrupted run's")
+    sa = check_json_file(os.path.join(a_dir, test, "summary.json"))
+    sb = check_json_file(os.path.join(b_dir, test, "summary.json"))
+    if sa and sb:
+        sa.pop("wall_seconds")
+        sb.pop("wall_seconds")
+        check(sa == sb, f"{test}/summary.json is the uninterrupted run's (but for wall_seconds)")
+
+
+SIGMA3 = ["--sigma3", "1", "--sigma3", "2", "--sigma3", "3", "--jobs", "1"]
+TESTS = ["B_1MPa", "B_2MPa", "B_3MPa"]
+
+
+def reference(a):
+    ref = os.path.join(a.work, "ref")
+    shutil.rmtree(ref, ignore_errors=True)
+    r = run([a.breccia, "run", small(a), "--out", ref] + SIGMA3)
+    check(r.returncode == 0, "the uninterrupted run exits 0")
+    return ref
+
+
+def interrupt(a, sig, out):
+    """Starts a run, signals it once its first test is 1000 steps in (its first
+    periodic checkpoint), returns (rc, stdout, stderr)."""
+    import signal
+    import time
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [a.breccia, "run", small(a), "--out", out, "--checkpoint-every", "1000"] + SIGMA3
+    print("$ " + " ".join(cmd) + f"  (then {sig.name})")
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = os.path.join(out, "B_1MPa", "checkpoint.json")
+    t0 = time.time()
+    while time.time() - t0 < 60 and p.poll() is None:
+        if os.path.isfile(first):
+            break
+        time.sleep(0.005)
+    p.send_signal(sig)
+    so, se = p.communicate(timeout=120)
+    print(so + "[stderr] " + se)
+    return p.returncode, so, se
+
+
+def do_interrupt(a):
+    """SIGINT and SIGTERM: each test leaves a checkpoint, the exact resume commands
+    are printed, the exit status is 128 + the signal; resumed, the tests end as
+    the uninterrupted run does."""
+    import re
+    import signal
+    ref = reference(a)
+    for sig, code in [(signal.SIGINT, 130), (signal.SIGTERM, 143)]:
+        out = os.path.join(a.work, sig.name)
+        rc, so, se = interrupt(a, sig, out)
+        check(rc == code, f"{sig.name}: exit status {code} (is {rc})")
+        check(not os.path.exists(os.path.join(out, "table3.csv")), f"{sig.name}: no table3 of a partial campaign")
+        cmds = re.findall(r"^  breccia (resume \S+)$", se, re.M)
+        want = [f"resume {out}/{t}/checkpoint.brc" for t in TESTS]
+        check(cmds == want, f"{sig.name}: one `breccia resume` per test, exactly ({cmds})")
+        log = open(os.path.join(out, "breccia.log")).read()
+        check("stopped by signal" in log, f"{sig.name}: the log says the campaign was stopped")
+        for c in cmds:
+            r = run([a.breccia] + c.split())
+            check(r.returncode == 0 and "finished" in r.stdout, f"{sig.name}: breccia {c} finishes the test")
+        for t in TESTS:
+            same_results(out, ref, t)
+        # The last resumed test completes the campaign's Table 3.
+        for f in ["table3.csv", "table3.md"]:
+            pa, pb = os.path.join(out, f), os.path.join(ref, f)
+            check(os.path.isfile(pa) and open(pa).read() == open(pb).read(),
+                  f"{sig.name}: {f} once every test is resumed is the uninterrupted run's")
+
+
+def do_resume(a):
+    """Resuming continues the test in its own folder; --steps pauses it again;
+    a finished test is refused with the reason and nothing is written."""
+    import signal
+    ref = reference(a)
+    out = os.path.join(a.work, "paused")
+    interrupt(a, signal.SIGINT, out)
+    ck = os.path.join(out, "B_1MPa", "checkpoint.brc")
+    step0 = json.load(open(os.path.join(out, "B_1MPa", "checkpoint.json")))["step"]
+    r = run([a.breccia, "resume", ck, "--steps", "700"])
+    check(r.returncode == 0 and f"stopped at step {step0 + 700}" in r.stdout, "--steps 700 pauses 700 steps later")
+    check(json.load(open(os.path.join(out, "B_1MPa", "checkpoint.json")))["step"] == step0 + 700,
+          "the checkpoint and its tracker moved on by 700 steps")
+    check(not os.path.exists(os.path.join(out, "B_1MPa", "summary.json")), "no summary before the end")
+    r = run([a.breccia, "resume", ck, "--out", os.path.join(a.work, "elsewhere")])
+    check(r.returncode != 0 and "own folder" in r.stderr, "--out is refused for a campaign test")
+    r = run([a.breccia, "resume", ck], cwd=a.work)
+    check(r.returncode == 0, "resume to the end exits 0")
+    check(not os.path.exists(os.path.join(a.work, "final.brc")), "nothing is written in the working folder")
+    same_results(out, ref, "B_1MPa")
+    final = os.path.join(out, "B_1MPa", "final.brc")
+    before = sorted(os.listdir(os.path.join(out, "B_1MPa")))
+    for extra in [["--steps", "1000"], []]:
+        r = run([a.breccia, "resume", final] + extra, cwd=a.work)
+        check(r.returncode != 0 and "finished" in r.stderr and "final_strain" in r.stderr,
+              f"resume {' '.join(extra)} of a finished test is refused, saying why")
+    r = run([a.breccia, "resume", ck])
+    check(r.returncode != 0 and "finished" in r.stderr, "resuming an old checkpoint of a finished test is refused")
+    check(sorted(os.listdir(os.path.join(out, "B_1MPa"))) == before and
+          not os.path.exists(os.path.join(a.work, "final.brc")), "the refusals wrote nothing")
+
+
+def do_progress(a):
+    """Off a terminal: plain progress lines on stderr every --progress-every
+    seconds (no carriage returns, no escape codes), the same in OUT/breccia.log."""
+    import re
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    r = run([a.breccia, "run", small(a), "--out", out, "--progress-every", "0.05"])
+    check(r.returncode == 0, "run exits 0")
+    pat = re.compile(r"^breccia: \[[01]/1 tests\] [0-9.]+ s, ~[0-9.?]+ s left( \| B_2MPa:(compact step \d+|shear \d+%))?$")
+    lines = [l for l in r.stderr.splitlines() if "tests]" in l]
+    check(len(lines) >= 2, f"plain progress lines on stderr ({len(lines)})")
+    check(all(pat.match(l) for l in lines), "each is one plain line: tests done, elapsed, time left, the test")
+    check("\r" not in r.stderr and "\033" not in r.stderr, "no carriage return or escape code off a terminal")
+    log = open(os.path.join(out, "breccia.log")).read().splitlines()
+    check(log and log[0].startswith("breccia ") and "campaign small" in log[0], "the log names the campaign")
+    check(sum(1 for l in log if "tests]" in l) >= 2, "the log has the progress lines")
+    check(any(l.startswith("B_2MPa: done") and "state_hash=" in l for l in log), "the log has the test's result")
+    check(log[-1].startswith("finished in"), "the log ends with how the campaign ended")
+
+
+def do_conventions(a):
+    """Usage errors exit 2 with a message a user can read; help and --version."""
+    r = run([a.breccia, "rnu"])
+    check(r.returncode == 2 and "Did you mean 'run'?" in r.stderr, "a mistyped command: the closest one, exit 2")
+    r = run([a.breccia, "xyzzy"])
+    check(r.returncode == 2 and "not a command" in r.stderr and "Did you" not in r.stderr, "an unknown command, exit 2")
+    r = run([a.breccia, "help", "run"])
+    check(r.returncode == 0 and "Usage: breccia run" in r.stdout and "--sigma3" in r.stdout, "breccia help run")
+    r = run([a.breccia, "help"])
+    check(r.returncode == 0 and "resume" in r.stdout, "breccia help lists the commands")
+    for args, what in [(["run", "--sigma3", "abc"], "'abc' is not a positive number (MPa)"),
+                       (["run", "--sigma3", "0"], "'0' is not a positive number (MPa)"),
+                       (["run", "--checkpoint-every", "-1"], "'-1' is not a whole number >= 0"),
+                       (["run", "--jobs", "x"], "--jobs"), ([], "subcommand"),
+                       (["run", "--no-such-option"], "no-such-option")]:
+        r = run([a.breccia] + args)
+        check(r.returncode == 2 and what in r.stderr and len(r.stderr) < 400,
+              f"breccia {' '.join(args)}: exit 2, a short message with {what!r}")
+    r = run([a.breccia, "--version"])
+    v = r.stdout
+    check(r.returncode == 0 and all(k in v for k in ["breccia 0.", "compiler:", "SIMD:", "compiled scalar",
+                                                       "this CPU runs", "OpenMP", "C API ABI: 1"]),
+          "--version: the build (compiler, SIMD compiled and detected, OpenMP, ABI)")
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    missing = os.path.join(a.work, "no-such-folder")
+    r = run([a.breccia, "run", small(a), "--out", out, "--record", os.path.join(missing, "r.brr")])
+    check(r.returncode == 2 and "does not exist" in r.stderr and not os.path.exists(out),
+          "--record into a missing folder: exit 2 before anything runs, nothing written")
+    r = run([a.breccia, "run", small(a), "--out", out, "--sigma3", "3"])
+    check(r.returncode == 0 and "no paper value" in r.stdout and "nan" not in r.stdout.lower(),
+          "sigma3 with no paper value: 'no paper value'")
+    md = open(os.path.join(out, "table3.md")).read()
+    check("nan" not in md.lower() and "| 3 |" in md, "table3.md: no nan for a test with no paper value")
+    r = run([a.breccia, "run", small(a), "--out", out])
+    check(r.returncode == 2 and "--force" in r.stderr, "a folder with results is refused without --force")
+    r = run([a.breccia, "snapshot", os.path.join(out, "B_3MPa", "final.brc"), "-o", os.path.join(missing, "x.png")])
+    check(r.returncode == 2 and "does not exist" in r.stderr and "Traceback" not in r.stderr,
+          "snapshot -o into a missing folder: a clear error, no traceback")
+    comp = os.path.join(a.work, "compaction.toml")
+    text = open(small(a)).read().replace('sigma3_mpa = [2.0]', 'sigma3_mpa = [2.0]\nstages = ["compaction"]')
+    open(comp, "w").write(text)
+    cout = os.path.join(a.work, "compaction")
+    shutil.rmtree(cout, ignore_errors=True)
+    r = run([a.breccia, "run", comp, "--out", cout])
+    check(r.returncode == 0 and "compacted to 2 MPa" in r.stdout and "phi" not in r.stdout,
+          "a compaction-only scenario reports no friction angle")
+    check(not os.path.exists(os.path.join(cout, "table3.md")), "and writes no Table 3")
+    r = run([a.breccia, "run", comp, "--out", cout])
+    check(r.returncode == 2 and "--force" in r.stderr, "its folder is refused without --force too")
+
+
+def do_install(a):
+    """cmake --install to a prefix; from there the CLI runs a test, draws its
+    figures (the installed plotting scripts), has a man page, and Python
+    imports the installed package, which loads the installed library."""
+    import re
+    prefix = fresh(a.work, "prefix")
+    r = run([a.cmake, "--install", a.build, "--prefix", prefix])
+    check(r.returncode == 0, "cmake --install exits 0")
+    for f in ["bin/breccia", "share/breccia/plot/breccia_plot.py", "share/man/man1/breccia.1",
+              "lib/python3/dist-packages/breccia/__init__.py", "include/breccia/breccia.h"]:
+        check(os.path.isfile(os.path.join(prefix, f)), f"installed {f}")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("BRECCIA_") and k != "PYTHONPATH"}
+    exe = os.path.join(prefix, "bin", "breccia")
+    want = re.search(r"project\(breccia VERSION ([0-9.]+)", open(os.path.join(a.source, "CMakeLists.txt")).read())[1]
+    r = run([exe, "--version"], env=env, cwd=prefix)
+    check(r.returncode == 0 and r.stdout.startswith(f"breccia {want}\n"), f"installed breccia --version is {want}")
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    r = run([exe, "run", small(a), "--out", out], env=env, cwd=prefix)
+    check(r.returncode == 0, "the installed CLI runs a test")
+    r = run([exe, "plot", out], env=env, cwd=prefix)
+    check(r.returncode == 0 and os.path.isfile(os.path.join(out, "figures", "fig3_sin_phi.png")),
+          "the installed CLI draws the figures with the installed scripts")
+    man = open(os.path.join(prefix, "share/man/man1/breccia.1")).read()
+    check(man.startswith(".TH BRECCIA 1") and all(f".SS {c}\n" in man for c in ["run", "resume", "plot"])
+          and "--sigma3" in man, "the man page has every command's help")
+    penv = dict(env, PYTHONPATH=os.path.join(prefix, "lib", "python3", "dist-packages"), PYTHONDONTWRITEBYTECODE="1")
+    r = run([a.python, "-c", "import breccia; print(breccia.__version__); print(breccia.version()); "
+             "print(breccia.library_path)"], env=penv, cwd=a.work)
+    lines = r.stdout.split()
+    check(r.returncode == 0 and len(lines) == 3, "python3 -c 'import breccia' from the prefix")
+    if len(lines) == 3:
+        check(lines[0] == want and lines[1] == want, f"breccia.__version__ and the library's version are {want}")
+        check(os.path.realpath(lines[2]).startswith(os.path.realpath(prefix)), "it loads the installed library")
+
+
+def do_dumps(a):
+    """--dump-every N: VTK of the state every N steps and at the end, with a
+    series.pvd ParaView can follow; the run record ends with its last step in
+    full, so exporting the record reaches it."""
+    import xml.etree.ElementTree as ET
+    out = os.path.join(a.work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    rec = os.path.join(a.work, "small.brr")
+    r = run([a.breccia, "run", small(a), "--out", out, "--dump-every", "2000", "--record", rec])
+    check(r.returncode == 0, "run --dump-every exits 0")
+    summ = json.load(open(os.path.join(out, "B_2MPa", "summary.json")))
+    last, dt = summ["steps"], summ["calibration"]["dt_s"]
+    want = sorted(set(range(0, last + 1, 2000)) | {last})
+    vdir = os.path.join(out, "B_2MPa", "vtk")
+    pvd = ET.parse(os.path.join(vdir, "series.pvd")).getroot()
+    sets = pvd.findall("./Collection/DataSet")
+    check(len(sets) == 5 * len(want), f"series.pvd: 5 parts at each of the steps {want} ({len(sets)} entries)")
+    steps = sorted({int(x.get("file").split("_")[2]) for x in sets})
+    check(steps == want, f"dumps at {want} (at {steps})")
+    ok = True
+    for x in sets:
+        f = os.path.join(vdir, x.get("file"))
+        step = int(x.get("file").split("_")[2])
+        ok &= os.path.isfile(f) and abs(float(x.get("timestep")) - step * dt) <= 1e-9 * max(1.0, step * dt)
+        if os.path.isfile(f):
+            ET.parse(f)  # well-formed XML
+    check(ok, "each entry's file exists and its time is step x dt")
+    final_bodies = ET.parse(os.path.join(vdir, f"B_2MPa_{last}_bodies.vtp")).getroot()
+    check(int(final_bodies.find("./PolyData/Piece").get("NumberOfPolys")) == summ["bodies"],
+          "the last dump has every body")
+    r = run([a.breccia, "inspect", "--json", rec])
+    j = strict_json(r.stdout)
+    check(j["checkpoints"][-1]["step"] == last and j["complete"], "the record's last checkpoint is the test's last step")
+    vexp = os.path.join(a.work, "export")
+    shutil.rmtree(vexp, ignore_errors=True)
+    r = run([a.breccia, "export", rec, "--vtk", vexp])
+    check(r.returncode == 0 and os.path.isfile(os.path.join(vexp, f"small_{last}_bodies.vtp")),
+          "export --vtk of the record includes its last step")
+    r = run([a.breccia, "replay", rec])
+    check(r.returncode == 0 and "identical" in r.stdout, "the record still replays bit-identically")
+
+
+CHECKS = {"outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("check", choices=sorted(CHECKS))
+    p.add_argument("--breccia", required=True)
+    p.add_argument("--work", required=True)
+    p.add_argument("--source", required=True)
+    p.add_argument("--build", help="the build folder (install)")
+    p.add_argument("--cmake", default="cmake")
+    p.add_argument("--python", default=sys.executable)
+    a = p.parse_args()
+    a.breccia = os.path.abspath(a.breccia)
+    a.work = os.path.abspath(os.path.join(a.work, a.check))
+    os.makedirs(a.work, exist_ok=True)
+    CHECKS[a.check](a)
+    print(f"{len(failures)} failure(s)" if failures else "all checks passed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
