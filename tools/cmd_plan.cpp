@@ -37,24 +37,10 @@ void add_plan(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
   cmd->callback([o, &exit_code] {
-    if (o->literal && !o->scenario.empty())
-      throw CLI::ValidationError("--literal", "plans the embedded literal campaign: give no scenario with it");
-    // The same scenario as `breccia run` with these options (tools/cmd_run.cpp).
-    Scenario sc = !o->scenario.empty() ? load_scenario(o->scenario)
-                : o->literal           ? paper_literal_scenario()
-                                       : paper_scenario();
-    if (o->quick) sc = quick_scenario(sc);
-    if (!o->series.empty()) {
-      sc.series.clear();
-      for (const auto& s : o->series) sc.series.push_back(series_code(s));
-    }
-    if (o->seeds > 0) sc.seeds = o->seeds;
-    if (o->first_seed > 0) sc.first_seed = o->first_seed - 1;
-    if (!o->sigma3.empty()) sc.sigma3_mpa = o->sigma3;
+    // The same scenario as `breccia run` with these options.
+    Scenario sc = campaign_scenario({o->scenario, o->literal, o->quick, o->series, o->seeds, o->first_seed,
+                                     o->sigma3, o->simd});
     if (o->checkpoint_every >= 0) sc.checkpoint_every = o->checkpoint_every;
-    const SimdLevel simd = o->simd == "scalar" ? SimdLevel::scalar : o->simd == "avx2" ? SimdLevel::avx2
-                         : o->simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
-    sc.series_a.step.simd = sc.series_b.step.simd = sc.series_binf.step.simd = simd;
     if (o->out.empty()) o->out = "results/" + sc.name;
     const Plan plan = make_plan(sc);
     write_plan(plan, o->out, o->force);

@@ -59,19 +59,9 @@ void add_run(CLI::App& app, int& exit_code) {
                                 cmd->count("--checkpoint-every") ? o->checkpoint_every : -1);
       return;
     }
-    if (o->literal && !o->scenario.empty())
-      throw CLI::ValidationError("--literal", "runs the embedded literal campaign: give no scenario with it");
     require_parent_folder(o->record, "--record");
-    Scenario sc = !o->scenario.empty() ? load_scenario(o->scenario)
-                : o->literal           ? paper_literal_scenario()
-                                       : paper_scenario();
-    if (o->quick) sc = quick_scenario(sc);
-    if (!o->series.empty()) {
-      sc.series.clear();
-      for (const auto& s : o->series) sc.series.push_back(series_code(s));
-    }
-    if (o->seeds > 0) sc.seeds = o->seeds;
-    if (o->first_seed > 0) sc.first_seed = o->first_seed - 1;
+    Scenario sc = campaign_scenario({o->scenario, o->literal, o->quick, o->series, o->seeds, o->first_seed,
+                                     o->sigma3, o->simd});
     // Each scenario gets its own folder, so that one run never overwrites another's.
     if (o->out.empty()) o->out = "results/" + sc.name;
     std::error_code ec;
@@ -79,10 +69,6 @@ void add_run(CLI::App& app, int& exit_code) {
       if (!o->force && std::filesystem::exists(o->out + "/" + f, ec))
         throw CLI::ValidationError("--out", o->out + " already holds a campaign's results (" + f + "): choose "
                                    "another --out, or add --force to write over them");
-    if (!o->sigma3.empty()) sc.sigma3_mpa = o->sigma3;
-    const SimdLevel simd = o->simd == "scalar" ? SimdLevel::scalar : o->simd == "avx2" ? SimdLevel::avx2
-                         : o->simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
-    sc.series_a.step.simd = sc.series_b.step.simd = sc.series_binf.step.simd = simd;
     CampaignOptions opt;
     opt.out_dir = o->out;
     opt.jobs = o->jobs;

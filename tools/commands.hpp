@@ -2,6 +2,8 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include "io/scenario.hpp"
+
 namespace breccia::cli {
 
 // Each adds its subcommand to `app`; the callback runs it and sets `exit_code`.
@@ -25,6 +27,19 @@ int run_test_spec(const CLI::App& run_cmd, const std::string& spec, const std::s
 
 // cli_conventions.cpp: option checks with readable messages, the command
 // closest to a mistyped one ("" if none is within 2 edits), the --version text.
+/// What the command line chose of a campaign (run and plan share it).
+struct CampaignChoice {
+  std::string scenario;  ///< a TOML file, or "" for the embedded campaign
+  bool literal = false, quick = false;
+  std::vector<std::string> series;
+  int seeds = 0, first_seed = 0;  ///< 0: the scenario's
+  std::vector<double> sigma3;
+  std::string simd = "auto";
+};
+/// The scenario that choice runs (campaign_scenario.cpp); throws
+/// CLI::ValidationError for a scenario given with --literal.
+Scenario campaign_scenario(const CampaignChoice& c);
+
 CLI::Validator positive_number(const std::string& unit = "");
 CLI::Validator non_negative_integer();
 std::string closest_command(const CLI::App& app, const std::string& word);

@@ -1,0 +1,29 @@
+// The scenario a campaign command (run, plan) starts from: the file, or the
+// embedded calibrated or literal campaign, with the command line's choices
+// applied, so that `breccia plan` plans exactly what `breccia run` runs.
+#include "commands.hpp"
+#include "io/scenario.hpp"
+
+namespace breccia::cli {
+
+Scenario campaign_scenario(const CampaignChoice& c) {
+  if (c.literal && !c.scenario.empty())
+    throw CLI::ValidationError("--literal", "means the embedded literal campaign: give no scenario with it");
+  Scenario sc = !c.scenario.empty() ? load_scenario(c.scenario)
+              : c.literal           ? paper_literal_scenario()
+                                    : paper_scenario();
+  if (c.quick) sc = quick_scenario(sc);
+  if (!c.series.empty()) {
+    sc.series.clear();
+    for (const auto& s : c.series) sc.series.push_back(series_code(s));
+  }
+  if (c.seeds > 0) sc.seeds = c.seeds;
+  if (c.first_seed > 0) sc.first_seed = c.first_seed - 1;
+  if (!c.sigma3.empty()) sc.sigma3_mpa = c.sigma3;
+  const SimdLevel simd = c.simd == "scalar" ? SimdLevel::scalar : c.simd == "avx2" ? SimdLevel::avx2
+                       : c.simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
+  sc.series_a.step.simd = sc.series_b.step.simd = sc.series_binf.step.simd = simd;
+  return sc;
+}
+
+}  // namespace breccia::cli
