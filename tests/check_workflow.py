@@ -7,8 +7,8 @@ fixture) is compared with:
              table3.csv, table3.md and manifest.json (every state hash and
              file hash) byte for byte;
   kill       one test's job killed halfway: `breccia merge` names it missing,
-             running the workflow again runs that test only, and its files are
-             those of the reference;
+             running the workflow again runs that test only, from its last
+             checkpoint, and its files are those of the reference;
   slurm      a one-node SLURM cluster on localhost (tests/slurm_cluster.sh):
              the quick campaign as a job array (workflow/slurm/campaign.sbatch),
              merged, compared; resubmitting runs nothing already complete;
@@ -118,7 +118,8 @@ def pid_of_test(spec):
 def do_kill(a):
     work = fresh(os.path.join(a.work, "kill"))
     out = os.path.join(work, "out")
-    plan_args = "--quick --series B --sigma3 1 2"
+    # (with checkpoints, so that the killed test has one to go on from)
+    plan_args = "--quick --series B --sigma3 1 2 --checkpoint-every 500"
     victim, other = "B_2MPa", "B_1MPa"
     spec = os.path.join(out, "specs", victim + ".json")
     p = snakemake(a, out, plan_args, os.path.join(work, "first.log"))
@@ -150,6 +151,9 @@ def do_kill(a):
     check(s.count("rule run:") == 1 and f"wildcards: test={victim}" in s,
           f"the second run runs {victim} only (rule run {s.count('rule run:')} times)")
     check(os.stat(keep).st_mtime_ns == mtime, f"{other} was not run again")
+    vlog = read(os.path.join(out, "logs", victim + ".log"))
+    check("going on from" in vlog and "checkpoint.brc" in vlog,
+          f"{victim} went on from its last checkpoint, not from step 0")
     got = manifest_tests(os.path.join(out, "manifest.json"))
     want = manifest_tests(os.path.join(ref_dir(a), "manifest.json"))
     for n in (victim, other):

@@ -1,5 +1,6 @@
 #include "io/test_unit.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -7,6 +8,7 @@
 
 #include "io/file_io.hpp"
 #include "io/safe_write.hpp"
+#include "io/test_tracker.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,16 +18,49 @@ TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int th
                             const std::function<void(Stage, double)>& on_progress, const std::string& record_path,
                             std::int64_t record_checkpoint_every, const TestControl& control) {
   fs::create_directories(dir);
+  const std::string spec = test_spec_json(t);
+  // A run of this same spec that stopped (killed, or stopped by a signal)
+  // and left a checkpoint with its tracker goes on from there: the bits are
+  // those of an uninterrupted run (run_test's resume). Not when it finished
+  // (a summary), not with a record (a record starts at step 0).
+  TestControl ctl = control;
+  const std::string ck = dir + "/checkpoint.brc";
+  std::error_code ec;
+  if (ctl.resume_from.empty() && record_path.empty() && !fs::exists(dir + "/summary.json", ec) &&
+      fs::exists(ck, ec) && fs::exists(tracker_path(ck), ec) && fs::exists(dir + "/spec.json", ec)) {
+    try {
+      const auto old = read_file(dir + "/spec.json");
+      if (std::string(old.begin(), old.end()) == spec) ctl.resume_from = ck;
+    } catch (const std::exception&) {
+      // (an unreadable spec.json: run afresh)
+    }
+  }
   // A summary or error left by an earlier run must not stand beside this
   // run's partial files.
   fs::remove(dir + "/summary.json");
   fs::remove(dir + "/error.txt");
-  const std::string spec = test_spec_json(t);
   write_file_atomic(dir + "/spec.json", {reinterpret_cast<const std::uint8_t*>(spec.data()), spec.size()});
   TestResult r;
+  auto run = [&](const TestControl& c) {
+    return run_test(t.spec, t.shear, dir, threads, checkpoint_every >= 0 ? checkpoint_every : t.checkpoint_every,
+                    on_progress, record_path, record_checkpoint_every, c);
+  };
   try {
-    r = run_test(t.spec, t.shear, dir, threads, checkpoint_every >= 0 ? checkpoint_every : t.checkpoint_every,
-                 on_progress, record_path, record_checkpoint_every, control);
+    if (!ctl.resume_from.empty()) {
+      std::printf("%s: going on from %s\n", t.name.c_str(), ck.c_str());
+      std::fflush(stdout);
+      try {
+        r = run(ctl);
+      } catch (const std::exception& e) {
+        // A checkpoint that cannot be resumed: from step 0 instead.
+        std::fprintf(stderr, "breccia: %s: cannot go on from %s (%s): running it from the start\n",
+                     t.name.c_str(), ck.c_str(), e.what());
+        ctl.resume_from.clear();
+        r = run(ctl);
+      }
+    } else {
+      r = run(ctl);
+    }
     if (r.seed_index != t.seed_index && r.paused_at.empty()) {
       // run_test knows the spec, not which sample of the campaign it is.
       r.seed_index = t.seed_index;

@@ -13,7 +13,9 @@ namespace breccia {
 
 /// Runs `t` into `dir`: removes a stale summary.json and error.txt, writes
 /// spec.json (the test's spec file) first, runs it (run_test) and returns its
-/// result. A test that throws leaves error.txt with the reason and no
+/// result. A stopped or killed run of the same spec that left checkpoint.brc
+/// and its tracker goes on from there (the same bits), unless it had finished
+/// or a record is asked for. A test that throws leaves error.txt with the reason and no
 /// summary.json; the exception's message is in the result's `error`.
 /// `checkpoint_every` < 0: the planned interval.
 TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int threads, std::int64_t checkpoint_every,
