@@ -85,8 +85,8 @@ def step_table(data):
                           ("BM_step_bonded1500", "series B, 500 grains / ~1500 sub-particles, bonded")]:
         base = None
         for key, b in rows.items():
-            if not key.startswith(prefix):
-                continue
+            if not key.startswith(prefix + "/"):
+                continue  # (BM_step_pile1500_noreuse: its own row below)
             parts = key.split("/")
             th = int(b["threads"])
             simd = names.get(int(parts[2]), "?") if len(parts) > 2 else "auto"
@@ -96,11 +96,20 @@ def step_table(data):
             speed = f"{sps / base:.2f}" if base and simd == "auto" else ""
             eff = f"{sps / base / th:.0%}" if base and simd == "auto" else ""
             print(f"| {label} | {th} | {simd} | {sps:.0f} | {fmt(b['body_steps_per_s'])} | {b['contacts']:.0f} | {speed} | {eff} |")
+    b = rows.get("BM_step_pile1500_noreuse")
+    if b:
+        print(f"| settled pile, without the reuse of classifications | 1 | auto | {b['items_per_second']:.0f} | "
+              f"{fmt(b['body_steps_per_s'])} | {b['contacts']:.0f} | | |")
+    print("\n| narrow phase inside the step, settled pile | SIMD | pairs/s | reused |")
+    print("|---|---|---|---|")
+    for key, b in rows.items():
+        if key.startswith("BM_narrow_in_step_pile1500/"):
+            print(f"| | {names.get(int(b['simd']), '?')} | {fmt(b['items_per_second'])} | {b['reused_fraction']:.1%} |")
 
 
 def scaling(data, png):
     rows = medians(data)
-    pts = sorted((b["N"], b) for b in rows.values() if "N" in b)
+    pts = sorted(((b["N"], b) for k, b in rows.items() if k.startswith("BM_step_N/")), key=lambda p: p[0])
     print("| N | ms/step | ns per body-step | contacts/body | candidates/body | rebuilds/step | state B/body | contact B/contact | candidate B/body | RSS B/body |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     xs, ys = [], []
