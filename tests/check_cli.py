@@ -300,9 +300,11 @@ def do_progress(a):
     import re
     out = os.path.join(a.work, "run")
     shutil.rmtree(out, ignore_errors=True)
-    r = run([a.breccia, "run", small(a), "--out", out, "--progress-every", "0.05"])
+    # Six samples one after the other, so that the run lasts several
+    # intervals however fast the step is (one sample takes ~0.1 s).
+    r = run([a.breccia, "run", small(a), "--out", out, "--progress-every", "0.05", "--seeds", "6", "--jobs", "1"])
     check(r.returncode == 0, "run exits 0")
-    pat = re.compile(r"^breccia: \[[01]/1 tests\] [0-9.]+ s, ~[0-9.?]+ s left( \| B_2MPa:(compact step \d+|shear \d+%))?$")
+    pat = re.compile(r"^breccia: \[[0-6]/6 tests\] [0-9.]+ s, ~[0-9.?]+ s left( \| B_2MPa(_s\d)?:(compact step \d+|shear \d+%))?$")
     lines = [l for l in r.stderr.splitlines() if "tests]" in l]
     check(len(lines) >= 2, f"plain progress lines on stderr ({len(lines)})")
     check(all(pat.match(l) for l in lines), "each is one plain line: tests done, elapsed, time left, the test")
@@ -310,7 +312,9 @@ def do_progress(a):
     log = open(os.path.join(out, "breccia.log")).read().splitlines()
     check(log and log[0].startswith("breccia ") and "campaign small" in log[0], "the log names the campaign")
     check(sum(1 for l in log if "tests]" in l) >= 2, "the log has the progress lines")
-    check(any(l.startswith("B_2MPa: done") and "state_hash=" in l for l in log), "the log has the test's result")
+    check(any(l.startswith("B_2MPa_s1: done") and "state_hash=aea0b12bcbd1bd88" in l for l in log),
+          "the log has the test's result (sample 1: the hash of the one-sample run)")
+    check(sum(1 for l in log if ": done" in l) == 6, "the log has every sample's result")
     check(log[-1].startswith("finished in"), "the log ends with how the campaign ended")
 
 
