@@ -10,7 +10,6 @@
 #include <mutex>
 #include <numbers>
 #include <thread>
-#include <tuple>
 #include <unistd.h>
 
 #include "geom/polygon.hpp"
@@ -106,31 +105,14 @@ void write_summary(const TestResult& r, const std::string& path) {
 
 
 bool complete_table3(const std::string& out_dir) {
-  // The log's first line: "breccia V: campaign NAME, N tests into OUT".
-  std::ifstream log(out_dir + "/breccia.log");
-  std::string head;
-  std::getline(log, head);
-  const auto c = head.find(": campaign "), t = head.find(" tests into ");
-  if (c == std::string::npos || t == std::string::npos) return false;
-  const std::string mid = head.substr(c + 11, t - c - 11);
-  const auto comma = mid.rfind(", ");
-  if (comma == std::string::npos) return false;
-  const std::string name = mid.substr(0, comma);
-  const long long n = std::atoll(mid.c_str() + comma + 2);
-  std::vector<TestResult> results;
+  // The campaign's own plan says which tests it has; once each is complete,
+  // the merge writes what `breccia run` would have (table3, manifest).
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
-    if (!e.is_directory() || !fs::exists(e.path() / "curves.csv")) continue;
-    if (!fs::exists(e.path() / "summary.json")) return false;  // a test not finished yet
-    results.push_back(read_summary((e.path() / "summary.json").string()));
-  }
-  if (static_cast<long long>(results.size()) != n) return false;
-  // Table 3's order: series as the campaign lists them (A, B, B-inf), then sigma3, then sample.
-  auto rank = [](char s) { return s == 'A' ? 0 : s == 'B' ? 1 : 2; };
-  std::sort(results.begin(), results.end(), [&](const TestResult& a, const TestResult& b) {
-    return std::tuple(rank(a.series), a.sigma3_mpa, a.seed_index) < std::tuple(rank(b.series), b.sigma3_mpa, b.seed_index);
-  });
-  write_table3(results, out_dir, name.ends_with("-quick"));
+  if (!fs::exists(out_dir + "/plan.json", ec)) return false;
+  const Plan plan = read_plan(out_dir);
+  for (const PlannedTest& t : plan.tests)
+    if (unit_status(t, out_dir + "/" + t.name).state != UnitState::complete) return false;
+  merge_campaign(out_dir);
   return true;
 }
 

@@ -95,9 +95,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 /// Writes a test's summary.json (atomically: it marks the folder complete).
 void write_summary(const TestResult& r, const std::string& path);
 
-
-/// When every test of the campaign in `out_dir` (as many as its breccia.log
-/// says) has its summary.json, writes its table3.csv and table3.md from them
+/// When every test of the campaign planned in `out_dir` (its plan.json) is
+/// complete, merges it (merge_campaign: table3.csv, table3.md, manifest.json)
 /// and returns true; else false and writes nothing (e.g. after a test stopped
 /// by a signal was resumed, once the last one ends).
 bool complete_table3(const std::string& out_dir);
