@@ -448,7 +448,37 @@ def do_dumps(a):
     check(r.returncode == 0 and "identical" in r.stdout, "the record still replays bit-identically")
 
 
-CHECKS = {"outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+def do_scenario_options(a):
+    """simulation.threads and simd take effect (seen in the checkpoint's run options) unless a flag is given."""
+    d = fresh(a.work, "scenario_options")
+    text = open(small(a)).read().replace("max_steps = 8000", "max_steps = 600")
+    text = text.replace("[shear]", '[simulation]\nthreads = 2\nsimd = "scalar"\n\n[shear]')
+    text = text.replace("[campaign]", '[campaign]\nstages = ["compaction"]')
+    scen = os.path.join(d, "options.toml")
+    with open(scen, "w") as f:
+        f.write(text)
+    infos = {}
+    for name, flags in (("scenario", []), ("flags", ["--threads", "1", "--simd", "auto"])):
+        out = os.path.join(d, name)
+        r = run([a.breccia, "run", scen, "--out", out] + flags)
+        check(r.returncode == 0, f"run ({name}) exits 0: {r.stderr[-300:]}")
+        final = [os.path.join(root, f) for root, _, files in os.walk(out) for f in files if f == "final.brc"]
+        check(len(final) == 1, f"{name}: one final.brc ({len(final)})")
+        if len(final) != 1:
+            return
+        r = run([a.breccia, "inspect", "--json", final[0]])
+        check(r.returncode == 0, f"inspect ({name}) exits 0")
+        infos[name] = json.loads(r.stdout)
+    check(infos["scenario"]["run_options"] == {"threads": 2, "simd": "scalar"},
+          f"the scenario's threads and simd are the run's ({infos['scenario']['run_options']})")
+    check(infos["flags"]["run_options"] == {"threads": 1, "simd": "auto"},
+          f"flags given win over the scenario ({infos['flags']['run_options']})")
+    check(infos["scenario"]["state_hash"] == infos["flags"]["state_hash"],
+          "threads and SIMD level never change the bits")
+    check(infos["scenario"]["physics"]["dt_s"] == infos["flags"]["physics"]["dt_s"], "the same dt either way")
+
+
+CHECKS = {"scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():

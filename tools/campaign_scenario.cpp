@@ -20,9 +20,12 @@ Scenario campaign_scenario(const CampaignChoice& c) {
   if (c.seeds > 0) sc.seeds = c.seeds;
   if (c.first_seed > 0) sc.first_seed = c.first_seed - 1;
   if (!c.sigma3.empty()) sc.sigma3_mpa = c.sigma3;
-  const SimdLevel simd = c.simd == "scalar" ? SimdLevel::scalar : c.simd == "avx2" ? SimdLevel::avx2
-                       : c.simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
-  sc.series_a.step.simd = sc.series_b.step.simd = sc.series_binf.step.simd = simd;
+  // A flag given wins over the scenario's simulation.simd; none keeps it.
+  if (!c.simd.empty()) {
+    const SimdLevel simd = c.simd == "scalar" ? SimdLevel::scalar : c.simd == "avx2" ? SimdLevel::avx2
+                         : c.simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
+    sc.series_a.step.simd = sc.series_b.step.simd = sc.series_binf.step.simd = simd;
+  }
   return sc;
 }
 

@@ -16,7 +16,7 @@ void add_calibrate(CLI::App& app, int& exit_code) {
                                               "stiffness ratio lambda on series B (docs/validation.md)");
   struct Opts {
     std::string scenario, out;
-    int jobs = 0, threads = 1, max_evals = 8, seeds = 0;
+    int jobs = 0, threads = 0, max_evals = 8, seeds = 0;  // threads 0: the scenario's
     bool quick = false, only_sk = false, only_lambda = false, plan_only = false, cont = false;
     std::vector<double> sk_bracket, lambda_bracket;
   };
@@ -25,7 +25,7 @@ void add_calibrate(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "output folder (default: results/calibration, or results/calibration-quick)");
   cmd->add_option("--jobs", o->jobs, "tests run at once (default: cores)")->check(CLI::Range(0, 256));
-  cmd->add_option("--threads", o->threads, "OpenMP threads per test")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", o->threads, "OpenMP threads per test (default: simulation.threads)")->check(CLI::Range(1, 256));
   cmd->add_option("--max-evals", o->max_evals, "evaluations per parameter, bracket ends included")
       ->check(CLI::Range(2, 100));
   cmd->add_option("--seeds", o->seeds, "samples per test, averaged (default: the scenario's)")->check(CLI::Range(1, 100));

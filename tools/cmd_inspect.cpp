@@ -97,6 +97,10 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
     j["protocol_hash"] = c.protocol_blob.empty() ? Json(nullptr) : Json(hash_hex(protocol_hash(c.protocol_blob)));
     j["stage"] = stage.empty() ? Json(nullptr) : Json(stage);
     j["counts"] = counts_json(n);
+    // Physics (hashed) apart from the run options it was saved with (not hashed).
+    j["physics"] = {{"dt_s", num(c.world.config.dt)}, {"damp_t_per_s", num(c.world.config.damp_t)},
+                    {"damp_r_per_s", num(c.world.config.damp_r)}};
+    j["run_options"] = {{"threads", c.world.config.threads}, {"simd", simd_name(c.world.config.simd)}};
     j["sizes"] = {{"file", file_size}, {"payload", i.payload_size}, {"compressed", i.compressed_size},
                   {"protocol_blob", c.protocol_blob.size()}};
     print_json(j);
@@ -109,6 +113,9 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   std::printf("time:            %.17g s\n", i.time);
   if (!stage.empty()) std::printf("stage:           %s\n", stage.c_str());
   print_counts(n);
+  std::printf("dt:              %.17g s\n", c.world.config.dt);
+  std::printf("run options:     %d threads, SIMD %s (not hashed)\n", c.world.config.threads,
+              simd_name(c.world.config.simd));
   std::printf("state hash:      %s\n", hash_hex(i.state_hash).c_str());
   std::printf("payload:         %" PRIu64 " bytes, %" PRIu64 " compressed (%.1fx)\n", i.payload_size,
               i.compressed_size, static_cast<double>(i.payload_size) / static_cast<double>(i.compressed_size));

@@ -13,7 +13,7 @@ void add_plan(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("plan", "write one test spec per test of a campaign, and its manifest "
                                          "(docs/cluster.md)");
   struct Opts {
-    std::string scenario, out, simd = "auto";
+    std::string scenario, out, simd;  // "": as the scenario says
     std::vector<std::string> series;
     std::vector<double> sigma3;
     bool quick = false, literal = false, force = false;
@@ -35,7 +35,7 @@ void add_plan(CLI::App& app, int& exit_code) {
   cmd->add_flag("--quick", o->quick, "a smaller, shorter version of the same campaign");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "steps between checkpoints of each test")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
+  cmd->add_option("--simd", o->simd, "narrow-phase kernel (default: simulation.simd)")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
   cmd->callback([o, &exit_code] {
     // The same scenario as `breccia run` with these options.
     Scenario sc = campaign_scenario({o->scenario, o->literal, o->quick, o->series, o->seeds, o->first_seed,

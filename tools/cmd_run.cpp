@@ -15,8 +15,8 @@ namespace breccia::cli {
 void add_run(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("run", "run a scenario (default: the paper's campaign)");
   struct Opts {
-    std::string scenario, out, record, simd = "auto", test;
-    int threads = 1, jobs = 0;
+    std::string scenario, out, record, simd, test;  // simd "", threads 0: as the scenario says
+    int threads = 0, jobs = 0;
     std::vector<std::string> series;
     std::vector<double> sigma3;
     bool quick = false, literal = false, force = false;
@@ -30,7 +30,7 @@ void add_run(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "output folder (default: results/<scenario name>)");
   cmd->add_flag("--force", o->force, "write into an output folder that already holds results");
-  cmd->add_option("--threads", o->threads, "OpenMP threads per test")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", o->threads, "OpenMP threads per test (default: simulation.threads)")->check(CLI::Range(1, 256));
   cmd->add_option("--jobs", o->jobs, "tests run at once (default: cores)")->check(CLI::Range(0, 256));
   cmd->add_option("--series", o->series, "series to run: A, B, B-inf (repeatable)")
       ->check(CLI::IsMember({"A", "B", "B-inf"}));
@@ -52,7 +52,7 @@ void add_run(CLI::App& app, int& exit_code) {
       ->check(non_negative_integer());
   cmd->add_option("--test", o->test, "run exactly one test from its spec file (breccia plan; docs/cluster.md)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--simd", o->simd, "narrow-phase kernel")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
+  cmd->add_option("--simd", o->simd, "narrow-phase kernel (default: simulation.simd)")->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
   cmd->callback([o, cmd, &exit_code] {
     if (!o->test.empty()) {
       exit_code = run_test_spec(*cmd, o->test, o->out, o->threads, o->force, o->record,

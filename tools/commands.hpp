@@ -34,7 +34,7 @@ struct CampaignChoice {
   std::vector<std::string> series;
   int seeds = 0, first_seed = 0;  ///< 0: the scenario's
   std::vector<double> sigma3;
-  std::string simd = "auto";
+  std::string simd;  ///< "": the scenario's simulation.simd
 };
 /// The scenario that choice runs (campaign_scenario.cpp); throws
 /// CLI::ValidationError for a scenario given with --literal.

@@ -52,7 +52,7 @@ struct CalibrationOutcome {
 
 struct CalibrationOptions {
   std::string out_dir = "results/calibration";
-  int jobs = 0, threads = 1;
+  int jobs = 0, threads = 0;  // threads 0: each spec's step.threads
   int max_evals = 8;        ///< per stage, bracket ends included
   int seeds = 0;            ///< samples per test (0: the scenario's)
   bool progress = false;

@@ -193,7 +193,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   r.damp_r = spec.step.damp_r;
   fs::create_directories(dir);
   BiaxialSpec s = spec;
-  s.step.threads = threads;
+  if (threads > 0) s.step.threads = threads;  // 0: the spec's (the scenario's simulation.threads)
   std::error_code ec;
   if (ctl.resume_from.empty()) fs::remove(dir + "/summary.json", ec);  // a stale one would say the test is done
   // A fresh test, or one resumed from its checkpoint with what was tracked
@@ -211,7 +211,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       throw std::runtime_error(tracker_path(ctl.resume_from) + " is of step " + std::to_string(tk.step) + ", " +
                                ctl.resume_from + " of step " + std::to_string(c.world.step) +
                                ": not a pair written together");
-    c.world.config.threads = threads;
+    if (threads > 0) c.world.config.threads = threads;
     test_ptr = std::make_unique<BiaxialTest>(p.spec, std::move(c.world), p.state);
     truncate_curves(dir + "/curves.csv", tk.step);
   }

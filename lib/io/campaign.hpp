@@ -14,7 +14,7 @@ namespace breccia {
 struct CampaignOptions {
   std::string out_dir = "results/paper";
   int jobs = 0;            ///< tests at once (0: the number of cores)
-  int threads = 1;         ///< OpenMP threads inside each test
+  int threads = 0;         ///< OpenMP threads inside each test (0: each spec's step.threads)
   bool progress = false;   ///< a live status line on stderr (a terminal)
   bool plain_progress = false;  ///< a plain progress line on stderr every progress_every seconds
   double progress_every = 30.0; ///< seconds between plain lines, on stderr and in OUT/breccia.log
@@ -84,6 +84,7 @@ struct TestControl {
 
 /// With `record_path`, also writes a run record of the test (a state hash
 /// every kRecordHashEvery steps, a checkpoint every kRecordCheckpointEvery).
+/// threads > 0 overrides the spec's step.threads (an explicit CLI flag); 0 keeps it.
 TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
                     std::int64_t checkpoint_every, const std::function<void(Stage, double)>& on_progress,
                     const std::string& record_path = {},

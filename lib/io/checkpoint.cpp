@@ -141,10 +141,8 @@ std::string validate_world(const World& w) {
     const BreakEvent& ev = w.breaks[k];
     if (static_cast<std::uint8_t>(ev.mode) > 3) return "breaks" + at(k) + ".mode is not a break mode";
   }
-  if (static_cast<std::uint8_t>(w.config.law) > 1) return "config.law is not a contact law";
-  if (static_cast<std::uint8_t>(w.config.simd) > 3) return "config.simd is not a SIMD level";
-  if (w.config.threads < 0 || w.config.threads > 4096) return "config.threads out of range [0, 4096]";
-  if (!std::isfinite(w.config.dt) || !(w.config.dt > 0.0)) return "config.dt must be finite and > 0";
+  if (std::string pe = physics_error(w.config); !pe.empty()) return "config." + pe;
+  if (std::string re = run_options_error(w.config); !re.empty()) return "config." + re;
   if (w.step < 0) return "step is negative";
   // A non-finite number anywhere in the state is a diverged or corrupt run:
   // it is never written, and never read back as a valid state.

@@ -143,7 +143,7 @@ class Table {
 
 void read_series(Table t, BiaxialSpec& s) {
   if (!t.present()) return;
-  s.step.dt = t.number("dt", s.step.dt, 1e-9, 1.0, "s");
+  s.step.dt = t.number("dt", s.step.dt, kDtMin, kDtMax, "s");  // dt's one range (step/config.hpp)
   s.step.damp_t = t.number("damping_translational", s.step.damp_t, 0.0, 1e6, "1/s");
   s.step.damp_r = t.number("damping_rotational", s.step.damp_r, 0.0, 1e6, "1/s");
   auto& b = s.breakage;

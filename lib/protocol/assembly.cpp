@@ -53,8 +53,9 @@ void validate_spec(const BiaxialSpec& s) {
           "generation.vertices must satisfy 3 <= min <= max <= 16");
   require(std::isfinite(g.d_min) && g.d_min > 0.0 && std::isfinite(g.d_max) && g.d_max >= g.d_min,
           "generation.diameter must satisfy 0 < d_min <= d_max (m)");
-  require(s.step.dt > 0.0 && std::isfinite(s.step.dt), "simulation.dt must be > 0 (s)");
-  require(s.step.damp_t >= 0.0 && s.step.damp_r >= 0.0, "damping must be >= 0 (1/s)");
+  const std::string physics = physics_error(s.step), run = run_options_error(s.step);
+  require(physics.empty(), "simulation." + physics);
+  require(run.empty(), "simulation." + run);
   require(s.compaction.sigma3 > 0.0 && std::isfinite(s.compaction.sigma3), "sigma3 must be > 0 (Pa)");
   require(s.compaction.tolerance > 0.0 && s.compaction.tolerance < 1.0, "compaction.tolerance must be in (0, 1)");
   require(s.compaction.max_steps >= s.compaction.min_steps && s.compaction.min_steps >= 0,

@@ -55,6 +55,9 @@ BiaxialTest::BiaxialTest(const BiaxialSpec& spec) : spec_(spec), world_(build_as
 
 BiaxialTest::BiaxialTest(const BiaxialSpec& spec, World world, const BiaxialState& state)
     : spec_(spec), world_(std::move(world)), state_(state) {
+  // Once a world exists, its config is the one home of dt, damping and the
+  // run options: the spec's copy (saved in the protocol blob) only built it.
+  spec_.step = world_.config;
   validate_spec(spec_);
   const auto& f = state_.flex;
   const auto nb = static_cast<std::int32_t>(world_.bodies.size());

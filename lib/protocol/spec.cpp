@@ -3,9 +3,14 @@
 #include <cmath>
 
 namespace breccia {
+namespace {
+// The paper's time steps (Tables 1 and 2), s: data of its two series, not
+// defaults of dt, whose one default and one range are in step/config.hpp.
+constexpr double kSeriesADt = 3.2e-4, kSeriesBDt = 1.52e-4;
+}  // namespace
 
 BiaxialSpec::BiaxialSpec() {
-  step.dt = 3.2e-4;
+  step.dt = kSeriesADt;
   step.damp_t = 75.0;
   step.damp_r = 450.0;
 }
@@ -15,7 +20,7 @@ BiaxialSpec paper_spec(char series, double sigma3_pa) {
   s.compaction.sigma3 = sigma3_pa;
   if (series == 'B' || series == 'b') {
     s.breakage.enabled = true;
-    s.step.dt = 1.52e-4;
+    s.step.dt = kSeriesBDt;
     s.step.damp_t = 150.0;
     s.step.damp_r = 900.0;
   }
