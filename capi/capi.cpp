@@ -4,14 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <mutex>
-#include <unordered_set>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 #include "internal.hpp"
+#include "handles.hpp"
 #include "collide/narrowphase.hpp"
 #include "io/file_io.hpp"
 #include "step/build.hpp"
@@ -22,13 +21,9 @@ namespace {
 
 thread_local std::string t_error;
 
-std::mutex& registry_mutex() {
-  static std::mutex m;
-  return m;
-}
-std::unordered_set<const brc_world*>& registry() {
-  static std::unordered_set<const brc_world*> s;
-  return s;
+HandleTable<brc_world>& registry() {
+  static HandleTable<brc_world> t;
+  return t;
 }
 
 }  // namespace
@@ -66,24 +61,24 @@ brc_status status_from_exception(const char* fn) {
   }
 }
 
-void registry_add(const brc_world* h) {
-  std::lock_guard<std::mutex> lock(registry_mutex());
-  registry().insert(h);
-}
-void registry_remove(const brc_world* h) {
-  std::lock_guard<std::mutex> lock(registry_mutex());
-  registry().erase(h);
+brc_world* registry_add(brc_world* h) { return static_cast<brc_world*>(registry().add(h)); }
+void registry_remove(const brc_world* token) { registry().remove(token); }
+
+void abi_ok(std::int32_t caller) {
+  if (caller != BRC_ABI_VERSION)
+    fail(BRC_INVALID_ARGUMENT, "ABI mismatch: the caller was compiled against breccia.h of ABI version " +
+                                   std::to_string(caller) + ", this library has ABI version " +
+                                   std::to_string(BRC_ABI_VERSION) +
+                                   " (rebuild the caller against this library's header)");
 }
 
-brc_world* live(const brc_world* h) {
-  if (h == nullptr) fail(BRC_INVALID_HANDLE, "world is NULL");
-  {
-    std::lock_guard<std::mutex> lock(registry_mutex());
-    if (registry().count(h) == 0)
-      fail(BRC_INVALID_HANDLE, "world is not a live handle (destroyed, or not made by brc_world_create)");
-  }
+brc_world* live(const brc_world* token) {
+  if (token == nullptr) fail(BRC_INVALID_HANDLE, "world is NULL");
+  brc_world* h = registry().find(token);
+  if (h == nullptr)
+    fail(BRC_INVALID_HANDLE, "world is not a live handle (destroyed, or not made by brc_world_create)");
   if (h->magic != brc_world::kLiveMagic) fail(BRC_INVALID_HANDLE, "world handle is corrupt");
-  return const_cast<brc_world*>(h);
+  return h;
 }
 
 std::string num(double v) {
@@ -139,25 +134,20 @@ StepConfig to_step_config(const brc_config& c) {
   if (c.cookie != kCookieConfig)
     fail(BRC_INVALID_ARGUMENT,
          "config not initialised (fill it with brc_world_def_default or brc_world_get_config first)");
-  positive(c.dt, "config.dt (s)");
   nonnegative(c.damp_t, "config.damp_t (1/s)");
   nonnegative(c.damp_r, "config.damp_r (1/s)");
   finite(c.gravity_x, "config.gravity_x (m/s^2)");
   finite(c.gravity_y, "config.gravity_y (m/s^2)");
   nonnegative(c.skin, "config.skin (m)");
-  // A step longer than a second or gravity beyond 1e6 m/s^2 (1e5 g) is no
-  // granular simulation; both would also overflow positions within a step.
-  if (c.dt > 1.0) fail(BRC_INVALID_ARGUMENT, "config.dt (s) must be <= 1 s (got " + num(c.dt) + ")");
+  // Gravity beyond 1e6 m/s^2 (1e5 g) is no granular simulation; it would
+  // also overflow positions within a step.
   if (std::hypot(c.gravity_x, c.gravity_y) > 1e6)
     fail(BRC_INVALID_ARGUMENT, "config.gravity (m/s^2) must have magnitude <= 1e6 (got " + num(c.gravity_x) +
                                    ", " + num(c.gravity_y) + ")");
-  if (!std::isfinite(c.dt_safety) || c.dt_safety <= 0.0 || c.dt_safety > 1.0)
-    fail(BRC_INVALID_ARGUMENT, "config.dt_safety must be in (0, 1] (got " + num(c.dt_safety) + ")");
+  // The enums are checked as ints before the casts below can wrap them.
   if (c.contact_law != BRC_LAW_AREA_DEPTH && c.contact_law != BRC_LAW_ENERGY_CONSERVING)
     fail(BRC_INVALID_ARGUMENT, "config.contact_law must be a BRC_LAW_* value (got " +
                                    std::to_string(c.contact_law) + ")");
-  if (c.threads < 1 || c.threads > 1024)
-    fail(BRC_INVALID_ARGUMENT, "config.threads must be in 1..1024 (got " + std::to_string(c.threads) + ")");
   if (c.simd < BRC_SIMD_AUTO || c.simd > BRC_SIMD_AVX512)
     fail(BRC_INVALID_ARGUMENT, "config.simd must be a BRC_SIMD_* value (got " + std::to_string(c.simd) + ")");
   StepConfig s;
@@ -170,6 +160,10 @@ StepConfig to_step_config(const brc_config& c) {
   s.law = static_cast<ContactLaw>(c.contact_law);
   s.threads = c.threads;
   s.simd = static_cast<SimdLevel>(c.simd);
+  // dt's one range, and the rest of the physics and run options, as every
+  // other entry (scenario, checkpoint) checks them.
+  if (std::string e = physics_error(s); !e.empty()) fail(BRC_INVALID_ARGUMENT, "config." + e);
+  if (std::string e = run_options_error(s); !e.empty()) fail(BRC_INVALID_ARGUMENT, "config." + e);
   return s;
 }
 
@@ -342,11 +336,12 @@ brc_status brc_base_particle_def_default(brc_base_particle_def* def) {
   });
 }
 
-brc_status brc_world_create(const brc_world_def* def, brc_world** out_world) {
-  const char* const api = __func__;
+brc_status brc_world_create_abi(int32_t abi_version, const brc_world_def* def, brc_world** out_world) {
+  const char* const api = "brc_world_create";  // the name callers write (the inline wrapper)
   return guarded(api, [&] {
     need(out_world, "out_world");
     *out_world = nullptr;
+    abi_ok(abi_version);
     need(def, "def");
     if (def->cookie != kCookieWorldDef)
       fail(BRC_INVALID_ARGUMENT, "def not initialised (fill it with brc_world_def_default first)");
@@ -357,8 +352,8 @@ brc_status brc_world_create(const brc_world_def* def, brc_world** out_world) {
     h->world().config = cfg;
     h->world().rng.seed = def->seed;
     h->refuse_unsafe_dt = def->refuse_unsafe_dt == 1;
-    registry_add(h.get());
-    *out_world = h.release();
+    *out_world = registry_add(h.get());
+    h.release();
   });
 }
 
@@ -366,10 +361,14 @@ brc_status brc_world_destroy(brc_world* world) {
   const char* const api = __func__;
   return guarded(api, [&] {
     brc_world* h = live(world);
-    registry_remove(h);
+    registry_remove(world);
     h->magic = 0;
     delete h;  // closes the run record, if one is open
   });
+}
+
+int32_t brc_world_is_valid(const brc_world* world) {
+  return world != nullptr && registry().find(world) != nullptr ? 1 : 0;
 }
 
 }  // extern "C"

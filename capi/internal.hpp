@@ -17,9 +17,9 @@
 #include "protocol/biaxial.hpp"
 #include "step/world.hpp"
 
-/// The opaque handle. `magic` is kLiveMagic while the world lives; destroy
-/// clears it before freeing. The registry (capi.cpp) is what makes a stale
-/// pointer safe to test: it is looked up before the handle is dereferenced.
+/// The world behind a handle. Callers never hold its address: they hold a
+/// token of the registry (capi.cpp), looked up before anything is read, so a
+/// stale or made-up handle is refused. `magic` is kLiveMagic while it lives.
 struct brc_world {
   static constexpr std::uint64_t kLiveMagic = 0x6272635f776f726cull;  // "brc_worl"
   std::uint64_t magic = kLiveMagic;
@@ -74,12 +74,17 @@ brc_status guarded(const char* fn, F&& body) noexcept {
   }
 }
 
-/// The registry of live handles (capi.cpp).
-void registry_add(const brc_world* h);
-void registry_remove(const brc_world* h);
+/// The registry of live worlds (capi.cpp, handles.hpp): add returns the
+/// token callers hold (index + generation, not the address); remove takes it.
+brc_world* registry_add(brc_world* h);
+void registry_remove(const brc_world* token);
 
-/// The live handle behind `h`, or ApiError(BRC_INVALID_HANDLE).
-brc_world* live(const brc_world* h);
+/// The live world behind a caller's token, or ApiError(BRC_INVALID_HANDLE).
+brc_world* live(const brc_world* token);
+
+/// ApiError(BRC_INVALID_ARGUMENT) unless the caller's BRC_ABI_VERSION (passed
+/// by the header's inline creators) is this library's.
+void abi_ok(std::int32_t caller);
 
 // ---- argument checks (each throws ApiError naming the argument) -------------
 template <class T>

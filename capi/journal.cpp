@@ -115,19 +115,25 @@ class LentHandle {
     h_.w = std::move(w);
     h_.replaying = true;
     h_.refuse_unsafe_dt = false;
-    registry_add(&h_);
+    try {
+      token_ = registry_add(&h_);
+    } catch (...) {
+      w_ = std::move(h_.w);  // no slot left: the world goes back untouched
+      throw;
+    }
   }
   ~LentHandle() {
-    registry_remove(&h_);
+    registry_remove(token_);
     w_ = std::move(h_.w);
   }
   LentHandle(const LentHandle&) = delete;
   LentHandle& operator=(const LentHandle&) = delete;
-  brc_world* get() { return &h_; }
+  brc_world* get() { return token_; }
 
  private:
   World& w_;
   brc_world h_;
+  brc_world* token_ = nullptr;
 };
 
 template <class T>

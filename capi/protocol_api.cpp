@@ -3,9 +3,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <mutex>
-#include <unordered_set>
 
+#include "handles.hpp"
 #include "internal.hpp"
 #include "io/scenario.hpp"
 #include "measure/sample.hpp"
@@ -22,22 +21,17 @@ struct brc_scenario {
 
 namespace {
 
-std::mutex& scenario_mutex() {
-  static std::mutex m;
-  return m;
-}
-std::unordered_set<const brc_scenario*>& scenarios() {
-  static std::unordered_set<const brc_scenario*> s;
-  return s;
+HandleTable<brc_scenario>& scenarios() {
+  static HandleTable<brc_scenario> t;
+  return t;
 }
 
-const brc_scenario* live_scenario(const brc_scenario* p) {
-  if (p == nullptr) fail(BRC_INVALID_HANDLE, "scenario is NULL");
-  {
-    std::lock_guard<std::mutex> lock(scenario_mutex());
-    if (scenarios().count(p) == 0)
-      fail(BRC_INVALID_HANDLE, "scenario is not a live handle (destroyed, or not made by brc_scenario_*)");
-  }
+// As for worlds: callers hold a token of the table, never the address.
+const brc_scenario* live_scenario(const brc_scenario* token) {
+  if (token == nullptr) fail(BRC_INVALID_HANDLE, "scenario is NULL");
+  const brc_scenario* p = scenarios().find(token);
+  if (p == nullptr)
+    fail(BRC_INVALID_HANDLE, "scenario is not a live handle (destroyed, or not made by brc_scenario_*)");
   if (p->magic != brc_scenario::kLiveMagic) fail(BRC_INVALID_HANDLE, "scenario handle is corrupt");
   return p;
 }
@@ -45,11 +39,8 @@ const brc_scenario* live_scenario(const brc_scenario* p) {
 void publish(Scenario&& sc, brc_scenario** out) {
   auto p = std::make_unique<brc_scenario>();
   p->sc = std::move(sc);
-  {
-    std::lock_guard<std::mutex> lock(scenario_mutex());
-    scenarios().insert(p.get());
-  }
-  *out = p.release();
+  *out = static_cast<brc_scenario*>(scenarios().add(p.get()));
+  p.release();
 }
 
 /// Scenario errors name the file, key and range: bad input, not a bad file.
@@ -140,14 +131,15 @@ brc_status brc_scenario_paper(int32_t quick, brc_scenario** out_scenario) {
 brc_status brc_scenario_destroy(brc_scenario* scenario) {
   const char* const api = __func__;
   return guarded(api, [&] {
-    const brc_scenario* p = live_scenario(scenario);
-    {
-      std::lock_guard<std::mutex> lock(scenario_mutex());
-      scenarios().erase(p);
-    }
-    scenario->magic = 0;
-    delete scenario;
+    brc_scenario* p = const_cast<brc_scenario*>(live_scenario(scenario));
+    scenarios().remove(scenario);
+    p->magic = 0;
+    delete p;
   });
+}
+
+int32_t brc_scenario_is_valid(const brc_scenario* scenario) {
+  return scenario != nullptr && scenarios().find(scenario) != nullptr ? 1 : 0;
 }
 
 brc_status brc_scenario_get_info(const brc_scenario* scenario, brc_scenario_info* out) {
@@ -177,12 +169,13 @@ brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t index, in
   });
 }
 
-brc_status brc_world_create_test(const brc_scenario* scenario, int32_t index, int32_t threads,
-                                 brc_world** out_world) {
-  const char* const api = __func__;
+brc_status brc_world_create_test_abi(int32_t abi_version, const brc_scenario* scenario, int32_t index,
+                                     int32_t threads, brc_world** out_world) {
+  const char* const api = "brc_world_create_test";  // the name callers write (the inline wrapper)
   return guarded(api, [&] {
     need(out_world, "out_world");
     *out_world = nullptr;
+    abi_ok(abi_version);
     const brc_scenario* p = live_scenario(scenario);
     id_ok(index, test_count(p->sc), "test index");
     if (threads < 1 || threads > 1024)
@@ -193,8 +186,8 @@ brc_status brc_world_create_test(const brc_scenario* scenario, int32_t index, in
     auto h = std::make_unique<brc_world>();
     h->test = std::make_unique<BiaxialTest>(spec);
     h->shear = p->sc.shear;
-    registry_add(h.get());
-    *out_world = h.release();
+    *out_world = registry_add(h.get());
+    h.release();
   });
 }
 

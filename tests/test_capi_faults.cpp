@@ -41,7 +41,9 @@ TEST_CASE("absurd inputs are refused at creation, naming the value") {
   CHECK(last().find("config.dt") != std::string::npos);
   def.config.dt = 5e-321;
   CHECK(brc_world_create(&def, &h.w) == BRC_INVALID_ARGUMENT);
-  CHECK(last().find("1e-100 to 1e100") != std::string::npos);
+  CHECK(last().find("config.dt = 4.99") != std::string::npos);
+  CHECK(last().find("e-321 s is outside the accepted range [1e-12, 1] s") !=
+        std::string::npos);  // dt's one range, as the scenario and checkpoint say it
   def.config.dt = 1e-5;
   REQUIRE(brc_world_create(&def, &h.w) == BRC_OK);
 

@@ -2,7 +2,7 @@
 !
 ! Two layers in one module:
 !  - the C API itself through ISO_C_BINDING: every function under its C name
-!    (brc_world_create, ...), every struct as a bind(c) type, every constant.
+!    (brc_world_create_abi, ...), every struct as a bind(c) type, every constant.
 !    This part is generated from the header by capi/tools/gen_fortran.py, and a
 !    ctest checks that it is up to date, so it cannot drift;
 !  - a Fortran layer: brc_world_t and brc_scenario_t wrap the handles with
@@ -61,7 +61,7 @@ module breccia
   integer(c_int), parameter, public :: BRC_VERSION_MAJOR = 0
   integer(c_int), parameter, public :: BRC_VERSION_MINOR = 1
   integer(c_int), parameter, public :: BRC_VERSION_PATCH = 0
-  integer(c_int), parameter, public :: BRECCIA_ABI_VERSION = 1
+  integer(c_int), parameter, public :: BRECCIA_ABI_VERSION = 2
 
   type, bind(c), public :: brc_build_info_t
     integer(c_int32_t) :: abi_version
@@ -365,19 +365,27 @@ module breccia
       type(brc_base_particle_def), intent(out) :: def
       integer(c_int) :: r
     end function brc_base_particle_def_default
-    function brc_world_create(def, out_world) bind(c, name="brc_world_create") result(r)
+    function brc_world_create_abi(abi_version, def, out_world) bind(c, &
+        name="brc_world_create_abi") result(r)
       import
       implicit none
+      integer(c_int32_t), value :: abi_version
       type(brc_world_def), intent(in) :: def
       type(c_ptr), intent(out) :: out_world
       integer(c_int) :: r
-    end function brc_world_create
+    end function brc_world_create_abi
     function brc_world_destroy(world) bind(c, name="brc_world_destroy") result(r)
       import
       implicit none
       type(c_ptr), value :: world
       integer(c_int) :: r
     end function brc_world_destroy
+    function brc_world_is_valid(world) bind(c, name="brc_world_is_valid") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: world
+      integer(c_int32_t) :: r
+    end function brc_world_is_valid
     function brc_world_add_material(world, def, out_id) bind(c, &
         name="brc_world_add_material") result(r)
       import
@@ -806,6 +814,12 @@ module breccia
       type(c_ptr), value :: scenario
       integer(c_int) :: r
     end function brc_scenario_destroy
+    function brc_scenario_is_valid(scenario) bind(c, name="brc_scenario_is_valid") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: scenario
+      integer(c_int32_t) :: r
+    end function brc_scenario_is_valid
     function brc_scenario_get_info(scenario, out) bind(c, name="brc_scenario_get_info") result(r)
       import
       implicit none
@@ -823,16 +837,17 @@ module breccia
       real(c_double), intent(out) :: out_sigma3
       integer(c_int) :: r
     end function brc_scenario_get_test
-    function brc_world_create_test(scenario, index, threads, out_world) bind(c, &
-        name="brc_world_create_test") result(r)
+    function brc_world_create_test_abi(abi_version, scenario, index, threads, &
+        out_world) bind(c, name="brc_world_create_test_abi") result(r)
       import
       implicit none
+      integer(c_int32_t), value :: abi_version
       type(c_ptr), value :: scenario
       integer(c_int32_t), value :: index
       integer(c_int32_t), value :: threads
       type(c_ptr), intent(out) :: out_world
       integer(c_int) :: r
-    end function brc_world_create_test
+    end function brc_world_create_test_abi
     function brc_world_get_protocol_status(world, out) bind(c, &
         name="brc_world_get_protocol_status") result(r)
       import
@@ -880,24 +895,25 @@ module breccia
   public :: brc_abi_version
   public :: brc_version_string, brc_build_info, brc_last_error_message
   public :: brc_status_name, brc_world_def_default, brc_material_def_default
-  public :: brc_bond_strength_def_default, brc_base_particle_def_default, brc_world_create
-  public :: brc_world_destroy, brc_world_add_material, brc_world_add_bond_strength
-  public :: brc_world_add_polygon, brc_world_add_base_particle, brc_world_add_base_particle_parts
-  public :: brc_world_add_bond, brc_world_add_box_walls, brc_world_set_wall
-  public :: brc_world_set_wall_servo, brc_world_get_config, brc_world_set_config
-  public :: brc_world_check_time_step, brc_world_step, brc_world_get_counts
-  public :: brc_world_get_step_stats, brc_world_get_bodies, brc_world_get_body_properties
-  public :: brc_world_get_vertex_offsets, brc_world_get_vertices, brc_world_get_contacts
-  public :: brc_world_get_wall_contacts, brc_world_get_bonds, brc_world_get_break_events
-  public :: brc_world_get_walls, brc_world_get_fragments, brc_world_state_hash
-  public :: brc_world_state_hash_hex, brc_world_set_positions, brc_world_set_velocities
-  public :: brc_world_save_checkpoint, brc_world_load_checkpoint, brc_world_save_checkpoint_buffer
-  public :: brc_world_load_checkpoint_buffer, brc_record_def_default, brc_record_start
-  public :: brc_record_stop, brc_record_active, brc_replay
-  public :: brc_scenario_load_file, brc_scenario_load_string, brc_scenario_paper
-  public :: brc_scenario_destroy, brc_scenario_get_info, brc_scenario_get_test
-  public :: brc_world_create_test, brc_world_get_protocol_status, brc_world_run_stage
-  public :: brc_world_get_sample, brc_world_get_sample_csv, brc_sample_csv_header
+  public :: brc_bond_strength_def_default, brc_base_particle_def_default, brc_world_create_abi
+  public :: brc_world_destroy, brc_world_is_valid, brc_world_add_material
+  public :: brc_world_add_bond_strength, brc_world_add_polygon, brc_world_add_base_particle
+  public :: brc_world_add_base_particle_parts, brc_world_add_bond, brc_world_add_box_walls
+  public :: brc_world_set_wall, brc_world_set_wall_servo, brc_world_get_config
+  public :: brc_world_set_config, brc_world_check_time_step, brc_world_step
+  public :: brc_world_get_counts, brc_world_get_step_stats, brc_world_get_bodies
+  public :: brc_world_get_body_properties, brc_world_get_vertex_offsets, brc_world_get_vertices
+  public :: brc_world_get_contacts, brc_world_get_wall_contacts, brc_world_get_bonds
+  public :: brc_world_get_break_events, brc_world_get_walls, brc_world_get_fragments
+  public :: brc_world_state_hash, brc_world_state_hash_hex, brc_world_set_positions
+  public :: brc_world_set_velocities, brc_world_save_checkpoint, brc_world_load_checkpoint
+  public :: brc_world_save_checkpoint_buffer, brc_world_load_checkpoint_buffer, brc_record_def_default
+  public :: brc_record_start, brc_record_stop, brc_record_active
+  public :: brc_replay, brc_scenario_load_file, brc_scenario_load_string
+  public :: brc_scenario_paper, brc_scenario_destroy, brc_scenario_is_valid
+  public :: brc_scenario_get_info, brc_scenario_get_test, brc_world_create_test_abi
+  public :: brc_world_get_protocol_status, brc_world_run_stage, brc_world_get_sample
+  public :: brc_world_get_sample_csv, brc_sample_csv_header
   ! ---- END GENERATED ----
 
   !> A world: a low-level one (create) or a protocol one (brc_scenario_t%test).
@@ -1050,7 +1066,7 @@ contains
     class(brc_world_t), intent(inout) :: self
     type(brc_world_def), intent(in) :: def
     integer(c_int) :: status
-    status = brc_world_create(def, self%handle)
+    status = brc_world_create_abi(BRECCIA_ABI_VERSION, def, self%handle)
   end function world_create
 
   function world_destroy(self) result(status)
@@ -1593,7 +1609,7 @@ contains
     integer(c_int32_t) :: t
     t = 1
     if (present(threads)) t = int(threads, c_int32_t)
-    status = brc_world_create_test(self%handle, index, t, world%handle)
+    status = brc_world_create_test_abi(BRECCIA_ABI_VERSION, self%handle, index, t, world%handle)
   end function scenario_test
 
   !> Replays a run record; result%summary (via chars_to_string) says what it found.

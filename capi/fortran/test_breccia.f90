@@ -177,6 +177,12 @@ program test_breccia
   call truth(.not. c_associated(v%handle), "destroy clears the handle")
   call expect(BRC_INVALID_HANDLE, dead%step(1), "destroyed handle")
   call expect(BRC_INVALID_HANDLE, dead%destroy(), "destroyed twice")
+  ! A new world may take the old one's memory: the old handle stays dead.
+  call expect(BRC_OK, v%create(def), "create v again")
+  call truth(brc_world_is_valid(dead%handle) == 0, "stale handle invalid")
+  call truth(brc_world_is_valid(v%handle) == 1, "new handle valid")
+  call expect(BRC_INVALID_HANDLE, dead%step(1), "stale handle after a new world")
+  call expect(BRC_OK, v%destroy(), "destroy v again")
   call expect(BRC_OK, w%destroy(), "destroy w")
 
   ! ---- strings ----

@@ -211,6 +211,26 @@ static void test_handles(void) {
   EXPECT(BRC_INVALID_HANDLE, brc_world_get_bodies(w, 0, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, &n));
   EXPECT(BRC_INVALID_HANDLE, brc_world_add_polygon(w, kSquare, 4, 0, &n));
   EXPECT(BRC_INVALID_HANDLE, brc_world_save_checkpoint(w, "x.brc"));
+  /* A new world (which may sit at the freed address): the old handle stays dead. */
+  {
+    brc_world* again = make_world();
+    brc_world* other = NULL;
+    brc_world_def def;
+    TRUE_(again != w);
+    TRUE_(brc_world_is_valid(again) == 1);
+    TRUE_(brc_world_is_valid(w) == 0);
+    TRUE_(brc_world_is_valid(NULL) == 0);
+    TRUE_(brc_world_is_valid(bogus) == 0);
+    EXPECT(BRC_INVALID_HANDLE, brc_world_get_counts(w, &c));
+    EXPECT(BRC_OK, brc_world_get_counts(again, &c));
+    /* A caller compiled against another header (the inline brc_world_create passes its own). */
+    EXPECT(BRC_OK, brc_world_def_default(&def));
+    EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_abi(BRC_ABI_VERSION + 1, &def, &other));
+    TRUE_(other == NULL && strstr(brc_last_error_message(), "ABI mismatch") != NULL);
+    EXPECT(BRC_OK, brc_world_create_abi(BRC_ABI_VERSION, &def, &other));
+    EXPECT(BRC_OK, brc_world_destroy(other));
+    EXPECT(BRC_OK, brc_world_destroy(again));
+  }
 }
 
 static void test_build(void) {
@@ -813,6 +833,7 @@ static void test_protocol(const char* scenario_path) {
   EXPECT(BRC_OK, brc_scenario_destroy(sc));
   dead = sc;
   EXPECT(BRC_INVALID_HANDLE, brc_scenario_destroy(dead));
+  TRUE_(brc_scenario_is_valid(dead) == 0 && brc_scenario_is_valid(NULL) == 0);
   EXPECT(BRC_INVALID_HANDLE, brc_scenario_destroy(NULL));
   EXPECT(BRC_INVALID_HANDLE, brc_scenario_get_info(dead, &info));
   EXPECT(BRC_INVALID_HANDLE, brc_scenario_get_test(dead, 0, &series, &sigma3));
@@ -832,6 +853,8 @@ static void test_protocol(const char* scenario_path) {
   EXPECT(BRC_OUT_OF_RANGE, brc_world_create_test(sc, 9, 1, &t));
   EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_test(sc, 0, 0, &t));
   EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_test(sc, 0, -2, &t));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_test_abi(BRC_ABI_VERSION + 1, sc, 0, 1, &t));
+  TRUE_(brc_scenario_is_valid(sc) == 1);
   TRUE_(t == NULL);
   EXPECT(BRC_OK, brc_world_create_test(sc, 2, 1, &t));
   EXPECT(BRC_OK, brc_world_create_test(sc, 2, 2, &u));

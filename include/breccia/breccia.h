@@ -6,14 +6,21 @@
  * Conventions (docs/c-api.md, "Rules"):
  *  - Every function returns a brc_status, except the few queries that cannot
  *    fail (brc_abi_version, brc_version_string, brc_status_name,
- *    brc_last_error_message), which return their value.
+ *    brc_last_error_message, brc_world_is_valid, brc_scenario_is_valid),
+ *    which return their value.
+ *  - Handles are index + generation, not addresses: a destroyed handle is
+ *    refused with BRC_INVALID_HANDLE always, even when a newer object took
+ *    its memory (brc_world_is_valid asks without an error).
+ *  - The creating calls (brc_world_create, brc_world_create_test) are inline
+ *    wrappers passing the BRC_ABI_VERSION the caller was compiled with: a
+ *    library of another ABI refuses them with BRC_INVALID_ARGUMENT.
  *  - On failure the message is kept per thread: brc_last_error_message().
  *    Each call that returns a status clears it on entry, so after a failure it
  *    describes that failure. No C++ exception, assert or abort crosses the API.
  *  - A function that fails changes nothing (world, outputs and journal are
  *    untouched), except where its comment says otherwise.
  *  - Real inputs must be finite and at most 1e100 in magnitude; positive
- *    quantities (densities, stiffnesses, dt) at least 1e-100; dt at most 1 s,
+ *    quantities (densities, stiffnesses) at least 1e-100; dt in [1e-12, 1] s,
  *    |gravity| at most 1e6 m/s^2, vertex coordinates at most 1e15 m, and a
  *    body's mass and moment of inertia must be ordinary (normal) doubles.
  *  - Units are SI: m, s, kg, N (per unit thickness: the model is 2D with unit
@@ -55,10 +62,13 @@ extern "C" {
 #define BRC_VERSION_MINOR 1
 #define BRC_VERSION_PATCH 0
 /** ABI version: raised whenever a prototype, struct layout or enum value
- *  changes incompatibly. It is also the SONAME suffix policy's witness: a
- *  binding compares BRC_ABI_VERSION (what it was written for) with
- *  brc_abi_version() (what it loaded) and refuses to run on a mismatch. */
-#define BRC_ABI_VERSION 1
+ *  changes incompatibly (2: handles became index + generation tokens and the
+ *  creators take the caller's ABI version; docs/c-api.md). It is also the
+ *  SONAME suffix policy's witness. C and C++ callers are checked at their
+ *  first world creation (the inline brc_world_create passes it); a binding
+ *  compares it with brc_abi_version() at load and passes it to the _abi
+ *  creators. */
+#define BRC_ABI_VERSION 2
 
 /* ---- status codes ---------------------------------------------------------- */
 
@@ -141,7 +151,7 @@ typedef struct brc_build_info_t {
 /** Settings of the time step (docs/model.md section 4). Part of the state:
  *  a checkpoint restores them. */
 typedef struct brc_config {
-  double dt;          /**< time step, s; > 0 */
+  double dt;          /**< time step, s; in [1e-12, 1] (the one range of every entry) */
   double damp_t;      /**< translational mass-proportional damping, 1/s; >= 0 */
   double damp_r;      /**< rotational damping, 1/s; >= 0 */
   double gravity_x;   /**< m/s^2 */
@@ -396,17 +406,31 @@ BRC_API brc_status brc_base_particle_def_default(brc_base_particle_def* def);
 
 /// Creates an empty world from *def (every field validated) and stores it in
 /// *out_world; the caller owns it and frees it with brc_world_destroy.
-/// BRC_OK; BRC_INVALID_ARGUMENT (NULL pointer, uninitialised def, a field out
-/// of its range: the message names it); BRC_OUT_OF_MEMORY. *out_world is set to
+/// abi_version: the BRC_ABI_VERSION the caller was compiled with (C and C++
+/// callers use the inline brc_world_create below, which passes it).
+/// BRC_OK; BRC_INVALID_ARGUMENT (abi_version is not this library's: the
+/// message names both; NULL pointer, uninitialised def, a field out of its
+/// range: the message names it); BRC_OUT_OF_MEMORY. *out_world is set to
 /// NULL on failure.
-BRC_API brc_status brc_world_create(const brc_world_def* def, brc_world** out_world);
+BRC_API brc_status brc_world_create_abi(int32_t abi_version, const brc_world_def* def, brc_world** out_world);
+
+/* brc_world_create_abi with this header's ABI version: a caller built against
+   another header is refused at its first world, without doing anything. */
+static inline brc_status brc_world_create(const brc_world_def* def, brc_world** out_world) {
+  return brc_world_create_abi(BRC_ABI_VERSION, def, out_world);
+}
 
 /// Destroys a world (stopping its run record, if any) and frees its memory.
-/// The pointer must not be used afterwards: calls with it return
-/// BRC_INVALID_HANDLE as long as its address has not been reused by a newer
-/// world (a limit: the library tracks live handles, not dead ones).
-/// BRC_OK; BRC_INVALID_HANDLE (NULL, destroyed or unknown pointer).
+/// The handle must not be used afterwards: every call with it returns
+/// BRC_INVALID_HANDLE, even once a newer world occupies the same memory
+/// (handles are index + generation, not addresses).
+/// BRC_OK; BRC_INVALID_HANDLE (NULL, destroyed or unknown handle).
 BRC_API brc_status brc_world_destroy(brc_world* world);
+
+/// 1 if `world` is a live handle (made by a creating call, not destroyed),
+/// else 0: NULL, destroyed (even when a newer world reuses its slot or its
+/// memory), or never made. Cannot fail; leaves the error message alone.
+BRC_API int32_t brc_world_is_valid(const brc_world* world);
 
 /* ---- building a world ------------------------------------------------------------ */
 
@@ -709,8 +733,11 @@ BRC_API brc_status brc_scenario_load_string(const char* toml, brc_scenario** out
 BRC_API brc_status brc_scenario_paper(int32_t quick, brc_scenario** out_scenario);
 
 /// Frees a scenario (worlds made from it stay valid). BRC_OK;
-/// BRC_INVALID_HANDLE (NULL, destroyed or unknown pointer, as for worlds).
+/// BRC_INVALID_HANDLE (NULL, destroyed or unknown handle, as for worlds).
 BRC_API brc_status brc_scenario_destroy(brc_scenario* scenario);
+
+/// 1 if `scenario` is a live handle, else 0 (as brc_world_is_valid). Cannot fail.
+BRC_API int32_t brc_scenario_is_valid(const brc_scenario* scenario);
 
 /// The scenario's campaign. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT (NULL).
 BRC_API brc_status brc_scenario_get_info(const brc_scenario* scenario, brc_scenario_info* out);
@@ -729,10 +756,17 @@ BRC_API brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t i
 /// step, exactly as `breccia run` does: the same scenario gives the same
 /// state hashes. Every other world function works on it too. The caller owns
 /// *out_world (brc_world_destroy). BRC_OK; BRC_INVALID_HANDLE (scenario);
-/// BRC_OUT_OF_RANGE (index); BRC_INVALID_ARGUMENT (NULL, threads). *out_world
-/// is NULL on failure.
-BRC_API brc_status brc_world_create_test(const brc_scenario* scenario, int32_t index, int32_t threads,
-                                         brc_world** out_world);
+/// BRC_OUT_OF_RANGE (index); BRC_INVALID_ARGUMENT (NULL, threads, an
+/// abi_version that is not this library's). *out_world is NULL on failure.
+/// abi_version: as for brc_world_create_abi.
+BRC_API brc_status brc_world_create_test_abi(int32_t abi_version, const brc_scenario* scenario, int32_t index,
+                                             int32_t threads, brc_world** out_world);
+
+/* brc_world_create_test_abi with this header's ABI version. */
+static inline brc_status brc_world_create_test(const brc_scenario* scenario, int32_t index, int32_t threads,
+                                               brc_world** out_world) {
+  return brc_world_create_test_abi(BRC_ABI_VERSION, scenario, index, threads, out_world);
+}
 
 /// Where a protocol world stands. BRC_OK; BRC_INVALID_HANDLE;
 /// BRC_INVALID_ARGUMENT (NULL); BRC_STATE_ERROR (not a protocol world).

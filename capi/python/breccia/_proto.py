@@ -3,7 +3,7 @@ prototype of every function. No library is loaded here, so the drift check
 (capi/tools/check_api.py) can compare this table with the header."""
 import ctypes as C
 
-ABI_VERSION = 1
+ABI_VERSION = 2
 
 # brc_status
 OK = 0
@@ -165,8 +165,9 @@ PROTOTYPES = {
     "brc_material_def_default": (status, [P(MaterialDef)]),
     "brc_bond_strength_def_default": (status, [P(BondStrengthDef)]),
     "brc_base_particle_def_default": (status, [P(BaseParticleDef)]),
-    "brc_world_create": (status, [P(WorldDef), phandle]),
+    "brc_world_create_abi": (status, [i32, P(WorldDef), phandle]),
     "brc_world_destroy": (status, [handle]),
+    "brc_world_is_valid": (i32, [handle]),
     "brc_world_add_material": (status, [handle, P(MaterialDef), pi32]),
     "brc_world_add_bond_strength": (status, [handle, P(BondStrengthDef), pi32]),
     "brc_world_add_polygon": (status, [handle, pf64, i32, i32, pi32]),
@@ -209,9 +210,10 @@ PROTOTYPES = {
     "brc_scenario_load_string": (status, [cstr, phandle]),
     "brc_scenario_paper": (status, [i32, phandle]),
     "brc_scenario_destroy": (status, [handle]),
+    "brc_scenario_is_valid": (i32, [handle]),
     "brc_scenario_get_info": (status, [handle, P(ScenarioInfo)]),
     "brc_scenario_get_test": (status, [handle, i32, pi32, pf64]),
-    "brc_world_create_test": (status, [handle, i32, i32, phandle]),
+    "brc_world_create_test_abi": (status, [i32, handle, i32, i32, phandle]),
     "brc_world_get_protocol_status": (status, [handle, P(ProtocolStatus)]),
     "brc_world_run_stage": (status, [handle, i64, pi64]),
     "brc_world_get_sample": (status, [handle, P(Sample)]),

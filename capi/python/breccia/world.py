@@ -86,13 +86,19 @@ class World:
         _apply_config(d.config, config)
         d.seed = int(seed)
         d.refuse_unsafe_dt = 1 if refuse_unsafe_dt else 0
-        call("brc_world_create", ctypes.byref(d), ctypes.byref(self._h))
+        # The ABI this package was written for: a library of another one refuses.
+        call("brc_world_create_abi", P.ABI_VERSION, ctypes.byref(d), ctypes.byref(self._h))
 
     # ---- lifetime -----------------------------------------------------------
     def close(self):
         if self._h:
             h, self._h = self._h, ctypes.c_void_p()
             call("brc_world_destroy", h)
+
+    @property
+    def valid(self):
+        """True while the handle is live (brc_world_is_valid)."""
+        return bool(lib.brc_world_is_valid(self._h))
 
     def __enter__(self):
         return self
@@ -444,6 +450,11 @@ class Scenario:
             h, self._h = self._h, ctypes.c_void_p()
             call("brc_scenario_destroy", h)
 
+    @property
+    def valid(self):
+        """True while the handle is live (brc_scenario_is_valid)."""
+        return bool(lib.brc_scenario_is_valid(self._h))
+
     def __enter__(self):
         return self
 
@@ -473,7 +484,7 @@ class Scenario:
 
     def test(self, index=0, threads=1):
         h = ctypes.c_void_p()
-        call("brc_world_create_test", self._h, int(index), int(threads), ctypes.byref(h))
+        call("brc_world_create_test_abi", P.ABI_VERSION, self._h, int(index), int(threads), ctypes.byref(h))
         return World(_handle=h)
 
 

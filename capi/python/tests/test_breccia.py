@@ -54,6 +54,26 @@ class Library(unittest.TestCase):
 
 
 class Errors(unittest.TestCase):
+    def test_stale_handles(self):
+        import ctypes
+        from breccia import _proto as P
+        from breccia._lib import lib
+        a = small_world()
+        stale = ctypes.c_void_p(a._h.value)
+        a.close()
+        b = small_world()  # may take a's memory: the old handle stays dead
+        self.assertTrue(b.valid)
+        self.assertFalse(a.valid)
+        self.assertEqual(lib.brc_world_is_valid(stale), 0)
+        self.assertEqual(lib.brc_world_destroy(stale), 4)  # BRC_INVALID_HANDLE
+        b.close()
+        d = P.WorldDef()
+        lib.brc_world_def_default(ctypes.byref(d))
+        out = ctypes.c_void_p()
+        self.assertEqual(lib.brc_world_create_abi(P.ABI_VERSION + 1, ctypes.byref(d), ctypes.byref(out)), 1)
+        self.assertIn(b"ABI mismatch", lib.brc_last_error_message())
+        self.assertFalse(out.value)
+
     def test_messages_and_types(self):
         with small_world() as w:
             with self.assertRaises(breccia.InvalidArgument) as e:

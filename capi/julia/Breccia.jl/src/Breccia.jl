@@ -20,7 +20,7 @@ module Breccia
 
 using Libdl
 
-export World, Scenario, BrcError, step!, add_material!, add_bond_strength!, add_polygon!,
+export World, Scenario, BrcError, valid, step!, add_material!, add_bond_strength!, add_polygon!,
        add_base_particle!, add_base_particle_parts!, add_bond!, add_box_walls!, set_wall!, set_wall_servo!,
        config, set_config!, check_time_step, counts, step_stats, bodies, body_properties, vertices, contacts,
        wall_contacts, bonds, break_events, walls, fragments, state_hash, state_hash_hex, set_positions!,
@@ -31,7 +31,7 @@ export World, Scenario, BrcError, step!, add_material!, add_bond_strength!, add_
 const libbreccia = get(ENV, "BRECCIA_LIBRARY", "libbreccia")
 
 # ---- constants (breccia.h) -----------------------------------------------------------
-const ABI_VERSION = 1
+const ABI_VERSION = 2
 const BRC_OK = Cint(0)
 const BRC_INVALID_ARGUMENT = Cint(1)
 const BRC_OUT_OF_RANGE = Cint(2)
@@ -330,12 +330,18 @@ brc_base_particle_def_default(def) =
     ccall((:brc_base_particle_def_default, libbreccia), Cint,
           (Ref{BrcBaseParticleDef},),
           def)
-brc_world_create(def, out_world) =
-    ccall((:brc_world_create, libbreccia), Cint,
-          (Ref{BrcWorldDef}, Ref{Ptr{Cvoid}}),
-          def, out_world)
+brc_world_create_abi(abi_version, def, out_world) =
+    ccall((:brc_world_create_abi, libbreccia), Cint,
+          (Int32, Ref{BrcWorldDef}, Ref{Ptr{Cvoid}}),
+          abi_version, def, out_world)
+# As the C header's inline wrapper: the ABI this package was written for.
+brc_world_create(def, out_world) = brc_world_create_abi(Int32(ABI_VERSION), def, out_world)
 brc_world_destroy(world) =
     ccall((:brc_world_destroy, libbreccia), Cint,
+          (Ptr{Cvoid},),
+          world)
+brc_world_is_valid(world) =
+    ccall((:brc_world_is_valid, libbreccia), Int32,
           (Ptr{Cvoid},),
           world)
 brc_world_add_material(world, def, out_id) =
@@ -512,6 +518,10 @@ brc_scenario_destroy(scenario) =
     ccall((:brc_scenario_destroy, libbreccia), Cint,
           (Ptr{Cvoid},),
           scenario)
+brc_scenario_is_valid(scenario) =
+    ccall((:brc_scenario_is_valid, libbreccia), Int32,
+          (Ptr{Cvoid},),
+          scenario)
 brc_scenario_get_info(scenario, out) =
     ccall((:brc_scenario_get_info, libbreccia), Cint,
           (Ptr{Cvoid}, Ref{BrcScenarioInfo}),
@@ -520,10 +530,12 @@ brc_scenario_get_test(scenario, index, out_series, out_sigma3) =
     ccall((:brc_scenario_get_test, libbreccia), Cint,
           (Ptr{Cvoid}, Int32, Ref{Int32}, Ref{Float64}),
           scenario, index, out_series, out_sigma3)
+brc_world_create_test_abi(abi_version, scenario, index, threads, out_world) =
+    ccall((:brc_world_create_test_abi, libbreccia), Cint,
+          (Int32, Ptr{Cvoid}, Int32, Int32, Ref{Ptr{Cvoid}}),
+          abi_version, scenario, index, threads, out_world)
 brc_world_create_test(scenario, index, threads, out_world) =
-    ccall((:brc_world_create_test, libbreccia), Cint,
-          (Ptr{Cvoid}, Int32, Int32, Ref{Ptr{Cvoid}}),
-          scenario, index, threads, out_world)
+    brc_world_create_test_abi(Int32(ABI_VERSION), scenario, index, threads, out_world)
 brc_world_get_protocol_status(world, out) =
     ccall((:brc_world_get_protocol_status, libbreccia), Cint,
           (Ptr{Cvoid}, Ref{BrcProtocolStatus}),
@@ -644,6 +656,9 @@ function Base.close(w::World)
     end
     nothing
 end
+
+"""Whether the world's handle is live (brc_world_is_valid)."""
+valid(w::World) = brc_world_is_valid(w.handle) == 1
 
 """`xy`: a 2×n matrix (or a vector of (x, y)) of world-frame vertices, m."""
 points(xy::AbstractMatrix) = (size(xy, 1) == 2 || throw(ArgumentError("xy must be 2×n")); Vector{Float64}(vec(xy)))
@@ -883,6 +898,9 @@ function Base.close(s::Scenario)
     end
     nothing
 end
+
+"""Whether the scenario's handle is live (brc_scenario_is_valid)."""
+valid(s::Scenario) = brc_scenario_is_valid(s.handle) == 1
 
 function Base.getproperty(s::Scenario, name::Symbol)
     name === :handle && return getfield(s, :handle)

@@ -25,6 +25,21 @@ end
         @test build_info().deterministic == 1
     end
 
+    @testset "stale handles" begin
+        a = small_world()
+        stale = a.handle
+        close(a)
+        b = small_world()  # may take a's memory: the old handle stays dead
+        @test Breccia.brc_world_is_valid(stale) == 0
+        @test valid(b) && !valid(a)
+        @test Breccia.brc_world_destroy(stale) == Breccia.BRC_INVALID_HANDLE
+        out = Ref{Ptr{Cvoid}}(C_NULL)
+        d = Breccia.defaults(Breccia.BrcWorldDef, Breccia.brc_world_def_default)
+        @test Breccia.brc_world_create_abi(Int32(Breccia.ABI_VERSION + 1), Ref(d), out) == Breccia.BRC_INVALID_ARGUMENT
+        @test out[] == C_NULL
+        close(b)
+    end
+
     @testset "errors" begin
         w = small_world()
         err = try
