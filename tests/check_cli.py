@@ -339,7 +339,7 @@ def do_conventions(a):
     r = run([a.breccia, "--version"])
     v = r.stdout
     check(r.returncode == 0 and all(k in v for k in ["breccia 0.", "compiler:", "SIMD:", "compiled scalar",
-                                                       "this CPU runs", "OpenMP", "C API ABI: 1"]),
+                                                       "this CPU runs", "OpenMP", "C API ABI: 2"]),
           "--version: the build (compiler, SIMD compiled and detected, OpenMP, ABI)")
     out = os.path.join(a.work, "run")
     shutil.rmtree(out, ignore_errors=True)
