@@ -68,7 +68,12 @@ target_link_libraries(breccia_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen cerea
 # ---- the C API: the shared library with only brc_ symbols ---------------------
 file(GLOB BRECCIA_CAPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/capi/*.cpp)
 if(BRECCIA_CAPI_SOURCES)
-  add_library(breccia SHARED ${BRECCIA_CAPI_SOURCES})
+  # One set of objects for the shared library and the CLI, which links them
+  # so that `breccia replay` knows the C API's journalled calls.
+  add_library(breccia_capi_objects OBJECT ${BRECCIA_CAPI_SOURCES})
+  target_link_libraries(breccia_capi_objects PRIVATE breccia_core)
+  set_target_properties(breccia_capi_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  add_library(breccia SHARED $<TARGET_OBJECTS:breccia_capi_objects>)
   add_library(breccia::breccia ALIAS breccia)
   target_include_directories(breccia PUBLIC
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -86,6 +91,9 @@ if(BRECCIA_TOOL_SOURCES)
   add_executable(breccia_cli ${BRECCIA_TOOL_SOURCES})
   set_target_properties(breccia_cli PROPERTIES OUTPUT_NAME breccia)
   target_link_libraries(breccia_cli PRIVATE breccia_core CLI11::CLI11)
+  if(TARGET breccia_capi_objects)
+    target_sources(breccia_cli PRIVATE $<TARGET_OBJECTS:breccia_capi_objects>)
+  endif()
   # breccia(1), made from the CLI's help (cmake/man_page.cmake).
   add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/man/breccia.1
     COMMAND ${CMAKE_COMMAND} -DBRECCIA=$<TARGET_FILE:breccia_cli> -DOUT=${CMAKE_BINARY_DIR}/man/breccia.1

@@ -131,8 +131,11 @@ void refuse_if_failed(const brc_world* h, const char* what);
 /// cannot be undone) and reports BRC_STATE_ERROR naming the cause.
 void step_or_mark_failed(brc_world* h, const std::function<void()>& body);
 
-/// Steps the world; while a run record is open, in segments so that the record
-/// gets its state hashes and checkpoints at their steps (journal.cpp).
-void step_recorded(brc_world* h, std::int64_t steps);
+/// Steps the world (a protocol world: its test, at most to the end of the
+/// current stage when `one_stage`); while a run record is open, in segments so
+/// that the record gets its state hashes and checkpoints at their steps, and
+/// with what the test changes outside the step (journal.cpp). Returns the
+/// steps run.
+std::int64_t step_recorded(brc_world* h, std::int64_t steps, bool one_stage = false);
 
 }  // namespace breccia::capi

@@ -1,19 +1,26 @@
 // The journal: every state-changing C API call goes into the open run record
 // as a call chunk named after the C function, with its arguments encoded by
-// Call (journal.hpp); brc_replay re-executes them through the same functions.
+// Call (journal.hpp). Each one is an entry of the registry of journalled calls
+// (io/call_registry.hpp) whose apply function re-executes it through the same
+// C function, so brc_replay and `breccia replay` (which links these objects)
+// replay C API records, CLI records and protocol records alike.
 #include <algorithm>
 #include <cstring>
 #include <string>
 
+#include "boundary/advance.hpp"
 #include "internal.hpp"
+#include "io/call_registry.hpp"
 #include "io/calls.hpp"
 #include "io/checkpoint.hpp"
+#include "io/protocol_calls.hpp"
 
 namespace breccia::capi {
 
 struct Recorder {
   RecordWriter writer;
-  Recorder(const std::string& path, const World& w, std::int64_t h, std::int64_t c) : writer(path, w, h, c) {}
+  Recorder(const std::string& path, const World& w, std::int64_t h, std::int64_t c, const std::string& blob)
+      : writer(path, w, h, c, blob) {}
 };
 
 void RecorderDeleter::operator()(Recorder* r) const { delete r; }  // ~RecordWriter closes, never throws
@@ -31,14 +38,12 @@ void write_or_stop(brc_world* h, F&& f) {
   }
 }
 
-std::string as_string(const std::vector<std::uint8_t>& v) { return std::string(v.begin(), v.end()); }
-
 }  // namespace
 
 void journal(brc_world* h, const Call& call, bool affects_dt) {
   if (affects_dt) h->dt_checked = false;
   if (!h->recorder || h->replaying) return;
-  write_or_stop(h, [&](RecordWriter& r) { r.record_call(h->world().step, call.name, as_string(call.args)); });
+  write_or_stop(h, [&](RecordWriter& r) { r.record_call(h->world().step, call.name, call.args.str()); });
 }
 
 void refuse_if_failed(const brc_world* h, const char* what) {
@@ -66,23 +71,28 @@ void step_or_mark_failed(brc_world* h, const std::function<void()>& body) {
   fail(BRC_STATE_ERROR, why + "; the world is marked failed (it can be read, not stepped or saved)");
 }
 
-void step_recorded(brc_world* h, std::int64_t steps) {
+std::int64_t step_recorded(brc_world* h, std::int64_t steps, bool one_stage) {
   World& w = h->world();
-  if (h->test) {  // never recorded (brc_record_start refuses protocol worlds)
+  const bool recording = h->recorder && !h->replaying;
+  if (recording) write_or_stop(h, [&](RecordWriter& r) { r.record_call(w.step, kCallStep, encode_step_args(steps)); });
+  if (h->test) {
     BiaxialTest& t = *h->test;
-    // Done, or past compaction in a scenario that stops there: nothing to run.
-    for (std::int64_t k = 0; k < steps; ++k) {
+    const Stage first = t.state().stage;
+    std::int64_t k = 0;
+    for (; k < steps; ++k) {
       const Stage s = t.state().stage;
-      if (s == Stage::done || (!h->shear && s != Stage::compaction)) break;
+      // Done, or past compaction in a scenario that stops there: nothing to run.
+      if (s == Stage::done || (!h->shear && s != Stage::compaction) || (one_stage && s != first)) break;
       t.step();
+      // What the protocol changes outside the recorded step, journalled as the CLI does.
+      if (recording) write_or_stop(h, [&](RecordWriter& r) { journal_protocol_step(r, w, t.state().stage != s); });
     }
-    return;
+    return k;
   }
-  if (!h->recorder || h->replaying) {
-    step_world(w, steps);
-    return;
+  if (!recording) {
+    advance(w, steps);
+    return steps;
   }
-  write_or_stop(h, [&](RecordWriter& r) { r.record_call(w.step, kCallStep, encode_step_args(steps)); });
   // Segments that end on every multiple of H and C, so the record holds a hash
   // at each one whatever batch sizes the caller steps in.
   const std::int64_t he = h->record_hash_every, ce = h->record_checkpoint_every;
@@ -91,14 +101,16 @@ void step_recorded(brc_world* h, std::int64_t steps) {
     std::int64_t k = left;
     if (he > 0) k = std::min(k, he - w.step % he);
     if (ce > 0) k = std::min(k, ce - w.step % ce);
-    step_world(w, k);
+    advance(w, k);
     left -= k;
     write_or_stop(h, [&](RecordWriter& r) { r.after_step(w); });
   }
+  return steps;
 }
 
 void start_record(brc_world* h, const std::string& path, std::int64_t hash_every, std::int64_t checkpoint_every) {
-  h->recorder = RecorderPtr(new Recorder(path, h->world(), hash_every, checkpoint_every));
+  h->recorder = RecorderPtr(new Recorder(path, h->world(), hash_every, checkpoint_every, protocol_blob(h)));
+  if (h->test) journal_protocol_start(h->recorder->writer, h->world());
   h->record_hash_every = hash_every;
   h->record_checkpoint_every = checkpoint_every;
 }
@@ -135,120 +147,186 @@ const T* opt(const std::vector<T>& v, bool present) {
   return present ? v.data() : nullptr;
 }
 
-void read_base_def(CallReader& r, brc_base_particle_def& d) {
+void read_base_def(CallArgsReader& r, brc_base_particle_def& d) {
   brc_base_particle_def_default(&d);
-  d.lambda = r.f64();
-  d.min_edge_fraction = r.f64();
-  d.seed = r.u64();
-  d.material = r.i32();
-  d.bond_strength = r.i32();
-  d.split = r.i32();
-  d.pieces = r.i32();
+  d.lambda = r.f64("def.lambda");
+  d.min_edge_fraction = r.f64("def.min_edge_fraction");
+  d.seed = r.u64("def.seed");
+  d.material = r.i32("def.material");
+  d.bond_strength = r.i32("def.bond_strength");
+  d.split = r.i32("def.split");
+  d.pieces = r.i32("def.pieces");
 }
+
+const std::vector<ArgSpec> kBaseDefArgs = {{ArgType::f64, "def.lambda"}, {ArgType::f64, "def.min_edge_fraction"},
+                                           {ArgType::u64, "def.seed"},   {ArgType::i32, "def.material"},
+                                           {ArgType::i32, "def.bond_strength"}, {ArgType::i32, "def.split"},
+                                           {ArgType::i32, "def.pieces"}};
+
+std::vector<ArgSpec> cat(std::vector<ArgSpec> a, const std::vector<ArgSpec>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+/// Re-executes the C function on the replayed world, lent to a live handle.
+using CallBody = brc_status (*)(brc_world*, CallArgsReader&, const std::string& name);
+
+void add(const char* name, std::vector<ArgSpec> args, CallBody body) {
+  register_call({name, std::move(args), [body](World& w, CallArgsReader& r, const CallChunk& c) {
+                   LentHandle lent(w);
+                   const brc_status s = body(lent.get(), r, c.name);
+                   if (s != BRC_OK) throw std::invalid_argument("replaying " + c.name + " failed: " + brc_last_error_message());
+                 }});
+}
+
+[[noreturn]] void bad(const std::string& name, const char* what) { throw FileError("call \"" + name + "\": " + what); }
+
+void register_capi_calls() {
+  add("brc_world_add_material",
+      {{ArgType::f64, "density"}, {ArgType::f64, "kn"}, {ArgType::f64, "ks"}, {ArgType::f64, "mu"}},
+      [](brc_world* h, CallArgsReader& r, const std::string&) {
+        brc_material_def d;
+        brc_material_def_default(&d);
+        d.density = r.f64("density");
+        d.kn = r.f64("kn");
+        d.ks = r.f64("ks");
+        d.mu = r.f64("mu");
+        std::int32_t id = 0;
+        return brc_world_add_material(h, &d, &id);
+      });
+  add("brc_world_add_bond_strength",
+      {{ArgType::f64, "sigma_t"}, {ArgType::f64, "sigma_c"}, {ArgType::f64, "cohesion"}, {ArgType::f64, "mu_b"}},
+      [](brc_world* h, CallArgsReader& r, const std::string&) {
+        brc_bond_strength_def d;
+        brc_bond_strength_def_default(&d);
+        d.sigma_t = r.f64("sigma_t");
+        d.sigma_c = r.f64("sigma_c");
+        d.cohesion = r.f64("cohesion");
+        d.mu_b = r.f64("mu_b");
+        std::int32_t id = 0;
+        return brc_world_add_bond_strength(h, &d, &id);
+      });
+  add("brc_world_add_polygon",
+      {{ArgType::f64_array, "xy"}, {ArgType::i32, "vertex_count"}, {ArgType::i32, "material"}},
+      [](brc_world* h, CallArgsReader& r, const std::string& n) {
+        std::vector<double> a;
+        const bool p = r.array(a, "xy");
+        const std::int32_t nv = r.i32("vertex_count"), mat = r.i32("material");
+        if (!p || a.size() != 2 * static_cast<std::size_t>(nv)) bad(n, "bad vertex array");
+        std::int32_t id = 0;
+        return brc_world_add_polygon(h, a.data(), nv, mat, &id);
+      });
+  add("brc_world_add_base_particle", cat({{ArgType::f64_array, "xy"}, {ArgType::i32, "vertex_count"}}, kBaseDefArgs),
+      [](brc_world* h, CallArgsReader& r, const std::string& n) {
+        std::vector<double> a;
+        const bool p = r.array(a, "xy");
+        const std::int32_t nv = r.i32("vertex_count");
+        if (!p || a.size() != 2 * static_cast<std::size_t>(nv)) bad(n, "bad vertex array");
+        brc_base_particle_def d;
+        read_base_def(r, d);
+        std::int32_t first = 0, count = 0;
+        return brc_world_add_base_particle(h, a.data(), nv, &d, &first, &count);
+      });
+  add("brc_world_add_base_particle_parts",
+      cat({{ArgType::f64_array, "xy"}, {ArgType::i32_array, "part_offsets"}, {ArgType::i32, "part_count"}},
+          kBaseDefArgs),
+      [](brc_world* h, CallArgsReader& r, const std::string& n) {
+        std::vector<double> a;
+        std::vector<std::int32_t> ia;
+        const bool p = r.array(a, "xy"), q = r.array(ia, "part_offsets");
+        const std::int32_t parts = r.i32("part_count");
+        if (!p || !q || parts < 0 || ia.size() != static_cast<std::size_t>(parts) + 1 || ia.back() < 0 ||
+            a.size() != 2 * static_cast<std::size_t>(ia.back()))
+          bad(n, "bad part arrays");
+        brc_base_particle_def d;
+        read_base_def(r, d);
+        std::int32_t first = 0, count = 0;
+        return brc_world_add_base_particle_parts(h, a.data(), ia.data(), parts, &d, &first, &count);
+      });
+  add("brc_world_add_bond",
+      {{ArgType::i32, "i"}, {ArgType::i32, "j"}, {ArgType::f64, "x0"}, {ArgType::f64, "y0"}, {ArgType::f64, "x1"},
+       {ArgType::f64, "y1"}, {ArgType::f64, "kn"}, {ArgType::f64, "ks"}, {ArgType::i32, "strength"}},
+      [](brc_world* h, CallArgsReader& r, const std::string&) {
+        const std::int32_t i = r.i32("i"), j = r.i32("j");
+        const double x0 = r.f64("x0"), y0 = r.f64("y0"), x1 = r.f64("x1"), y1 = r.f64("y1"), kn = r.f64("kn"),
+                     ks = r.f64("ks");
+        const std::int32_t st = r.i32("strength");
+        std::int32_t id = 0;
+        return brc_world_add_bond(h, i, j, x0, y0, x1, y1, kn, ks, st, &id);
+      });
+  add("brc_world_add_box_walls",
+      {{ArgType::f64, "x0"}, {ArgType::f64, "y0"}, {ArgType::f64, "x1"}, {ArgType::f64, "y1"},
+       {ArgType::i32, "material"}},
+      [](brc_world* h, CallArgsReader& r, const std::string&) {
+        const double x0 = r.f64("x0"), y0 = r.f64("y0"), x1 = r.f64("x1"), y1 = r.f64("y1");
+        const std::int32_t mat = r.i32("material");
+        std::int32_t id = 0;
+        return brc_world_add_box_walls(h, x0, y0, x1, y1, mat, &id);
+      });
+  add("brc_world_set_wall",
+      {{ArgType::i32, "wall"}, {ArgType::i32, "mode"}, {ArgType::f64, "velocity"}, {ArgType::f64, "target_stress"}},
+      [](brc_world* h, CallArgsReader& r, const std::string&) {
+        const std::int32_t wall = r.i32("wall"), mode = r.i32("mode");
+        const double v = r.f64("velocity"), t = r.f64("target_stress");
+        return brc_world_set_wall(h, wall, mode, v, t);
+      });
+  add("brc_world_set_wall_servo",
+      {{ArgType::i32, "wall"}, {ArgType::f64, "servo_alpha"}, {ArgType::f64, "max_speed"}, {ArgType::f64, "mu"}},
+      [](brc_world* h, CallArgsReader& r, const std::string&) {
+        const std::int32_t wall = r.i32("wall");
+        const double al = r.f64("servo_alpha"), ms = r.f64("max_speed"), mu = r.f64("mu");
+        return brc_world_set_wall_servo(h, wall, al, ms, mu);
+      });
+  add("brc_world_set_config",
+      {{ArgType::f64, "dt"}, {ArgType::f64, "damp_t"}, {ArgType::f64, "damp_r"}, {ArgType::f64, "gravity_x"},
+       {ArgType::f64, "gravity_y"}, {ArgType::f64, "skin"}, {ArgType::f64, "dt_safety"},
+       {ArgType::i32, "contact_law"}, {ArgType::i32, "threads"}, {ArgType::i32, "simd"}},
+      [](brc_world* h, CallArgsReader& r, const std::string&) {
+        brc_config cfg;
+        brc_world_get_config(h, &cfg);
+        cfg.dt = r.f64("dt");
+        cfg.damp_t = r.f64("damp_t");
+        cfg.damp_r = r.f64("damp_r");
+        cfg.gravity_x = r.f64("gravity_x");
+        cfg.gravity_y = r.f64("gravity_y");
+        cfg.skin = r.f64("skin");
+        cfg.dt_safety = r.f64("dt_safety");
+        cfg.contact_law = r.i32("contact_law");
+        cfg.threads = r.i32("threads");
+        cfg.simd = r.i32("simd");
+        return brc_world_set_config(h, &cfg);
+      });
+  for (const char* name : {"brc_world_set_positions", "brc_world_set_velocities"})
+    add(name,
+        {{ArgType::i32, "first"}, {ArgType::i32, "count"}, {ArgType::f64_array, "a"}, {ArgType::f64_array, "b"},
+         {ArgType::f64_array, "c"}},
+        [](brc_world* h, CallArgsReader& r, const std::string& n) {
+          const std::int32_t first = r.i32("first"), count = r.i32("count");
+          std::vector<double> a, b, e;
+          const bool pa = r.array(a, "a"), pb = r.array(b, "b"), pe = r.array(e, "c");
+          for (const auto* v : {&a, &b, &e})
+            if (!v->empty() && v->size() != static_cast<std::size_t>(count)) bad(n, "bad array length");
+          return n == "brc_world_set_positions"
+                     ? brc_world_set_positions(h, first, count, opt(a, pa), opt(b, pb), opt(e, pe))
+                     : brc_world_set_velocities(h, first, count, opt(a, pa), opt(b, pb), opt(e, pe));
+        });
+  add("brc_world_load_checkpoint_buffer", {{ArgType::u8_array, "image"}},
+      [](brc_world* h, CallArgsReader& r, const std::string& n) {
+        std::vector<std::uint8_t> bytes;
+        if (!r.array(bytes, "image")) bad(n, "no image");
+        return brc_world_load_checkpoint_buffer(h, bytes.data(), static_cast<std::int64_t>(bytes.size()));
+      });
+}
+
+// Registered when the library (or a program linking these objects, the CLI)
+// is loaded: before any replay can run.
+const bool registered = (register_capi_calls(), true);
 
 }  // namespace
 
 void apply_journalled_call(World& w, const CallChunk& chunk) {
-  if (chunk.name.rfind("brc_", 0) != 0) {
-    apply_builtin_call(w, chunk);  // written by the core's own drivers
-    return;
-  }
-  Call c(chunk.name);
-  c.args.assign(chunk.args.begin(), chunk.args.end());
-  CallReader r(c);
-  LentHandle lent(w);
-  brc_world* h = lent.get();
-  const std::string& n = chunk.name;
-  brc_status s = BRC_INTERNAL_ERROR;
-  std::int32_t id = 0, first = 0, count = 0;
-  std::vector<double> a, b, e;
-  std::vector<std::int32_t> ia;
-  std::vector<std::uint8_t> bytes;
-  if (n == "brc_world_add_material") {
-    brc_material_def d;
-    brc_material_def_default(&d);
-    d.density = r.f64();
-    d.kn = r.f64();
-    d.ks = r.f64();
-    d.mu = r.f64();
-    s = brc_world_add_material(h, &d, &id);
-  } else if (n == "brc_world_add_bond_strength") {
-    brc_bond_strength_def d;
-    brc_bond_strength_def_default(&d);
-    d.sigma_t = r.f64();
-    d.sigma_c = r.f64();
-    d.cohesion = r.f64();
-    d.mu_b = r.f64();
-    s = brc_world_add_bond_strength(h, &d, &id);
-  } else if (n == "brc_world_add_polygon") {
-    const bool p = r.array(a);
-    const std::int32_t nv = r.i32(), mat = r.i32();
-    if (!p || a.size() != 2 * static_cast<std::size_t>(nv)) throw FileError("journal: " + n + ": bad vertex array");
-    s = brc_world_add_polygon(h, a.data(), nv, mat, &id);
-  } else if (n == "brc_world_add_base_particle") {
-    const bool p = r.array(a);
-    const std::int32_t nv = r.i32();
-    if (!p || a.size() != 2 * static_cast<std::size_t>(nv)) throw FileError("journal: " + n + ": bad vertex array");
-    brc_base_particle_def d;
-    read_base_def(r, d);
-    s = brc_world_add_base_particle(h, a.data(), nv, &d, &first, &count);
-  } else if (n == "brc_world_add_base_particle_parts") {
-    const bool p = r.array(a), q = r.array(ia);
-    const std::int32_t parts = r.i32();
-    if (!p || !q || ia.size() != static_cast<std::size_t>(parts) + 1 || ia.back() < 0 ||
-        a.size() != 2 * static_cast<std::size_t>(ia.back()))
-      throw FileError("journal: " + n + ": bad part arrays");
-    brc_base_particle_def d;
-    read_base_def(r, d);
-    s = brc_world_add_base_particle_parts(h, a.data(), ia.data(), parts, &d, &first, &count);
-  } else if (n == "brc_world_add_bond") {
-    const std::int32_t i = r.i32(), j = r.i32();
-    const double x0 = r.f64(), y0 = r.f64(), x1 = r.f64(), y1 = r.f64(), kn = r.f64(), ks = r.f64();
-    const std::int32_t st = r.i32();
-    s = brc_world_add_bond(h, i, j, x0, y0, x1, y1, kn, ks, st, &id);
-  } else if (n == "brc_world_add_box_walls") {
-    const double x0 = r.f64(), y0 = r.f64(), x1 = r.f64(), y1 = r.f64();
-    const std::int32_t mat = r.i32();
-    s = brc_world_add_box_walls(h, x0, y0, x1, y1, mat, &id);
-  } else if (n == "brc_world_set_wall") {
-    const std::int32_t wall = r.i32(), mode = r.i32();
-    const double v = r.f64(), t = r.f64();
-    s = brc_world_set_wall(h, wall, mode, v, t);
-  } else if (n == "brc_world_set_wall_servo") {
-    const std::int32_t wall = r.i32();
-    const double al = r.f64(), ms = r.f64(), mu = r.f64();
-    s = brc_world_set_wall_servo(h, wall, al, ms, mu);
-  } else if (n == "brc_world_set_config") {
-    brc_config cfg;
-    brc_world_get_config(h, &cfg);
-    cfg.dt = r.f64();
-    cfg.damp_t = r.f64();
-    cfg.damp_r = r.f64();
-    cfg.gravity_x = r.f64();
-    cfg.gravity_y = r.f64();
-    cfg.skin = r.f64();
-    cfg.dt_safety = r.f64();
-    cfg.contact_law = r.i32();
-    cfg.threads = r.i32();
-    cfg.simd = r.i32();
-    s = brc_world_set_config(h, &cfg);
-  } else if (n == "brc_world_set_positions" || n == "brc_world_set_velocities") {
-    first = r.i32();
-    count = r.i32();
-    const bool pa = r.array(a), pb = r.array(b), pe = r.array(e);
-    for (const auto* v : {&a, &b, &e})
-      if (!v->empty() && v->size() != static_cast<std::size_t>(count)) throw FileError("journal: " + n + ": bad array");
-    s = n == "brc_world_set_positions"
-            ? brc_world_set_positions(h, first, count, opt(a, pa), opt(b, pb), opt(e, pe))
-            : brc_world_set_velocities(h, first, count, opt(a, pa), opt(b, pb), opt(e, pe));
-  } else if (n == "brc_world_load_checkpoint_buffer") {
-    if (!r.array(bytes)) throw FileError("journal: " + n + ": no image");
-    s = brc_world_load_checkpoint_buffer(h, bytes.data(), static_cast<std::int64_t>(bytes.size()));
-  } else {
-    throw FileError("journal: unknown call \"" + n + "\" (written by a newer library?)");
-  }
-  if (!r.done()) throw FileError("journal: call " + n + " has trailing bytes");
-  if (s != BRC_OK) throw std::invalid_argument("replaying " + n + " failed: " + brc_last_error_message());
+  (void)registered;
+  apply_call(w, chunk);
 }
 
 }  // namespace breccia::capi

@@ -236,7 +236,7 @@ brc_status brc_world_run_stage(brc_world* world, int64_t max_steps, int64_t* out
     std::int64_t n = 0;
     refuse_if_failed(h, "step");
     step_or_mark_failed(h, [&] {
-      if (h->shear || t.state().stage == Stage::compaction) n = t.run_stage(max_steps);
+      if (h->shear || t.state().stage == Stage::compaction) n = step_recorded(h, max_steps, true);
     });
     if (out_steps) *out_steps = n;
   });

@@ -44,9 +44,6 @@ brc_status brc_record_start(brc_world* world, const char* path, const brc_record
                                      std::to_string(def->hash_every) + ", " + std::to_string(def->checkpoint_every) +
                                      ")");
     if (h->recorder) fail(BRC_STATE_ERROR, "the world is already recording to " + h->recorder_path());
-    if (h->is_protocol())
-      fail(BRC_STATE_ERROR, "a protocol world's steps are driven by its controllers, which a record cannot "
-                            "replay yet; record protocol runs with `breccia run --record`");
     refuse_if_failed(h, "start a record");
     start_record(h, path, def->hash_every, def->checkpoint_every);
   });

@@ -57,3 +57,9 @@ add_executable(capi_fuzz_corpus ${CMAKE_SOURCE_DIR}/fuzz/fuzz_capi.cpp ${CMAKE_S
 target_link_libraries(capi_fuzz_corpus PRIVATE breccia)
 file(GLOB BRECCIA_CAPI_CORPUS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/corpus/capi/*)
 add_test(NAME capi_fuzz_corpus COMMAND capi_fuzz_corpus ${BRECCIA_CAPI_CORPUS} WORKING_DIRECTORY ${BRECCIA_CAPI_TEST_DIR})
+# Records written through the CLI replay through the C API and back.
+if(TARGET test_journal_cross)
+  target_link_libraries(test_journal_cross PRIVATE breccia)
+  target_compile_definitions(test_journal_cross PRIVATE BRECCIA_CLI="$<TARGET_FILE:breccia_cli>")
+  add_dependencies(test_journal_cross breccia_cli)
+endif()

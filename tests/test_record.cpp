@@ -11,7 +11,12 @@
 #include <vector>
 #include <xxhash.h>
 
+#include <cereal/archives/portable_binary.hpp>
+#include <sstream>
+
+#include "io/call_registry.hpp"
 #include "io/calls.hpp"
+#include "io/protocol_calls.hpp"
 #include "io/record.hpp"
 #include "io/replay.hpp"
 #include "io/sample_world.hpp"
@@ -318,4 +323,55 @@ TEST_CASE("record headers: wrong magic, future version, foreign endianness") {
   expect_error(b, "big-endian");
   // A checkpoint is not a record (and says so).
   expect_error(encode_checkpoint(make_sample_world({.polygons = 2})), "checkpoint");
+}
+
+TEST_CASE("journalled call arguments are little-endian bytes, and version 1 protocol_state still applies") {
+  // The codec's bytes, whatever the host: least significant byte first.
+  std::vector<std::int32_t> ids{1, -2};
+  const std::string a = CallArgs().i32(0x01020304).f64(1.0).array(ids.data(), 2).array(static_cast<const double*>(nullptr), 0).str();
+  const std::vector<std::uint8_t> want{4, 3, 2, 1, 0, 0, 0, 0, 0, 0, 0xf0, 0x3f, 1, 2, 0, 0, 0, 0, 0, 0, 0,
+                                       1, 0, 0, 0, 0xfe, 0xff, 0xff, 0xff, 0};
+  CHECK(std::vector<std::uint8_t>(a.begin(), a.end()) == want);
+  CallArgsReader r("test", a);
+  CHECK(r.i32("i") == 0x01020304);
+  CHECK(r.f64("f") == 1.0);
+  std::vector<std::int32_t> back;
+  CHECK(r.array(back, "ids"));
+  CHECK(back == ids);
+  std::vector<double> none{7.0};
+  CHECK_FALSE(r.array(none, "absent"));
+  CHECK(none.empty());
+  r.done();
+  CHECK_THROWS_WITH_AS(CallArgsReader("test", a.substr(0, 6)).i64("x"), doctest::Contains("call \"test\""), FileError);
+
+  // Every registered call checks its arguments against its typed list.
+  const CallSpec* sw = find_call("set_wall");
+  REQUIRE(sw != nullptr);
+  CHECK_NOTHROW(check_call_args(*sw, encode_set_wall_args({1, WallMode::stress, 2.0})));
+  CHECK_THROWS_WITH_AS(check_call_args(*sw, encode_set_wall_args({1, WallMode::stress, 2.0}) + "x"),
+                       doctest::Contains("unexpected bytes"), FileError);
+
+  // A version 1 record's protocol_state: cereal's portable-binary image.
+  World w = make_sample_world({.polygons = 3});
+  REQUIRE(!w.walls.empty());
+  std::ostringstream os(std::ios::binary);
+  {
+    cereal::PortableBinaryOutputArchive ar(os);
+    std::uint32_t nw = static_cast<std::uint32_t>(w.walls.size()), nm = static_cast<std::uint32_t>(w.materials.size());
+    ar(nw, nm);
+    for (Wall q : w.walls) {
+      q.velocity = 0.125;
+      std::uint8_t mode = static_cast<std::uint8_t>(q.mode);
+      ar(q.normal.x, q.normal.y, q.offset, q.velocity, mode, q.target_stress, q.servo_alpha, q.max_speed, q.span_a,
+         q.span_b, q.length, q.material, q.mu, q.force_n, q.force_t, q.contacts, q.stress);
+    }
+    for (Material m : w.materials) ar(m.density, m.kn, m.ks, m.mu);
+  }
+  CallChunk v1{w.step, "protocol_state", os.str(), 1};
+  apply_call(w, v1);
+  for (const Wall& q : w.walls) CHECK(q.velocity == 0.125);
+  // The same call in this version's codec round-trips.
+  World u = make_sample_world({.polygons = 3});
+  apply_call(u, CallChunk{u.step, "protocol_state", encode_protocol_state(w)});
+  for (const Wall& q : u.walls) CHECK(q.velocity == 0.125);
 }

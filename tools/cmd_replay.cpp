@@ -8,19 +8,14 @@
 #include <string>
 
 #include "commands.hpp"
-#include "io/protocol_calls.hpp"
+#include "io/call_registry.hpp"
 #include "io/replay.hpp"
 
 namespace breccia::cli {
-namespace {
 
-/// The calls the CLI knows how to re-execute: the built-ins of io/calls.hpp.
-/// Layers that journal their own calls (the protocol) extend this.
-// Built-in calls and the biaxial protocol's stage changes.
-void apply_call(World& w, const CallChunk& c) { apply_protocol_call(w, c); }
-
-}  // namespace
-
+// Calls are applied through the one registry of journalled calls
+// (io/call_registry.hpp): the core's, the protocol's and, since the CLI links
+// the C API's objects, the C API's, so records written through either replay.
 void add_replay(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("replay", "re-execute a run record and verify every recorded hash");
   struct Opts {

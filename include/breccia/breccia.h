@@ -666,7 +666,9 @@ BRC_API brc_status brc_record_def_default(brc_record_def* def);
 /// call that caused it with BRC_FILE_ERROR and stops the record.
 /// BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT (NULL path or def,
 /// uninitialised def, negative intervals); BRC_STATE_ERROR (already
-/// recording, or a protocol world: record those with the CLI); BRC_FILE_ERROR.
+/// recording, or the world failed); BRC_FILE_ERROR. A protocol world is
+/// recorded with what its test changes outside the step (stage changes, the
+/// flexible boundary), so its record replays like the CLI's `--record`.
 BRC_API brc_status brc_record_start(brc_world* world, const char* path, const brc_record_def* def);
 
 /// Ends the world's run record: writes the end chunk, syncs and closes the

@@ -12,24 +12,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "state/boundary_loads.hpp"
 #include "step/world.hpp"
 
 namespace breccia {
-
-struct FlexibleBoundary {
-  // Persistent (checkpointed) state.
-  int sectors = 0;                  ///< angular sectors used to find the perimeter
-  std::vector<std::int32_t> vertex; ///< the outermost vertex (global id) that selected each body
-  std::vector<std::int32_t> body;   ///< perimeter bodies, counter-clockwise by centroid angle
-  double sxx = 0.0, syy = 0.0;      ///< target boundary stress, Pa, compression +
-  // Geometry of the boundary polygon at the last apply (derived, m, m^2).
-  double area = 0.0;
-  /// Effective extent 4 sqrt(I/A) from the second moments about the centroid
-  /// (the axes of an ellipse of the same moments), m.
-  double width = 0.0, height = 0.0;
-  Vec2 centroid;
-  double sxx_applied = 0.0, syy_applied = 0.0;  ///< boundary stress from the applied forces, Pa
-};
 
 /// The assembly's extent from the second moments of its solid area about the
 /// area centroid (every body's own moment included): the axes of the ellipse

@@ -3,45 +3,48 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "boundary/advance.hpp"
 #include "io/file_io.hpp"
 
 namespace breccia {
 
 namespace {
-std::span<const std::uint8_t> as_bytes(std::string_view s) {
-  return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
-}
-}  // namespace
 
-std::string encode_step_args(std::int64_t n) {
-  ByteWriter w;
-  w.i64(n);
-  return std::string(w.bytes.begin(), w.bytes.end());
-}
-
-std::int64_t decode_step_args(std::string_view args) {
-  ByteReader r(as_bytes(args));
+std::int64_t read_step(CallArgsReader& r) {
   const std::int64_t n = r.i64("step count");
-  if (r.remaining() != 0 || n < 0) throw FileError("malformed \"step\" call arguments");
+  if (n < 0) throw FileError("malformed \"step\" call arguments: negative count " + std::to_string(n));
   return n;
 }
 
-std::string encode_set_wall_args(const SetWallArgs& a) {
-  ByteWriter w;
-  w.i32(a.wall);
-  w.u8(static_cast<std::uint8_t>(a.mode));
-  w.f64(a.value);
-  return std::string(w.bytes.begin(), w.bytes.end());
-}
-
-SetWallArgs decode_set_wall_args(std::string_view args) {
-  ByteReader r(as_bytes(args));
+SetWallArgs read_set_wall(CallArgsReader& r) {
   SetWallArgs a;
   a.wall = r.i32("wall index");
   const std::uint8_t mode = r.u8("wall mode");
   a.value = r.f64("wall value");
-  if (r.remaining() != 0 || mode > 1) throw FileError("malformed \"set_wall\" call arguments");
+  if (mode > 1) throw FileError("malformed \"set_wall\" call arguments: wall mode " + std::to_string(mode));
   a.mode = static_cast<WallMode>(mode);
+  return a;
+}
+
+}  // namespace
+
+std::string encode_step_args(std::int64_t n) { return CallArgs().i64(n).str(); }
+
+std::int64_t decode_step_args(std::string_view args) {
+  CallArgsReader r(kCallStep, args);
+  const std::int64_t n = read_step(r);
+  r.done();
+  return n;
+}
+
+std::string encode_set_wall_args(const SetWallArgs& a) {
+  return CallArgs().i32(a.wall).u8(static_cast<std::uint8_t>(a.mode)).f64(a.value).str();
+}
+
+SetWallArgs decode_set_wall_args(std::string_view args) {
+  CallArgsReader r(kCallSetWall, args);
+  const SetWallArgs a = read_set_wall(r);
+  r.done();
   return a;
 }
 
@@ -58,15 +61,16 @@ void set_wall(World& w, const SetWallArgs& a) {
     q.target_stress = a.value;
 }
 
-void apply_builtin_call(World& w, const CallChunk& call) {
-  if (call.name == kCallSetWall) {
-    set_wall(w, decode_set_wall_args(call.args));
-  } else if (call.name == kCallStep) {
-    step_world(w, decode_step_args(call.args));
-  } else {
-    throw std::invalid_argument("unknown call \"" + call.name + "\" at step " + std::to_string(call.step) +
-                                " (not a built-in; pass an apply callback that handles it)");
-  }
+std::vector<CallSpec> builtin_calls() {
+  std::vector<CallSpec> v;
+  v.push_back({std::string(kCallStep), {{ArgType::i64, "step count"}},
+               [](World& w, CallArgsReader& r, const CallChunk&) { advance(w, read_step(r)); }});
+  v.push_back({std::string(kCallSetWall),
+               {{ArgType::i32, "wall index"}, {ArgType::u8, "wall mode"}, {ArgType::f64, "wall value"}},
+               [](World& w, CallArgsReader& r, const CallChunk&) { set_wall(w, read_set_wall(r)); }});
+  return v;
 }
+
+void apply_builtin_call(World& w, const CallChunk& call) { apply_call(w, call); }
 
 }  // namespace breccia

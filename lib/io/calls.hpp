@@ -1,19 +1,20 @@
 // The built-in journalled calls: the state-changing calls that the step driver
-// itself records in a run record, and that the default replay understands.
+// itself records in a run record (arguments in io/call_args.hpp's codec).
 //
-//   name        args (little-endian)                         effect
+//   name        args                                        effect
 //   "step"      i64 n                                       the driver advanced n steps
 //   "set_wall"  i32 wall, u8 mode (0 velocity, 1 stress),   wall.mode = mode; velocity (m/s) or
 //               f64 value                                   target_stress (Pa, compression +) = value
 //
-// Other layers journal their own calls with their own names (e.g. the
-// protocol's) and pass an apply callback to replay_record that handles them,
-// delegating the built-ins to apply_builtin_call.
+// They are entries of the one registry (io/call_registry.hpp), beside the
+// protocol's and the C API's.
 #pragma once
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "io/call_registry.hpp"
 #include "io/record.hpp"
 #include "step/world.hpp"
 
@@ -39,8 +40,10 @@ SetWallArgs decode_set_wall_args(std::string_view args);
 /// unchanged) for a wall index out of range or a non-finite value.
 void set_wall(World& w, const SetWallArgs& a);
 
-/// Applies a built-in call: "set_wall" as above, "step" as step_world(w, n).
-/// Throws std::invalid_argument naming the call for any other name.
+/// The registry entries of "step" and "set_wall".
+std::vector<CallSpec> builtin_calls();
+
+/// Applies any registered call (apply_call); kept for callers that name the built-ins.
 void apply_builtin_call(World& w, const CallChunk& call);
 
 }  // namespace breccia

@@ -257,10 +257,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   };
   std::unique_ptr<RecordWriter> rec;
   if (!record_path.empty()) {
-    if (s.boundary.kind == BoundaryKind::flexible)
-      throw std::invalid_argument("--record: a run record needs boundary.kind = \"walls\" (the flexible "
-                                  "boundary changes its loads every step, which the record does not journal)");
     rec = std::make_unique<RecordWriter>(record_path, w, kRecordHashEvery, record_checkpoint_every, blob());
+    journal_protocol_start(*rec, w);
   }
   while (test.state().stage != Stage::done) {
     const Stage st = test.state().stage;
@@ -322,11 +320,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0) save_point(dir + "/checkpoint.brc");
     if (ctl.dump_every > 0 && w.step % ctl.dump_every == 0) dump_vtk(w, dir, spec.name, s.step.dt);
     test.step();
-    if (rec) {
-      // A stage change edits walls and friction outside the step: journal it.
-      if (test.state().stage != st) rec->record_call(w.step, kCallProtocolState, encode_protocol_state(w));
-      rec->after_step(w, {});
-    }
+    if (rec) journal_protocol_step(*rec, w, test.state().stage != st);
     if (st == Stage::compaction && test.state().stage != Stage::compaction) {
       tk.compaction_steps = w.step;
       tk.compaction_converged = test.state().compaction_converged;

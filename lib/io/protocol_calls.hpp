@@ -1,25 +1,50 @@
-// The protocol's journalled calls: what a biaxial test changes outside the
-// time step (wall modes and speeds, friction at a stage change) is recorded as
-// one "protocol_state" call, so a run record of a test replays with step_world
-// alone (docs/file-formats.md).
+// The protocol's journalled calls (entries of io/call_registry.hpp): what a
+// biaxial test changes outside the recorded step, so that a run record of a
+// test replays with advance() alone (docs/file-formats.md).
+//   "protocol_state"  walls and materials after a stage change (wall modes
+//                     and speeds, the platens of a flexible test, friction)
+//   "boundary"        World::boundary: the flexible boundary's perimeter,
+//                     stresses and schedule, at the start of a record, at a
+//                     stage change and after every embedded checkpoint (so a
+//                     replay from any checkpoint has it)
 #pragma once
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "io/call_registry.hpp"
 #include "io/record.hpp"
 #include "step/world.hpp"
 
 namespace breccia {
 
 inline constexpr std::string_view kCallProtocolState = "protocol_state";
+inline constexpr std::string_view kCallBoundary = "boundary";
 
 /// Walls and materials of `w`, as the call's arguments.
 std::string encode_protocol_state(const World& w);
-/// Sets walls and materials from the arguments; throws FileError when they do
-/// not fit the world (wall material out of range, wrong counts), leaving it unchanged.
-void apply_protocol_state(World& w, std::string_view args);
+/// Sets walls and materials from the arguments (`format_version`: of the
+/// record; version 1 wrote them as a cereal portable-binary image); throws
+/// FileError when they do not fit the world (wall material out of range,
+/// wrong counts), leaving it unchanged.
+void apply_protocol_state(World& w, std::string_view args, std::uint32_t format_version = kRecordFormatVersion);
 
-/// Handles protocol_state and every built-in call (io/calls.hpp).
+std::string encode_boundary(const BoundaryLoads& b);
+/// Sets w.boundary; throws FileError (world unchanged) for a perimeter entry
+/// out of range or a bad schedule.
+void apply_boundary(World& w, std::string_view args);
+
+/// The registry entries of "protocol_state" and "boundary".
+std::vector<CallSpec> protocol_calls();
+
+/// Handles every registered call (apply_call).
 void apply_protocol_call(World& w, const CallChunk& call);
+
+/// Journals a protocol world's record around one step: at the record's
+/// start (`started`), the boundary; after a step, the walls and materials
+/// when the stage changed, then the writer's hash and checkpoint chunks, then
+/// the boundary when the stage changed or a checkpoint was written.
+void journal_protocol_start(RecordWriter& rec, const World& w);
+void journal_protocol_step(RecordWriter& rec, const World& w, bool stage_changed, std::string_view protocol_blob = {});
 
 }  // namespace breccia

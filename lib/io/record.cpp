@@ -144,6 +144,7 @@ void RecordWriter::write_chunk(ChunkType type, std::int64_t step, std::span<cons
   offset_ += h.bytes.size() + payload.size();
   last_chunk_step_ = step;
   ++chunks_;
+  if (type == ChunkType::checkpoint) ++checkpoints_;
 }
 
 void RecordWriter::record_call(std::string_view name, std::string_view args) { record_call(step_, name, args); }
@@ -301,6 +302,7 @@ CallChunk RecordReader::call(const ChunkRef& c) const {
   ByteReader r(payload(c), c.payload_offset);
   CallChunk out;
   out.step = c.step;
+  out.format_version = header_.format_version;
   try {
     const std::uint16_t n = r.u16("call name length");
     if (n == 0 || n > kMaxCallNameBytes) throw FileError("bad call name length " + std::to_string(n), r.offset() - 2);

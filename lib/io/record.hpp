@@ -19,7 +19,9 @@
 
 namespace breccia {
 
-inline constexpr std::uint32_t kRecordFormatVersion = 1;
+/// Version 2: every call's arguments in io/call_args.hpp's codec (version 1
+/// records are still read: only "protocol_state" was encoded differently).
+inline constexpr std::uint32_t kRecordFormatVersion = 2;
 inline constexpr std::size_t kRecordHeaderSize = 80;
 inline constexpr std::size_t kChunkHeaderSize = 32;
 inline constexpr std::size_t kMaxCallNameBytes = 255;
@@ -48,7 +50,8 @@ struct ChunkRef {
 struct CallChunk {
   std::int64_t step = 0;
   std::string name;  ///< 1..255 printable ASCII bytes
-  std::string args;  ///< serialised arguments (format owned by the caller; io/calls.hpp for the built-ins)
+  std::string args;  ///< serialised arguments (io/call_args.hpp; io/call_registry.hpp lists the calls)
+  std::uint32_t format_version = kRecordFormatVersion;  ///< of the record it came from
 };
 
 struct HashChunk {
@@ -95,6 +98,8 @@ class RecordWriter {
   std::int64_t step() const { return step_; }
   const std::string& path() const { return path_; }
   std::int64_t chunks_written() const { return chunks_; }
+  /// Checkpoint chunks written so far (the initial one included).
+  std::int64_t checkpoints_written() const { return checkpoints_; }
 
  private:
   void write_chunk(ChunkType type, std::int64_t step, std::span<const std::uint8_t> payload, bool sync);
@@ -104,6 +109,7 @@ class RecordWriter {
   std::int64_t step_ = 0, last_hash_ = 0, last_ckpt_ = 0;
   std::int64_t last_chunk_step_ = 0;
   std::int64_t chunks_ = 0;
+  std::int64_t checkpoints_ = 0;
   std::uint64_t offset_ = 0;
 };
 

@@ -5,6 +5,8 @@
 #include <exception>
 #include <limits>
 
+#include "boundary/advance.hpp"
+#include "io/calls.hpp"
 #include "io/checkpoint.hpp"
 #include "io/diff.hpp"
 #include "io/state_hash.hpp"
@@ -156,7 +158,7 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
       if (beyond && c.type != ChunkType::call) throw past_horizon(c.step, chunk_type_name(c.type));
       if (c.type == ChunkType::hash) last_hash = c.step;
       if (c.type == ChunkType::checkpoint) last_ckpt = c.step;
-      if (!beyond) step_world(w, c.step - w.step);
+      if (!beyond) advance(w, c.step - w.step);
       if (c.type == ChunkType::call) {
         const CallChunk call = rec.call(c);
         if (call.name == kCallStep) {

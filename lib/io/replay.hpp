@@ -1,6 +1,6 @@
 // Replay of a run record: re-executes from the initial (or K-th embedded)
 // checkpoint, applying the journalled calls at their steps and stepping with
-// step_world between chunks, and verifies every recorded hash and checkpoint.
+// advance (the recorded step: boundary stage + step_world) between chunks, and verifies every recorded hash and checkpoint.
 // On a mismatch it reports the first divergent step, the first array whose
 // hash differs and, from a recorded checkpoint, the first differing index.
 #pragma once
@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "io/calls.hpp"
+#include "io/call_registry.hpp"
 #include "io/record.hpp"
 #include "step/world.hpp"
 
@@ -58,10 +58,10 @@ struct ReplayResult {
 };
 
 ReplayResult replay_record(const RecordReader& record, int from_checkpoint = 0,
-                           const ApplyCall& apply_call = apply_builtin_call, const ReplayStart& on_start = {});
+                           const ApplyCall& apply = apply_call, const ReplayStart& on_start = {});
 
 /// Reads `path` (FileError if its header is unreadable) and replays it.
 ReplayResult replay_record(const std::string& path, int from_checkpoint = 0,
-                           const ApplyCall& apply_call = apply_builtin_call, const ReplayStart& on_start = {});
+                           const ApplyCall& apply = apply_call, const ReplayStart& on_start = {});
 
 }  // namespace breccia

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "boundary/advance.hpp"
 #include "protocol/assembly.hpp"
 #include "step/critical_dt.hpp"
 #include "step/walls.hpp"
@@ -66,6 +67,26 @@ BiaxialTest::BiaxialTest(const BiaxialSpec& spec, World world, const BiaxialStat
   if (spec_.boundary.kind == BoundaryKind::walls && world_.walls.size() < 4)
     throw std::invalid_argument("biaxial state: a walls test needs its four walls");
   if (world_.materials.empty()) throw std::invalid_argument("biaxial state: no material");
+  if (spec_.boundary.kind == BoundaryKind::flexible) {
+    world_.boundary.flex = state_.flex;
+    schedule_boundary();
+  }
+}
+
+// The stage's boundary schedule (boundary/advance.cpp applies it before each
+// step): re-detection every 50 steps in compaction, 200 in shear unless the
+// spec says; in compaction the confining stress ramps over the first
+// min_steps (at least 2000) steps.
+void BiaxialTest::schedule_boundary() {
+  BoundaryLoads& b = world_.boundary;
+  b.active = true;
+  b.stage_start = world_.step - state_.stage_steps;
+  b.redetect_every = spec_.boundary.redetect_every > 0 ? spec_.boundary.redetect_every
+                     : state_.stage == Stage::compaction ? 50 : 200;
+  b.target = spec_.compaction.sigma3;
+  b.ramp_steps = state_.stage == Stage::compaction
+                     ? static_cast<double>(std::max<std::int64_t>(2000, spec_.compaction.min_steps))
+                     : 0.0;
 }
 
 void BiaxialTest::begin_compaction() {
@@ -80,9 +101,12 @@ void BiaxialTest::begin_compaction() {
       q.target_stress = s3;
     }
   } else {
-    state_.flex.sectors = spec_.boundary.perimeter_sectors;
-    state_.flex.sxx = state_.flex.syy = s3;
-    detect_perimeter(state_.flex, world_);
+    FlexibleBoundary& f = world_.boundary.flex;
+    f.sectors = spec_.boundary.perimeter_sectors;
+    f.sxx = f.syy = s3;
+    detect_perimeter(f, world_);
+    schedule_boundary();
+    state_.flex = f;
   }
 }
 
@@ -117,7 +141,9 @@ void BiaxialTest::begin_shear() {
       q.length = g.width;
       world_.walls.push_back(q);
     }
-    state_.flex.syy = 0.0;
+    world_.boundary.flex.syy = 0.0;
+    schedule_boundary();
+    state_.flex = world_.boundary.flex;
     state_.h0 = y1 - y0;
   }
   // Platens close at a constant speed: engineering strain rate = rate.
@@ -161,22 +187,22 @@ SampleGeometry BiaxialTest::geometry() const {
     g.syy_boundary = 0.5 * (wl[kBottom].stress + wl[kTop].stress);
   } else {
     const AssemblyExtent e = assembly_extent(world_);
-    FlexibleBoundary f = state_.flex;
+    FlexibleBoundary f = world_.boundary.flex;
     boundary_geometry(f, world_);
     g.stress_area = f.area;
     g.width = e.width;
     g.height = e.height;
     g.area = e.area;
     // The stress the boundary applies (its forces are sigma . n l exactly).
-    g.sxx_boundary = state_.flex.sxx;
-    g.syy_boundary = state_.flex.syy;
+    g.sxx_boundary = world_.boundary.flex.sxx;
+    g.syy_boundary = world_.boundary.flex.syy;
     if (state_.stage != Stage::compaction) {
       // Under the platens: the axial stress from the internal stress tensor,
       // scaled so that its lateral part is the applied sigma3 (the ratio does
       // not depend on the area the tensor is averaged over).
       // Only the stress tensor: a full sample (fragments, fabric) is not needed.
       const Tensor2 t = internal_stress(world_, g.stress_area > 0.0 ? g.stress_area : g.area);
-      g.syy_boundary = t.xx > 0.0 ? state_.flex.sxx * t.yy / t.xx : 0.0;
+      g.syy_boundary = t.xx > 0.0 ? world_.boundary.flex.sxx * t.yy / t.xx : 0.0;
     }
   }
   if (state_.stage != Stage::compaction && state_.h0 > 0.0) {
@@ -201,32 +227,16 @@ bool BiaxialTest::compaction_done() {
   }
   // Flexible: the applied stress is sigma3 once the ramp is over, so balance
   // is the criterion.
-  state_.compaction_converged = std::fabs(state_.flex.sxx - s3) <= c.tolerance * s3;
+  state_.compaction_converged = std::fabs(world_.boundary.flex.sxx - s3) <= c.tolerance * s3;
   return state_.compaction_converged;
-}
-
-void BiaxialTest::control_before_step() {
-  if (spec_.boundary.kind != BoundaryKind::flexible) return;
-  FlexibleBoundary& f = state_.flex;
-  const std::int64_t every = spec_.boundary.redetect_every > 0 ? spec_.boundary.redetect_every
-                              : state_.stage == Stage::compaction ? 50 : 200;
-  if (state_.stage_steps % every == 0) detect_perimeter(f, world_);
-  if (state_.stage == Stage::compaction) {
-    // Ramp the confining stress over the first min_steps: a loose assembly
-    // under the full stress would drive its perimeter grains into the gaps at
-    // the terminal speed sigma3 / (rho d c_t), tens of m/s.
-    const double ramp = static_cast<double>(std::max<std::int64_t>(2000, spec_.compaction.min_steps));
-    const double s3 = spec_.compaction.sigma3 * std::min(1.0, static_cast<double>(state_.stage_steps + 1) / ramp);
-    f.sxx = f.syy = s3;
-  }
-  apply_boundary_loads(f, world_);
 }
 
 void BiaxialTest::step() {
   if (state_.stage == Stage::done) return;
-  control_before_step();
-  step_world(world_);
+  // The boundary's loads are a stage of the recorded step (schedule_boundary).
+  advance(world_);
   ++state_.stage_steps;
+  if (world_.boundary.active) state_.flex = world_.boundary.flex;
   if (state_.stage == Stage::compaction) {
     if (compaction_done()) begin_shear();
   } else if (state_.stage == Stage::shear) {

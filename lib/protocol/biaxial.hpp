@@ -23,7 +23,9 @@ struct BiaxialState {
   // Reference geometry at the start of shearing.
   double h0 = 0.0, w0 = 0.0, a0 = 0.0;  ///< m, m, m^2
   double t0 = 0.0;                      ///< s
-  // Flexible boundary (lateral stress; platens load axially in shear).
+  // Flexible boundary (lateral stress; platens load axially in shear): a copy
+  // of the world's (World::boundary.flex, which the recorded step updates),
+  // kept in step by BiaxialTest for the protocol blob.
   FlexibleBoundary flex;
   double unbalanced = 1.0;              ///< last mean |F| / mean contact force
   bool compaction_converged = false;    ///< false if compaction stopped at max_steps
@@ -58,7 +60,7 @@ class BiaxialTest {
   void begin_compaction();
   void begin_shear();
   bool compaction_done();
-  void control_before_step();
+  void schedule_boundary();
   std::vector<Wall*> platens();
   double platen_gap() const;
 

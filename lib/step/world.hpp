@@ -7,6 +7,7 @@
 #include "collide/broadphase.hpp"
 #include "geom/rng.hpp"
 #include "state/bodies.hpp"
+#include "state/boundary_loads.hpp"
 #include "state/bonds.hpp"
 #include "state/contacts.hpp"
 #include "state/material.hpp"
@@ -62,6 +63,9 @@ struct World {
   Rng rng;
   std::int64_t step = 0;
   double time = 0.0;  ///< s
+  /// The flexible boundary, applied by advance() (boundary/advance.hpp)
+  /// before each step_world; inactive unless a protocol sets it.
+  BoundaryLoads boundary;
 
   // Derived caches.
   BroadPhase broad;
