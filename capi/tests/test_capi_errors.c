@@ -864,7 +864,10 @@ static void test_protocol(const char* scenario_path) {
     brc_base_particle_def b;
     int32_t id2;
     EXPECT(BRC_OK, brc_record_def_default(&rd));
+    /* a protocol world is recorded like the CLI's --record */
+    EXPECT(BRC_OK, brc_record_start(t, "protocol.brr", &rd));
     EXPECT(BRC_STATE_ERROR, brc_record_start(t, "protocol.brr", &rd));
+    EXPECT(BRC_OK, brc_record_stop(t));
     EXPECT(BRC_OK, brc_base_particle_def_default(&b));
     EXPECT(BRC_STATE_ERROR, brc_world_add_polygon(t, kSquare, 4, 0, &id2));
     EXPECT(BRC_STATE_ERROR, brc_world_add_base_particle(t, kSquare, 4, &b, &id2, NULL));

@@ -221,8 +221,14 @@ class Protocol(unittest.TestCase):
             for name, cell in zip(header, row):
                 self.assertAlmostEqual(float(cell), float(s[name]), delta=1e-5 * abs(float(cell)) + 1e-300,
                                        msg=name)
-            with self.assertRaises(breccia.StateError):
-                t.record_start("x.brr")
+            # A protocol world is recorded like the CLI's --record.
+            with tempfile.TemporaryDirectory() as d:
+                t.record_start(os.path.join(d, "x.brr"))
+                self.assertTrue(t.recording)
+                with self.assertRaises(breccia.StateError):
+                    t.record_start(os.path.join(d, "y.brr"))  # already recording
+                t.record_stop()
+                self.assertFalse(t.recording)
 
     def test_paper(self):
         with breccia.Scenario.paper(quick=True) as sc:
