@@ -26,8 +26,8 @@ void install(brc_world* h, LoadedCheckpoint&& lc, const std::vector<std::uint8_t
     fail(BRC_STATE_ERROR, "cannot load a checkpoint of step " + std::to_string(lc.world.step) +
                               " while recording at step " + std::to_string(h->world().step) +
                               " (a record only goes forward; stop it first)");
-  if (h->recorder && !lc.protocol_blob.empty())
-    fail(BRC_STATE_ERROR, "cannot load a protocol checkpoint while recording (records hold low-level worlds)");
+  // A protocol checkpoint may be loaded while recording: its replay makes the
+  // same protocol world, whose boundary (World::boundary) the test sets up.
   install_world(h, std::move(lc.world), lc.protocol_blob);
   journal(h, Call("brc_world_load_checkpoint_buffer").array(image.data(), static_cast<std::int64_t>(image.size())),
           true);

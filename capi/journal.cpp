@@ -131,7 +131,7 @@ class LentHandle {
   }
   ~LentHandle() {
     registry_remove(&h_);
-    w_ = std::move(h_.w);
+    w_ = std::move(h_.world());  // a loaded protocol checkpoint made it a protocol world
   }
   LentHandle(const LentHandle&) = delete;
   LentHandle& operator=(const LentHandle&) = delete;

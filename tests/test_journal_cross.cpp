@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "breccia/breccia.h"
 #include "io/record.hpp"
@@ -162,6 +163,37 @@ TEST_CASE("records written through the C API replay bit-identically through `bre
     CHECK(brc_replay(path.c_str(), 0, &res) == BRC_OK);
     CHECK(res.identical == 1);
   }
+}
+
+TEST_CASE("a recorded world that loads a protocol checkpoint replays as the protocol world it became") {
+  const std::string dir = dir_for("load_protocol");
+  brc_scenario* sc = nullptr;
+  REQUIRE(brc_scenario_load_string(flexible_scenario().c_str(), &sc) == BRC_OK);
+  World t;
+  REQUIRE(brc_world_create_test(sc, 0, 1, &t.w) == BRC_OK);
+  brc_scenario_destroy(sc);
+  REQUIRE(brc_world_step(t.w, 150) == BRC_OK);
+  int64_t size = 0;
+  REQUIRE(brc_world_save_checkpoint_buffer(t.w, nullptr, 0, &size) == BRC_OK);
+  std::vector<uint8_t> image(static_cast<std::size_t>(size));
+  REQUIRE(brc_world_save_checkpoint_buffer(t.w, image.data(), size, &size) == BRC_OK);
+
+  brc_world_def def;
+  REQUIRE(brc_world_def_default(&def) == BRC_OK);
+  World p;
+  REQUIRE(brc_world_create(&def, &p.w) == BRC_OK);
+  brc_record_def rd;
+  REQUIRE(brc_record_def_default(&rd) == BRC_OK);
+  rd.hash_every = 25;
+  const std::string path = dir + "/loaded.brr";
+  REQUIRE(brc_record_start(p.w, path.c_str(), &rd) == BRC_OK);
+  REQUIRE(brc_world_load_checkpoint_buffer(p.w, image.data(), size) == BRC_OK);  // a protocol world now
+  REQUIRE(brc_world_step(p.w, 300) == BRC_OK);
+  REQUIRE(brc_record_stop(p.w) == BRC_OK);
+  const Cli rep = cli("replay " + path);
+  INFO(rep.out);
+  CHECK(rep.status == 0);
+  CHECK(rep.out.find("bit-identical") != std::string::npos);
 }
 
 TEST_CASE("a record with a call nobody registered: both replays name it") {
