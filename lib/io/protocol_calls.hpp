@@ -40,10 +40,10 @@ std::vector<CallSpec> protocol_calls();
 /// Handles every registered call (apply_call).
 void apply_protocol_call(World& w, const CallChunk& call);
 
-/// Journals a protocol world's record around one step: at the record's
-/// start (`started`), the boundary; after a step, the walls and materials
-/// when the stage changed, then the writer's hash and checkpoint chunks, then
-/// the boundary when the stage changed or a checkpoint was written.
+/// A protocol world's record: at its start, the boundary; after each step,
+/// the walls and materials when the stage changed, then the writer's hash and
+/// checkpoint chunks (after_step), then the boundary when the stage changed or
+/// a checkpoint was written. The CLI's --record and the C API both call these.
 void journal_protocol_start(RecordWriter& rec, const World& w);
 void journal_protocol_step(RecordWriter& rec, const World& w, bool stage_changed, std::string_view protocol_blob = {});
 
