@@ -15,7 +15,7 @@ foreach(src ${BRECCIA_TESTS})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
 # Campaign-sized tests: the ASan suite leaves them out (CMakePresets.json).
-set_tests_properties(test_servo PROPERTIES LABELS end_to_end)
+set_tests_properties(test_servo test_flexible_shear PROPERTIES LABELS end_to_end)
 # Extra tests (CLI, bindings) register themselves from tests/*.cmake.
 file(GLOB BRECCIA_TEST_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(s ${BRECCIA_TEST_SCRIPTS})

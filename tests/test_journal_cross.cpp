@@ -77,9 +77,10 @@ TEST_CASE("a flexible test recorded by `breccia run --record` replays bit-identi
                       "/flex.brr");
   INFO(run.out);
   REQUIRE(run.status == 0);
-  // Recording changes nothing: the state hash of this run before the flexible
-  // boundary became a stage of the recorded step (no record was possible then).
-  CHECK(run.out.find("state_hash=d73eed82d6ab0b50") != std::string::npos);
+  // Recording changes nothing: the state hash of this run without --record
+  // (d73eed82d6ab0b50 before the flexible tests got their platens in
+  // compaction, a deliberate change of the physics: docs/validation.md).
+  CHECK(run.out.find("state_hash=9e720dedfd61aef1") != std::string::npos);
   brc_replay_result res;
   CHECK(brc_replay((dir + "/flex.brr").c_str(), 0, &res) == BRC_OK);
   INFO(res.summary << " " << brc_last_error_message());

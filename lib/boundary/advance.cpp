@@ -13,8 +13,25 @@ void boundary_stage(World& w) {
   if (k % b.redetect_every == 0) detect_perimeter(b.flex, w);
   // Ramp the confining stress: a loose assembly under the full stress would
   // drive its perimeter grains into the gaps at tens of m/s.
-  if (b.ramp_steps > 0.0) b.flex.sxx = b.flex.syy = b.target * std::min(1.0, static_cast<double>(k + 1) / b.ramp_steps);
+  // With platens (walls 0 and 1) the flexible boundary carries the lateral
+  // stress only, and the platens' stress servo ramps with it.
+  const bool platens = w.walls.size() >= 2;
+  if (b.ramp_steps > 0.0) {
+    const double s = b.target * std::min(1.0, static_cast<double>(k + 1) / b.ramp_steps);
+    b.flex.sxx = s;
+    b.flex.syy = platens ? 0.0 : s;
+    if (platens) w.walls[0].target_stress = w.walls[1].target_stress = s;
+  }
   apply_boundary_loads(b.flex, w);
+  // A platen's stress, force / length, is the sample's mean axial stress when
+  // length = (boundary polygon area) / (platen gap): in equilibrium the mean
+  // stress is (1/A) sum f (x) x over the boundary forces, F H for the platens
+  // and sxx A for the flexible loads. A fixed width would not do for a
+  // barrel-shaped sample.
+  if (platens) {
+    const double gap = -w.walls[1].offset - w.walls[0].offset;
+    if (b.flex.area > 0.0 && gap > 0.0) w.walls[0].length = w.walls[1].length = b.flex.area / gap;
+  }
 }
 
 void advance(World& w, std::int64_t n) {

@@ -106,11 +106,48 @@ void BiaxialTest::begin_compaction() {
   } else {
     FlexibleBoundary& f = world_.boundary.flex;
     f.sectors = spec_.boundary.perimeter_sectors;
-    f.sxx = f.syy = s3;
+    f.sxx = s3;
+    f.syy = 0.0;
     detect_perimeter(f, world_);
+    // Rigid frictionless platens carry the axial stress from compaction on,
+    // stress-servoed like the walls, and the flexible boundary only the
+    // lateral one (boundary/advance.cpp). A round sample that met its platens
+    // only at the start of shearing rested on a few grains, and its axial
+    // stress fell to half of sigma3 at once (docs/validation.md section 5).
+    place_platens();
+    for (Wall& q : world_.walls) {
+      q.mode = WallMode::stress;
+      q.target_stress = s3;
+      q.servo_alpha = spec_.boundary.servo_alpha;
+      q.servo_integral = spec_.boundary.servo_integral;
+      q.max_speed = spec_.boundary.max_wall_speed;
+    }
     schedule_boundary();
     state_.flex = f;
   }
+}
+
+// Two frictionless platens touching the sample's lowest and highest vertex.
+void BiaxialTest::place_platens() {
+  double y0 = 1e300, y1 = -1e300;
+  const Bodies& b = world_.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    for (std::int32_t v = b.vbegin[i]; v < b.vbegin[i] + b.vcount[i]; ++v) {
+      const double y = b.y[i] + b.qs[i] * b.local[v].x + b.qc[i] * b.local[v].y;
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    }
+  const double width = assembly_extent(world_).width;
+  world_.walls.clear();
+  for (const auto& [n, off] : {std::pair{Vec2{0.0, 1.0}, y0}, std::pair{Vec2{0.0, -1.0}, -y1}}) {
+    Wall q;
+    q.normal = n;
+    q.offset = off;
+    q.mu = spec_.boundary.wall_friction;
+    q.length = width;
+    world_.walls.push_back(q);
+  }
+  invalidate_caches(world_);
 }
 
 void BiaxialTest::begin_shear() {
@@ -123,31 +160,13 @@ void BiaxialTest::begin_shear() {
   state_.w0 = g.width;
   state_.a0 = g.area;
   if (spec_.boundary.kind == BoundaryKind::flexible) {
-    // Axial loading by two rigid frictionless platens placed on the sample's
-    // top and bottom; the flexible boundary keeps only the lateral stress
-    // (docs/model.md section 5: an axial stress servo was unstable against
-    // the sample's ~1 s relaxation under the paper's damping).
-    double y0 = 1e300, y1 = -1e300;
-    const Bodies& b = world_.bodies;
-    for (std::size_t i = 0; i < b.size(); ++i)
-      for (std::int32_t v = b.vbegin[i]; v < b.vbegin[i] + b.vcount[i]; ++v) {
-        const double y = b.y[i] + b.qs[i] * b.local[v].x + b.qc[i] * b.local[v].y;
-        y0 = std::min(y0, y);
-        y1 = std::max(y1, y);
-      }
-    world_.walls.clear();
-    for (const auto& [n, off] : {std::pair{Vec2{0.0, 1.0}, y0}, std::pair{Vec2{0.0, -1.0}, -y1}}) {
-      Wall q;
-      q.normal = n;
-      q.offset = off;
-      q.mu = spec_.boundary.wall_friction;
-      q.length = g.width;
-      world_.walls.push_back(q);
-    }
+    // The platens were placed in compaction; a checkpoint from before that
+    // change has none.
+    if (world_.walls.size() < 2) place_platens();
     world_.boundary.flex.syy = 0.0;
     schedule_boundary();
     state_.flex = world_.boundary.flex;
-    state_.h0 = y1 - y0;
+    state_.h0 = platen_gap();
   }
   // Platens close at a constant speed: engineering strain rate = rate.
   const double v = 0.5 * spec_.shear.strain_rate * state_.h0;
@@ -199,6 +218,8 @@ SampleGeometry BiaxialTest::geometry() const {
     // The stress the boundary applies (its forces are sigma . n l exactly).
     g.sxx_boundary = world_.boundary.flex.sxx;
     g.syy_boundary = world_.boundary.flex.syy;
+    if (state_.stage == Stage::compaction && world_.walls.size() >= 2)
+      g.syy_boundary = 0.5 * (world_.walls[0].stress + world_.walls[1].stress);
     if (state_.stage != Stage::compaction) {
       // Under the platens: the axial stress from the internal stress tensor,
       // scaled so that its lateral part is the applied sigma3 (the ratio does
@@ -228,10 +249,13 @@ bool BiaxialTest::compaction_done() {
     state_.compaction_converged = true;
     return true;
   }
-  // Flexible: the applied stress is sigma3 once the ramp is over, so balance
-  // is the criterion.
-  state_.compaction_converged = std::fabs(world_.boundary.flex.sxx - s3) <= c.tolerance * s3;
-  return state_.compaction_converged;
+  // Flexible: the applied lateral stress is sigma3 once the ramp is over; the
+  // platens must hold sigma3 too.
+  if (std::fabs(world_.boundary.flex.sxx - s3) > c.tolerance * s3) return false;
+  for (Wall* q : platens())
+    if (std::fabs(q->stress - s3) > c.tolerance * s3) return false;
+  state_.compaction_converged = true;
+  return true;
 }
 
 void BiaxialTest::step() {

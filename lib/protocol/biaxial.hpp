@@ -59,6 +59,7 @@ class BiaxialTest {
  private:
   void begin_compaction();
   void begin_shear();
+  void place_platens();  // flexible: two frictionless platens on the sample's top and bottom
   bool compaction_done();
   void schedule_boundary();
   std::vector<Wall*> platens();

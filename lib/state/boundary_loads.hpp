@@ -26,8 +26,9 @@ struct FlexibleBoundary {
 
 /// The boundary stage's schedule: before step s it re-detects the perimeter
 /// when (s - stage_start) % redetect_every == 0, ramps sxx = syy = target *
-/// min(1, (s - stage_start + 1) / ramp_steps) when ramp_steps > 0, and writes
-/// the loads. Not in the state hash (the loads it writes, bodies.ex/ey, are);
+/// min(1, (s - stage_start + 1) / ramp_steps) when ramp_steps > 0 (with
+/// platens, walls 0 and 1, syy = 0 and the ramp is their target stress), and
+/// writes the loads; with platens it then sets their length (advance.cpp). Not in the state hash (the loads it writes, bodies.ex/ey, are);
 /// saved with the protocol blob and journalled as the "boundary" call.
 struct BoundaryLoads {
   bool active = false;
