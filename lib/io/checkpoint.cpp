@@ -64,15 +64,18 @@ std::string validate_world(const World& w) {
     return std::string(name) + " has " + std::to_string(got) + " elements, expected " + std::to_string(want);
   };
   std::string e;
-#define BRECCIA_CHECK_LEN(arr, want)                       \
-  if (!(e = same((arr).size(), (want), #arr)).empty()) return e;
-  BRECCIA_CHECK_LEN(b.y, n) BRECCIA_CHECK_LEN(b.qc, n) BRECCIA_CHECK_LEN(b.qs, n) BRECCIA_CHECK_LEN(b.theta, n)
-  BRECCIA_CHECK_LEN(b.vx, n) BRECCIA_CHECK_LEN(b.vy, n) BRECCIA_CHECK_LEN(b.w, n) BRECCIA_CHECK_LEN(b.fx, n)
-  BRECCIA_CHECK_LEN(b.fy, n) BRECCIA_CHECK_LEN(b.tq, n) BRECCIA_CHECK_LEN(b.ex, n) BRECCIA_CHECK_LEN(b.ey, n)
-  BRECCIA_CHECK_LEN(b.et, n) BRECCIA_CHECK_LEN(b.mass, n) BRECCIA_CHECK_LEN(b.inv_mass, n)
-  BRECCIA_CHECK_LEN(b.inertia, n) BRECCIA_CHECK_LEN(b.inv_inertia, n) BRECCIA_CHECK_LEN(b.area, n)
-  BRECCIA_CHECK_LEN(b.radius, n) BRECCIA_CHECK_LEN(b.material, n) BRECCIA_CHECK_LEN(b.base, n)
-  BRECCIA_CHECK_LEN(b.vbegin, n) BRECCIA_CHECK_LEN(b.vcount, n)
+// Every field of a list has the struct's length (state/fields.hpp).
+#define BRECCIA_CHECK_LEN(T, name, hash, doc) \
+  if (!(e = same(s.name.size(), want, BRECCIA_PREFIX #name)).empty()) return e;
+#define BRECCIA_CHECK_LENGTHS(obj, LIST, count) \
+  {                                                     \
+    const auto& s = (obj);                              \
+    const std::size_t want = (count);                   \
+    LIST(BRECCIA_CHECK_LEN)                             \
+  }
+#define BRECCIA_PREFIX "bodies."
+  BRECCIA_CHECK_LENGTHS(b, BRECCIA_BODIES_FIELDS, n)
+#undef BRECCIA_PREFIX
   if (n > 0x7fffffffu) return "too many bodies";
   for (std::size_t i = 0; i < n; ++i) {
     if (b.material[i] < 0 || b.material[i] >= nmat) return "bodies.material" + at(i) + " out of range";
@@ -84,13 +87,9 @@ std::string validate_world(const World& w) {
 
   const Bonds& d = w.bonds;
   const std::size_t nb = d.size();
-  BRECCIA_CHECK_LEN(d.j, nb) BRECCIA_CHECK_LEN(d.base, nb) BRECCIA_CHECK_LEN(d.aix, nb)
-  BRECCIA_CHECK_LEN(d.aiy, nb) BRECCIA_CHECK_LEN(d.ajx, nb) BRECCIA_CHECK_LEN(d.ajy, nb)
-  BRECCIA_CHECK_LEN(d.nix, nb) BRECCIA_CHECK_LEN(d.niy, nb) BRECCIA_CHECK_LEN(d.njx, nb)
-  BRECCIA_CHECK_LEN(d.njy, nb) BRECCIA_CHECK_LEN(d.length, nb) BRECCIA_CHECK_LEN(d.kn, nb)
-  BRECCIA_CHECK_LEN(d.ks, nb) BRECCIA_CHECK_LEN(d.kr, nb) BRECCIA_CHECK_LEN(d.theta0, nb)
-  BRECCIA_CHECK_LEN(d.strength, nb) BRECCIA_CHECK_LEN(d.mode, nb) BRECCIA_CHECK_LEN(d.fn, nb)
-  BRECCIA_CHECK_LEN(d.fs, nb) BRECCIA_CHECK_LEN(d.moment, nb)
+#define BRECCIA_PREFIX "bonds."
+  BRECCIA_CHECK_LENGTHS(d, BRECCIA_BONDS_FIELDS, nb)
+#undef BRECCIA_PREFIX
   const auto nbs = static_cast<std::int64_t>(w.bond_strengths.size());
   for (std::size_t k = 0; k < nb; ++k) {
     if (d.i[k] < 0 || d.j[k] < 0 || static_cast<std::size_t>(d.i[k]) >= n || static_cast<std::size_t>(d.j[k]) >= n ||
@@ -103,9 +102,9 @@ std::string validate_world(const World& w) {
 
   const Contacts& c = w.contacts;
   const std::size_t nc = c.size();
-  BRECCIA_CHECK_LEN(c.i, nc) BRECCIA_CHECK_LEN(c.j, nc) BRECCIA_CHECK_LEN(c.ft, nc) BRECCIA_CHECK_LEN(c.fn, nc)
-  BRECCIA_CHECK_LEN(c.nx, nc) BRECCIA_CHECK_LEN(c.ny, nc) BRECCIA_CHECK_LEN(c.px, nc) BRECCIA_CHECK_LEN(c.py, nc)
-  BRECCIA_CHECK_LEN(c.depth, nc) BRECCIA_CHECK_LEN(c.area, nc)
+#define BRECCIA_PREFIX "contacts."
+  BRECCIA_CHECK_LENGTHS(c, BRECCIA_CONTACTS_FIELDS, nc)
+#undef BRECCIA_PREFIX
   for (std::size_t k = 0; k < nc; ++k) {
     if (k > 0 && !(c.key[k - 1] < c.key[k])) return "contacts.key" + at(k) + " not strictly increasing";
     if (c.key[k] != pair_key(c.i[k], c.j[k]) || c.i[k] < 0 || !(c.i[k] < c.j[k]) ||
@@ -116,10 +115,10 @@ std::string validate_world(const World& w) {
   const std::size_t nw = w.walls.size();
   const WallContacts& wc = w.wall_contacts;
   const std::size_t nwc = wc.size();
-  BRECCIA_CHECK_LEN(wc.wall, nwc) BRECCIA_CHECK_LEN(wc.body, nwc) BRECCIA_CHECK_LEN(wc.ft, nwc)
-  BRECCIA_CHECK_LEN(wc.fn, nwc) BRECCIA_CHECK_LEN(wc.nx, nwc) BRECCIA_CHECK_LEN(wc.ny, nwc)
-  BRECCIA_CHECK_LEN(wc.px, nwc) BRECCIA_CHECK_LEN(wc.py, nwc) BRECCIA_CHECK_LEN(wc.depth, nwc)
-  BRECCIA_CHECK_LEN(wc.area, nwc)
+#define BRECCIA_PREFIX "wall_contacts."
+  BRECCIA_CHECK_LENGTHS(wc, BRECCIA_WALL_CONTACTS_FIELDS, nwc)
+#undef BRECCIA_PREFIX
+#undef BRECCIA_CHECK_LENGTHS
 #undef BRECCIA_CHECK_LEN
   for (std::size_t k = 0; k < nwc; ++k) {
     if (k > 0 && !(wc.key[k - 1] < wc.key[k])) return "wall_contacts.key" + at(k) + " not strictly increasing";

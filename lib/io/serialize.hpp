@@ -21,14 +21,25 @@
 
 namespace breccia {
 
-// A new field in one of these structs must be added below (and the format
-// version bumped); these asserts make a forgotten one a compile error.
+// A new field of Wall, BreakEvent, StepConfig or the materials must be added
+// below (and the format version bumped); these asserts make a forgotten one a
+// compile error.
 static_assert(sizeof(Vec2) == 16);
-static_assert(sizeof(Bodies) == 26 * sizeof(std::vector<double>), "Bodies changed: update io/serialize.hpp");
-static_assert(sizeof(Bonds) == 21 * sizeof(std::vector<double>), "Bonds changed: update io/serialize.hpp");
-static_assert(sizeof(Contacts) == 11 * sizeof(std::vector<double>), "Contacts changed: update io/serialize.hpp");
-static_assert(sizeof(WallContacts) == 11 * sizeof(std::vector<double>),
-              "WallContacts changed: update io/serialize.hpp");
+// The SoA structs are declared from their field lists (state/fields.hpp),
+// which the save and load below iterate; a member declared outside the list
+// fails here. (Bodies::world is the one cache outside it.)
+#define BRECCIA_COUNT_FIELD(T, name, hash, doc) +1
+static_assert(sizeof(Bodies) == (1 BRECCIA_BODIES_FIELDS(BRECCIA_COUNT_FIELD) BRECCIA_BODY_VERTEX_FIELDS(BRECCIA_COUNT_FIELD)) *
+                                    sizeof(std::vector<double>),
+              "Bodies has a member outside its field list");
+static_assert(sizeof(Bonds) == (0 BRECCIA_BONDS_FIELDS(BRECCIA_COUNT_FIELD)) * sizeof(std::vector<double>),
+              "Bonds has a member outside its field list");
+static_assert(sizeof(Contacts) == (0 BRECCIA_CONTACTS_FIELDS(BRECCIA_COUNT_FIELD)) * sizeof(std::vector<double>),
+              "Contacts has a member outside its field list");
+static_assert(sizeof(WallContacts) ==
+                  (0 BRECCIA_WALL_CONTACTS_FIELDS(BRECCIA_COUNT_FIELD)) * sizeof(std::vector<double>),
+              "WallContacts has a member outside its field list");
+#undef BRECCIA_COUNT_FIELD
 static_assert(sizeof(Wall) == 136, "Wall changed: update io/serialize.hpp");
 static_assert(sizeof(BreakEvent) == 72, "BreakEvent changed: update io/serialize.hpp");
 static_assert(sizeof(Material) == 32 && sizeof(BondStrength) == 32, "materials changed: update io/serialize.hpp");
@@ -208,20 +219,10 @@ void load(A& ar, BreakEvent& e) {
   ar(e.sigma_tension, e.sigma_compression, e.tau, e.sigma_n);
 }
 
-// One macro list per SoA struct so that save and load cannot drift apart.
-#define BRECCIA_BODIES_ARRAYS(X)                                                                              \
-  X(x) X(y) X(qc) X(qs) X(theta) X(vx) X(vy) X(w) X(fx) X(fy) X(tq) X(ex) X(ey) X(et) X(mass) X(inv_mass)   \
-  X(inertia) X(inv_inertia) X(area) X(radius) X(material) X(base) X(vbegin) X(vcount) X(local)
-// Bodies::world is not saved: it is derived from local, x, y, qc, qs.
-#define BRECCIA_BONDS_ARRAYS(X)                                                                              \
-  X(i) X(j) X(base) X(aix) X(aiy) X(ajx) X(ajy) X(nix) X(niy) X(njx) X(njy) X(length) X(kn) X(ks) X(kr)    \
-  X(theta0) X(strength) X(mode) X(fn) X(fs) X(moment)
-#define BRECCIA_CONTACTS_ARRAYS(X) X(key) X(i) X(j) X(ft) X(fn) X(nx) X(ny) X(px) X(py) X(depth) X(area)
-#define BRECCIA_WALL_CONTACTS_ARRAYS(X) \
-  X(key) X(wall) X(body) X(ft) X(fn) X(nx) X(ny) X(px) X(py) X(depth) X(area)
-
-#define BRECCIA_SAVE_ARRAY(f) ser::save_vec(ar, s.f);
-#define BRECCIA_LOAD_ARRAY(f) ser::load_vec(ar, s.f, #f);
+// The SoA structs: every field of the struct's list, in the list's order
+// (state/fields.hpp); Bodies' per-vertex arrays after its per-body ones.
+#define BRECCIA_SAVE_ARRAY(T, f, hash, doc) ser::save_vec(ar, s.f);
+#define BRECCIA_LOAD_ARRAY(T, f, hash, doc) ser::load_vec(ar, s.f, #f);
 #define BRECCIA_SOA_IO(Type, LIST)      \
   template <class A>                    \
   void save(A& ar, const Type& s) {     \
@@ -231,10 +232,12 @@ void load(A& ar, BreakEvent& e) {
   void load(A& ar, Type& s) {           \
     LIST(BRECCIA_LOAD_ARRAY)            \
   }
-BRECCIA_SOA_IO(Bodies, BRECCIA_BODIES_ARRAYS)
-BRECCIA_SOA_IO(Bonds, BRECCIA_BONDS_ARRAYS)
-BRECCIA_SOA_IO(Contacts, BRECCIA_CONTACTS_ARRAYS)
-BRECCIA_SOA_IO(WallContacts, BRECCIA_WALL_CONTACTS_ARRAYS)
+#define BRECCIA_BODIES_ALL(X) BRECCIA_BODIES_FIELDS(X) BRECCIA_BODY_VERTEX_FIELDS(X)
+BRECCIA_SOA_IO(Bodies, BRECCIA_BODIES_ALL)
+BRECCIA_SOA_IO(Bonds, BRECCIA_BONDS_FIELDS)
+BRECCIA_SOA_IO(Contacts, BRECCIA_CONTACTS_FIELDS)
+BRECCIA_SOA_IO(WallContacts, BRECCIA_WALL_CONTACTS_FIELDS)
+#undef BRECCIA_BODIES_ALL
 #undef BRECCIA_SOA_IO
 #undef BRECCIA_LOAD_ARRAY
 #undef BRECCIA_SAVE_ARRAY

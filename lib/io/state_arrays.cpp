@@ -1,5 +1,7 @@
 #include "io/state_arrays.hpp"
 
+#include <algorithm>
+
 namespace breccia {
 
 std::size_t ArrayView::elem_size() const {
@@ -19,6 +21,50 @@ ArrayView view(std::string_view n, const std::vector<std::int32_t>& v) { return 
 ArrayView view(std::string_view n, const std::vector<std::uint8_t>& v) { return {n, ElemType::u8, v.data(), v.size()}; }
 ArrayView view(std::string_view n, const std::vector<std::uint64_t>& v) { return {n, ElemType::u64, v.data(), v.size()}; }
 ArrayView view(std::string_view n, const std::vector<std::int64_t>& v) { return {n, ElemType::i64, v.data(), v.size()}; }
+ArrayView view(std::string_view n, const std::vector<Vec2>& v) { return {n, ElemType::f64, v.data(), 2 * v.size()}; }
+
+#define BRECCIA_HASH_SLOT(T, name, hash, doc) hash,
+#define BRECCIA_CHECK_SLOTS(LIST, what)                                          \
+  constexpr int what##_slots[] = {LIST(BRECCIA_HASH_SLOT)};                      \
+  static_assert(hash_slots_are_a_permutation(what##_slots), #LIST ": hash slots must be 0..k-1, each once");
+#define BRECCIA_BODIES_ALL(X) BRECCIA_BODIES_FIELDS(X) BRECCIA_BODY_VERTEX_FIELDS(X)
+BRECCIA_CHECK_SLOTS(BRECCIA_BODIES_ALL, bodies)
+BRECCIA_CHECK_SLOTS(BRECCIA_BONDS_FIELDS, bonds)
+BRECCIA_CHECK_SLOTS(BRECCIA_CONTACTS_FIELDS, contacts)
+BRECCIA_CHECK_SLOTS(BRECCIA_WALL_CONTACTS_FIELDS, wall_contacts)
+
+// One field's view with its hash slot; the names are literals ("bodies.x").
+struct Slotted {
+  int slot;
+  ArrayView view;
+};
+#define BRECCIA_SLOTTED_VIEW(T, name, hash, doc) \
+  if ((hash) >= 0) v.push_back({(hash), view(BRECCIA_PREFIX #name, s.name)});
+#define BRECCIA_FIELD_VIEWS(Type, LIST)           \
+  std::vector<Slotted> field_views(const Type& s) { \
+    std::vector<Slotted> v;                         \
+    LIST(BRECCIA_SLOTTED_VIEW)                      \
+    return v;                                       \
+  }
+#define BRECCIA_PREFIX "bodies."
+BRECCIA_FIELD_VIEWS(Bodies, BRECCIA_BODIES_ALL)
+#undef BRECCIA_PREFIX
+#define BRECCIA_PREFIX "bonds."
+BRECCIA_FIELD_VIEWS(Bonds, BRECCIA_BONDS_FIELDS)
+#undef BRECCIA_PREFIX
+#define BRECCIA_PREFIX "contacts."
+BRECCIA_FIELD_VIEWS(Contacts, BRECCIA_CONTACTS_FIELDS)
+#undef BRECCIA_PREFIX
+#define BRECCIA_PREFIX "wall_contacts."
+BRECCIA_FIELD_VIEWS(WallContacts, BRECCIA_WALL_CONTACTS_FIELDS)
+#undef BRECCIA_PREFIX
+
+template <class S>
+void append_fields(std::vector<ArrayView>& out, const S& s) {
+  std::vector<Slotted> v = field_views(s);
+  std::sort(v.begin(), v.end(), [](const Slotted& a, const Slotted& b) { return a.slot < b.slot; });
+  for (const Slotted& e : v) out.push_back(e.view);
+}
 }  // namespace
 
 StateArrays state_arrays(const World& w) {
@@ -40,78 +86,12 @@ StateArrays state_arrays(const World& w) {
   s.scalars_f64.push_back(std::move(mats));
   a.push_back(view("materials", s.scalars_f64.back()));
 
-  const Bodies& b = w.bodies;
-  a.push_back(view("bodies.x", b.x));
-  a.push_back(view("bodies.y", b.y));
-  a.push_back(view("bodies.qc", b.qc));
-  a.push_back(view("bodies.qs", b.qs));
-  a.push_back(view("bodies.theta", b.theta));
-  a.push_back(view("bodies.vx", b.vx));
-  a.push_back(view("bodies.vy", b.vy));
-  a.push_back(view("bodies.w", b.w));
-  a.push_back(view("bodies.fx", b.fx));
-  a.push_back(view("bodies.fy", b.fy));
-  a.push_back(view("bodies.tq", b.tq));
-  a.push_back(view("bodies.ex", b.ex));
-  a.push_back(view("bodies.ey", b.ey));
-  a.push_back(view("bodies.et", b.et));
-  a.push_back(view("bodies.mass", b.mass));
-  a.push_back(view("bodies.inertia", b.inertia));
-  a.push_back(view("bodies.area", b.area));
-  // Stored, not derived on load: a fixed body has inv_mass 0 with mass > 0.
-  a.push_back(view("bodies.inv_mass", b.inv_mass));
-  a.push_back(view("bodies.inv_inertia", b.inv_inertia));
-  a.push_back(view("bodies.radius", b.radius));
-  a.push_back(view("bodies.material", b.material));
-  a.push_back(view("bodies.base", b.base));
-  a.push_back(view("bodies.vbegin", b.vbegin));
-  a.push_back(view("bodies.vcount", b.vcount));
-  a.push_back({"bodies.local", ElemType::f64, b.local.data(), 2 * b.local.size()});
-
-  const Bonds& d = w.bonds;
-  a.push_back(view("bonds.i", d.i));
-  a.push_back(view("bonds.j", d.j));
-  a.push_back(view("bonds.base", d.base));
-  a.push_back(view("bonds.aix", d.aix));
-  a.push_back(view("bonds.aiy", d.aiy));
-  a.push_back(view("bonds.ajx", d.ajx));
-  a.push_back(view("bonds.ajy", d.ajy));
-  a.push_back(view("bonds.nix", d.nix));
-  a.push_back(view("bonds.niy", d.niy));
-  a.push_back(view("bonds.njx", d.njx));
-  a.push_back(view("bonds.njy", d.njy));
-  a.push_back(view("bonds.length", d.length));
-  a.push_back(view("bonds.kn", d.kn));
-  a.push_back(view("bonds.ks", d.ks));
-  a.push_back(view("bonds.kr", d.kr));
-  a.push_back(view("bonds.theta0", d.theta0));
-  a.push_back(view("bonds.strength", d.strength));
-  a.push_back(view("bonds.mode", d.mode));
-  a.push_back(view("bonds.fn", d.fn));
-  a.push_back(view("bonds.fs", d.fs));
-  a.push_back(view("bonds.moment", d.moment));
-
-  const Contacts& c = w.contacts;
-  a.push_back(view("contacts.key", c.key));
-  a.push_back(view("contacts.ft", c.ft));
-  a.push_back(view("contacts.fn", c.fn));
-  a.push_back(view("contacts.nx", c.nx));
-  a.push_back(view("contacts.ny", c.ny));
-  a.push_back(view("contacts.px", c.px));
-  a.push_back(view("contacts.py", c.py));
-  a.push_back(view("contacts.depth", c.depth));
-  a.push_back(view("contacts.area", c.area));
-
-  const WallContacts& wc = w.wall_contacts;
-  a.push_back(view("wall_contacts.key", wc.key));
-  a.push_back(view("wall_contacts.ft", wc.ft));
-  a.push_back(view("wall_contacts.fn", wc.fn));
-  a.push_back(view("wall_contacts.nx", wc.nx));
-  a.push_back(view("wall_contacts.ny", wc.ny));
-  a.push_back(view("wall_contacts.px", wc.px));
-  a.push_back(view("wall_contacts.py", wc.py));
-  a.push_back(view("wall_contacts.depth", wc.depth));
-  a.push_back(view("wall_contacts.area", wc.area));
+  // The SoA structs from their field lists (state/fields.hpp), each in its
+  // hash-slot order; ids that are halves of the key are not hashed.
+  append_fields(a, w.bodies);
+  append_fields(a, w.bonds);
+  append_fields(a, w.contacts);
+  append_fields(a, w.wall_contacts);
 
   std::vector<double> walls;
   for (const auto& q : w.walls)

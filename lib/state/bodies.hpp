@@ -7,32 +7,51 @@
 #include <vector>
 
 #include "geom/vec2.hpp"
+#include "state/fields.hpp"
 
 namespace breccia {
 
+// The per-body fields, one line each (state/fields.hpp), in checkpoint order.
+#define BRECCIA_BODIES_FIELDS(X)                                                         \
+  /* Kinematic state. */                                                                 \
+  X(double, x, 0, "centroid, m")                                                         \
+  X(double, y, 1, "")                                                                    \
+  X(double, qc, 2, "orientation as (cos, sin)")                                          \
+  X(double, qs, 3, "")                                                                   \
+  X(double, theta, 4, "accumulated angle (sum of w dt), rad")                            \
+  X(double, vx, 5, "velocity at the last half step, m/s")                                \
+  X(double, vy, 6, "")                                                                   \
+  X(double, w, 7, "angular velocity at the last half step, rad/s")                       \
+  /* Forces of the current step (gathered from contacts, bonds, boundary). */            \
+  X(double, fx, 8, "N")                                                                  \
+  X(double, fy, 9, "N")                                                                  \
+  X(double, tq, 10, "N m")                                                               \
+  /* External loads set by a boundary controller before each step. */                    \
+  X(double, ex, 11, "N")                                                                 \
+  X(double, ey, 12, "N")                                                                 \
+  X(double, et, 13, "N m")                                                               \
+  /* Constant properties. Stored, not derived on load: a fixed body has */              \
+  /* inv_mass 0 with mass > 0. */                                                        \
+  X(double, mass, 14, "kg")                                                              \
+  X(double, inv_mass, 17, "1/kg (0 for a fixed body)")                                   \
+  X(double, inertia, 15, "kg m^2")                                                       \
+  X(double, inv_inertia, 18, "1/(kg m^2)")                                               \
+  X(double, area, 16, "m^2")                                                             \
+  X(double, radius, 19, "bounding radius about the centroid, m")                         \
+  X(std::int32_t, material, 20, "index into World::materials")                           \
+  X(std::int32_t, base, 21, "base particle id")                                          \
+  X(std::int32_t, vbegin, 22, "range in the flat vertex arrays")                         \
+  X(std::int32_t, vcount, 23, "")
+// The per-vertex fields (one flat array over all bodies), after the per-body
+// ones in the checkpoint and the hash.
+#define BRECCIA_BODY_VERTEX_FIELDS(X) \
+  X(Vec2, local, 24, "vertices relative to the centroid in the body frame, m")
+
 struct Bodies {
-  // Kinematic state.
-  std::vector<double> x, y;       ///< centroid, m
-  std::vector<double> qc, qs;     ///< orientation as (cos, sin)
-  std::vector<double> theta;      ///< accumulated angle (sum of w dt), rad
-  std::vector<double> vx, vy;     ///< velocity at the last half step, m/s
-  std::vector<double> w;          ///< angular velocity at the last half step, rad/s
-  // Forces of the current step (gathered from contacts, bonds, boundary).
-  std::vector<double> fx, fy;     ///< N
-  std::vector<double> tq;         ///< N m
-  // External loads set by a boundary controller before each step.
-  std::vector<double> ex, ey, et; ///< N, N, N m
-  // Constant properties.
-  std::vector<double> mass, inv_mass;        ///< kg, 1/kg (0 for a fixed body)
-  std::vector<double> inertia, inv_inertia;  ///< kg m^2, 1/(kg m^2)
-  std::vector<double> area;                  ///< m^2
-  std::vector<double> radius;                ///< bounding radius about the centroid, m
-  std::vector<std::int32_t> material;        ///< index into World::materials
-  std::vector<std::int32_t> base;            ///< base particle id
-  std::vector<std::int32_t> vbegin, vcount;  ///< range in the flat vertex arrays
-  // Vertices relative to the centroid in the body frame, one flat array.
-  std::vector<Vec2> local;
-  // Vertices in the world frame, refreshed by the transform stage each step.
+  BRECCIA_BODIES_FIELDS(BRECCIA_DECLARE_FIELD)
+  BRECCIA_BODY_VERTEX_FIELDS(BRECCIA_DECLARE_FIELD)
+  // Vertices in the world frame, refreshed by the transform stage each step:
+  // a cache, derived from local and the pose, neither saved nor hashed.
   std::vector<Vec2> world;
 
   std::size_t size() const { return x.size(); }

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "state/fields.hpp"
+
 namespace breccia {
 
 enum class BreakMode : std::uint8_t { none = 0, tension = 1, compression = 2, shear = 3 };
@@ -16,20 +18,33 @@ struct BondStrength {
   double mu_b = 1.60;        ///< Coulomb coefficient
 };
 
+// The fields of Bonds, one line each (state/fields.hpp), in checkpoint order.
+#define BRECCIA_BONDS_FIELDS(X)                                                \
+  X(std::int32_t, i, 0, "first body, i < j")                                   \
+  X(std::int32_t, j, 1, "second body")                                         \
+  X(std::int32_t, base, 2, "their base particle")                              \
+  X(double, aix, 3, "anchor in i's frame (relative to centroid), m")           \
+  X(double, aiy, 4, "")                                                        \
+  X(double, ajx, 5, "the same point in j's frame, m")                          \
+  X(double, ajy, 6, "")                                                        \
+  X(double, nix, 7, "edge normal from i to j in i's frame")                    \
+  X(double, niy, 8, "")                                                        \
+  X(double, njx, 9, "the same normal in j's frame")                            \
+  X(double, njy, 10, "")                                                       \
+  X(double, length, 11, "edge length Lb, m")                                   \
+  X(double, kn, 12, "Kn Lb, N/m")                                              \
+  X(double, ks, 13, "Ks Lb, N/m")                                              \
+  X(double, kr, 14, "Ktheta = Kn Lb^3 / 12, N m/rad")                          \
+  X(double, theta0, 15, "theta_j - theta_i at bonding, rad")                   \
+  X(std::int32_t, strength, 16, "index into World::bond_strengths")            \
+  X(std::uint8_t, mode, 17, "BreakMode; none while intact")                    \
+  /* Results of the last evaluation (outputs). */                              \
+  X(double, fn, 18, "N (tension +)")                                           \
+  X(double, fs, 19, "N")                                                       \
+  X(double, moment, 20, "N m")
+
 struct Bonds {
-  std::vector<std::int32_t> i, j, base;  ///< bodies (i < j) and their base particle
-  std::vector<double> aix, aiy;          ///< anchor in i's frame (relative to centroid), m
-  std::vector<double> ajx, ajy;          ///< the same point in j's frame, m
-  std::vector<double> nix, niy;          ///< edge normal from i to j in i's frame
-  std::vector<double> njx, njy;          ///< the same normal in j's frame
-  std::vector<double> length;            ///< edge length Lb, m
-  std::vector<double> kn, ks;            ///< Kn Lb and Ks Lb, N/m
-  std::vector<double> kr;                ///< Ktheta = Kn Lb^3 / 12, N m/rad
-  std::vector<double> theta0;            ///< theta_j - theta_i at bonding, rad
-  std::vector<std::int32_t> strength;    ///< index into World::bond_strengths
-  std::vector<std::uint8_t> mode;        ///< BreakMode; none while intact
-  // Results of the last evaluation (outputs).
-  std::vector<double> fn, fs, moment;    ///< N (tension +), N, N m
+  BRECCIA_BONDS_FIELDS(BRECCIA_DECLARE_FIELD)
 
   std::size_t size() const { return i.size(); }
   bool intact(std::size_t b) const { return mode[b] == 0; }

@@ -2,20 +2,14 @@
 
 namespace breccia {
 
+#define BRECCIA_RESIZE_FIELD(T, name, hash, doc) name.resize(n);
+
 void Contacts::clear() { resize(0); }
-void Contacts::resize(std::size_t n) {
-  key.resize(n);
-  i.resize(n);
-  j.resize(n);
-  for (auto* v : {&ft, &fn, &nx, &ny, &px, &py, &depth, &area}) v->resize(n);
-}
+void Contacts::resize(std::size_t n) { BRECCIA_CONTACTS_FIELDS(BRECCIA_RESIZE_FIELD) }
 
 void WallContacts::clear() { resize(0); }
-void WallContacts::resize(std::size_t n) {
-  key.resize(n);
-  wall.resize(n);
-  body.resize(n);
-  for (auto* v : {&ft, &fn, &nx, &ny, &px, &py, &depth, &area}) v->resize(n);
-}
+void WallContacts::resize(std::size_t n) { BRECCIA_WALL_CONTACTS_FIELDS(BRECCIA_RESIZE_FIELD) }
+
+#undef BRECCIA_RESIZE_FIELD
 
 }  // namespace breccia

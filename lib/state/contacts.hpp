@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "state/fields.hpp"
+
 namespace breccia {
 
 inline constexpr std::uint64_t pair_key(std::int32_t i, std::int32_t j) {
@@ -12,16 +14,23 @@ inline constexpr std::uint64_t pair_key(std::int32_t i, std::int32_t j) {
          static_cast<std::uint32_t>(j);
 }
 
+// The fields of Contacts, one line each (state/fields.hpp): this list declares
+// them and drives resize, the checkpoint, the hash and validation.
+#define BRECCIA_CONTACTS_FIELDS(X)                                                \
+  X(std::uint64_t, key, 0, "pair_key(i, j), strictly increasing")                 \
+  X(std::int32_t, i, BRECCIA_FROM_KEY, "first body (high half of key)")          \
+  X(std::int32_t, j, BRECCIA_FROM_KEY, "second body, i < j (low half of key)")   \
+  X(double, ft, 1, "shear force along t = perp(n) (history), N")                  \
+  X(double, fn, 2, "normal force >= 0, N (on j, along n); output of the step")    \
+  X(double, nx, 3, "unit normal from i to j")                                     \
+  X(double, ny, 4, "")                                                            \
+  X(double, px, 5, "contact point, m")                                            \
+  X(double, py, 6, "")                                                            \
+  X(double, depth, 7, "area / chord length, m")                                   \
+  X(double, area, 8, "overlap area, m^2")
+
 struct Contacts {
-  std::vector<std::uint64_t> key;  ///< pair_key(i, j), strictly increasing
-  std::vector<std::int32_t> i, j;  ///< bodies, i < j
-  std::vector<double> ft;          ///< shear force along t = perp(n) (history), N
-  // Results of the last force evaluation (outputs; recomputed each step).
-  std::vector<double> fn;          ///< normal force >= 0, N (on j, along n)
-  std::vector<double> nx, ny;      ///< unit normal from i to j
-  std::vector<double> px, py;      ///< contact point, m
-  std::vector<double> depth;       ///< area / chord length, m
-  std::vector<double> area;        ///< overlap area, m^2
+  BRECCIA_CONTACTS_FIELDS(BRECCIA_DECLARE_FIELD)
 
   std::size_t size() const { return key.size(); }
   void clear();
@@ -29,11 +38,21 @@ struct Contacts {
 };
 
 /// A body touching a wall; key = pair_key(wall, body), sorted.
+#define BRECCIA_WALL_CONTACTS_FIELDS(X)                                 \
+  X(std::uint64_t, key, 0, "pair_key(wall, body), strictly increasing") \
+  X(std::int32_t, wall, BRECCIA_FROM_KEY, "")                           \
+  X(std::int32_t, body, BRECCIA_FROM_KEY, "")                           \
+  X(double, ft, 1, "shear history, N")                                  \
+  X(double, fn, 2, "normal force >= 0 on the body, N")                  \
+  X(double, nx, 3, "unit normal, from the wall into the body")          \
+  X(double, ny, 4, "")                                                  \
+  X(double, px, 5, "contact point, m")                                  \
+  X(double, py, 6, "")                                                  \
+  X(double, depth, 7, "m")                                              \
+  X(double, area, 8, "overlap area, m^2")
+
 struct WallContacts {
-  std::vector<std::uint64_t> key;
-  std::vector<std::int32_t> wall, body;
-  std::vector<double> ft;          ///< shear history, N
-  std::vector<double> fn, nx, ny, px, py, depth, area;
+  BRECCIA_WALL_CONTACTS_FIELDS(BRECCIA_DECLARE_FIELD)
 
   std::size_t size() const { return key.size(); }
   void clear();
