@@ -5,6 +5,7 @@
 
 #include "geom/generate.hpp"
 #include "geom/rng.hpp"
+#include "geom/trig.hpp"
 #include "step/build.hpp"
 
 namespace breccia::test {
@@ -32,6 +33,43 @@ inline World pile(int n, std::uint64_t seed, double d = 0.1) {
   w.config.gravity = {0.0, -9.81};
   w.config.damp_t = 5.0;
   w.config.damp_r = 5.0;
+  return w;
+}
+
+/// cols x rows base particles, each a square of side 2 s cut into 2 x 2
+/// bonded sub-squares (4 bonds, kn = ks = 4e7 N/m, the strength given), each
+/// base turned by a small random angle, on a pitch 2 s - overlap so that
+/// neighbours touch from the first step; box walls, gravity, dt 1e-5 s (well
+/// under the critical step of these 6 kg squares). Bodies 4 cols rows, bonds
+/// the same.
+inline World bonded_grid(int cols, int rows, const BondStrength& strength, std::uint64_t seed = 1,
+                         double s = 0.05, double overlap = 1e-3) {
+  World w;
+  const auto mat = add_material(w, Material{});
+  const auto st = add_bond_strength(w, strength);
+  Rng rng{seed, 0};
+  const double pitch = 2.0 * s - overlap;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const Vec2 centre{pitch * (c + 0.5) + overlap, pitch * (r + 0.5) + overlap};
+      const double a = rng.uniform(-0.02, 0.02);
+      const Rot q{det_cos(a), det_sin(a)};  // the deterministic trig: the same scene on every machine
+      auto at = [&](double x, double y) { return centre + rotate(q, Vec2{x, y}); };
+      const auto first = static_cast<std::int32_t>(w.bodies.size());
+      for (int k = 0; k < 4; ++k) {
+        const double x0 = (k % 2 - 1) * s, y0 = (k / 2 - 1) * s;
+        const std::vector<Vec2> p{at(x0, y0), at(x0 + s, y0), at(x0 + s, y0 + s), at(x0, y0 + s)};
+        add_polygon_body(w, p, mat, first);
+      }
+      // Shared edges: 0|1 and 2|3 along x = 0, 0|2 and 1|3 along y = 0.
+      add_bond(w, first, first + 1, at(0.0, -s), at(0.0, 0.0), 4e7, 4e7, st);
+      add_bond(w, first + 2, first + 3, at(0.0, 0.0), at(0.0, s), 4e7, 4e7, st);
+      add_bond(w, first, first + 2, at(-s, 0.0), at(0.0, 0.0), 4e7, 4e7, st);
+      add_bond(w, first + 1, first + 3, at(0.0, 0.0), at(s, 0.0), 4e7, 4e7, st);
+    }
+  add_box_walls(w, 0.0, 0.0, pitch * cols + 2.0 * overlap, pitch * (rows + 1), mat);
+  w.config.dt = 1e-5;
+  w.config.gravity = {0.0, -9.81};
   return w;
 }
 

@@ -50,7 +50,7 @@ void rebuild_broadphase(BroadPhase& bp, const Bodies& b, double skin, int thread
   // order gives the same sorted list for any thread count.
   const int nt = std::max(1, threads);
   std::vector<std::vector<std::uint64_t>> part(nt);
-  parallel_region(nt, n > 4096, [&](int t, int tn) {
+  parallel_region(nt, n > kParallelBroad, [&](int t, int tn) {
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
     auto& out = part[t];
     std::vector<std::int32_t> mine;
@@ -82,7 +82,7 @@ bool update_broadphase(BroadPhase& bp, const Bodies& b, double skin, int threads
     // on each other then still cannot have skipped the skin between them.
     const double lim2 = 0.25 * skin * skin;
     const auto n = static_cast<std::int64_t>(b.size());
-    need = parallel_any(n, threads, 4096, [&](std::int64_t i) {
+    need = parallel_any(n, threads, kParallelBroad, [&](std::int64_t i) {
       const double dx = b.x[i] - bp.ref_x[i], dy = b.y[i] - bp.ref_y[i];
       return dx * dx + dy * dy > lim2;
     });

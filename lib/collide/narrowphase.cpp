@@ -306,7 +306,7 @@ bool stage_bodies(std::vector<PairBody>& pb, const NarrowCache* c, const Bodies&
     return true;
   }
   const double *rx = c->rx.data(), *ry = c->ry.data(), *rqc = c->rqc.data(), *rqs = c->rqs.data();
-  return !parallel_any(n, threads, 4096, [&](std::int64_t i) {
+  return !parallel_any(n, threads, kParallelBroad, [&](std::int64_t i) {
     const double dtr = std::fabs(x[i] - rx[i]) + std::fabs(y[i] - ry[i]);
     const double drot = std::fabs(qc[i] - rqc[i]) + std::fabs(qs[i] - rqs[i]);
     out[i] = {x[i], y[i], r[i], dtr + drot * r[i], drot};
@@ -352,7 +352,7 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
   static thread_local std::vector<std::int64_t> t_counts;  // classified, reused per thread (summed below)
   t_counts.assign(2 * static_cast<std::size_t>(nt), 0);
   std::int64_t* counts = t_counts.data();
-  parallel_region(nt, n > 1024, [&](int t, int tn) {
+  parallel_region(nt, n > kParallelItems, [&](int t, int tn) {
     static thread_local NarrowScratch s;
     std::int64_t reused = 0;
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;

@@ -43,7 +43,7 @@ std::int32_t Bodies::add(std::span<const Vec2> lv, double m, double inertia_kgm2
 
 void Bodies::transform_vertices(int threads) {
   const auto n = static_cast<std::int64_t>(size());
-  parallel_for(n, threads, 2048, [&](std::int64_t i) {
+  parallel_for(n, threads, kParallelTransform, [&](std::int64_t i) {
     const Rot q{qc[i], qs[i]};
     const Vec2 c{x[i], y[i]};
     const std::int32_t b = vbegin[i], e = b + vcount[i];

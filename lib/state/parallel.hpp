@@ -10,6 +10,13 @@
 
 namespace breccia {
 
+// The sizes above which the step's loops run in parallel (below them a loop
+// costs less than waking the threads). A test that claims to exercise the
+// parallel paths asserts that its scene is above all of them.
+inline constexpr std::int64_t kParallelItems = 1024;      ///< contacts, bonds, candidate pairs, bodies (forces, gather)
+inline constexpr std::int64_t kParallelTransform = 2048;  ///< bodies, vertex transform
+inline constexpr std::int64_t kParallelBroad = 4096;      ///< bodies, broad phase and the narrow phase's motion bound
+
 /// f(i) for i in [0, n), statically split over `threads` threads when
 /// threads > 1 and n > min_parallel, else in a plain loop. f(i) must touch
 /// only item i's outputs (so the order cannot matter).
