@@ -11,6 +11,7 @@
 #include "geom/polygon.hpp"
 #include "geom/rng.hpp"
 #include "geom/trig.hpp"
+#include "../tests/scene.hpp"  // the fixtures shared with the tests
 #include "state/bodies.hpp"
 
 namespace breccia::bench {
@@ -39,21 +40,6 @@ struct PairSet {
   }
 };
 
-inline void add_body(Bodies& b, const std::vector<Vec2>& world) {
-  const MassProps mp = mass_properties(world);
-  std::vector<Vec2> local;
-  for (const Vec2 v : world) local.push_back(v - mp.centroid);
-  b.x.push_back(mp.centroid.x);
-  b.y.push_back(mp.centroid.y);
-  b.radius.push_back(bounding_radius(local, Vec2{0.0, 0.0}));
-  b.vbegin.push_back(static_cast<std::int32_t>(b.world.size()));
-  b.vcount.push_back(static_cast<std::int32_t>(world.size()));
-  for (const Vec2 v : world) {
-    b.world.push_back(v);
-    b.local.push_back(v - mp.centroid);
-  }
-}
-
 /// n pairs of angular polygons (min..max vertices, diameter ~1 m, +-10 %) in
 /// a dense-packing mix: B's centre at a random direction from A's and at a
 /// distance (0.72 .. 0.95) x (r_A + r_B), so the bounding circles overlap and
@@ -72,8 +58,8 @@ inline PairSet polygon_pairs(int n, int min_v, int max_v, std::uint64_t seed = 5
     const Vec2 cb = ca + Vec2{d * det_cos(ang), d * det_sin(ang)};
     for (Vec2& v : a) v = v + ca;
     for (Vec2& v : b) v = v + cb;
-    add_body(s.bodies, a);
-    add_body(s.bodies, b);
+    test::add_kernel_body(s.bodies, a);
+    test::add_kernel_body(s.bodies, b);
     s.i.push_back(2 * k);
     s.j.push_back(2 * k + 1);
     s.slot.push_back(k);

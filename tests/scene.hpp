@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "geom/generate.hpp"
+#include "geom/polygon.hpp"
 #include "geom/rng.hpp"
 #include "geom/trig.hpp"
 #include "step/build.hpp"
@@ -15,13 +16,33 @@ inline std::vector<Vec2> square(Vec2 c, double s) {
   return {{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h}};
 }
 
-/// n random angular polygons on a grid inside a box of walls, under gravity.
-inline World pile(int n, std::uint64_t seed, double d = 0.1) {
+/// A body set up directly in the arrays the narrow-phase kernels read (no
+/// mass, no material): centroid, bounding radius, local and world vertices of
+/// the polygon `world`. For the kernel tests and benchmarks.
+inline void add_kernel_body(Bodies& b, const std::vector<Vec2>& world) {
+  const MassProps mp = mass_properties(world);
+  std::vector<Vec2> local;
+  for (const Vec2 v : world) local.push_back(v - mp.centroid);
+  b.x.push_back(mp.centroid.x);
+  b.y.push_back(mp.centroid.y);
+  b.radius.push_back(bounding_radius(local, Vec2{0.0, 0.0}));
+  b.vbegin.push_back(static_cast<std::int32_t>(b.world.size()));
+  b.vcount.push_back(static_cast<std::int32_t>(world.size()));
+  for (const Vec2 v : world) {
+    b.world.push_back(v);
+    b.local.push_back(v - mp.centroid);
+  }
+}
+
+/// n random angular polygons on a grid of pitch `pitch` d inside a box of
+/// walls, under gravity (at pitch 1.25 none touches at first; at 1.0 the
+/// larger ones overlap their neighbours slightly).
+inline World pile(int n, std::uint64_t seed, double d = 0.1, double pitch_d = 1.25) {
   World w;
   const auto mat = add_material(w, Material{});
   Rng rng{seed, 0};
   const int cols = static_cast<int>(std::ceil(std::sqrt(n)));
-  const double pitch = 1.25 * d;
+  const double pitch = pitch_d * d;
   for (int k = 0; k < n; ++k) {
     auto p = random_angular_polygon(rng, 5, 8, d * rng.uniform(0.7, 1.0));
     const Vec2 c{pitch * (k % cols + 0.5), pitch * (k / cols + 0.5)};

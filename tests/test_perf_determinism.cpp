@@ -19,21 +19,13 @@
 #include "protocol/spec.hpp"
 #include "step/build.hpp"
 #include "step/world.hpp"
+#include "simd_levels.hpp"
 
 using namespace breccia;
 
 namespace {
 
-std::vector<SimdLevel> levels() {
-  std::vector<SimdLevel> out{SimdLevel::scalar};
-  for (const SimdLevel l : {SimdLevel::avx2, SimdLevel::avx512}) {
-    if (resolve_simd(l) == l)
-      out.push_back(l);
-    else
-      MESSAGE("this CPU lacks " << std::string(simd_name(l)) << ": not tested");
-  }
-  return out;
-}
+std::vector<SimdLevel> levels() { return test::simd_levels(); }
 
 struct Run {
   std::uint64_t hash = 0;

@@ -19,6 +19,7 @@
 #include "scene.hpp"
 #include "state/contacts.hpp"
 #include "step/world.hpp"
+#include "simd_levels.hpp"
 
 using namespace breccia;
 
@@ -31,25 +32,10 @@ struct Set {
   std::vector<std::int32_t> i, j;
 };
 
-void add_body(Bodies& b, const Poly& world) {
-  const MassProps mp = mass_properties(world);
-  Poly local;
-  for (const Vec2 v : world) local.push_back(v - mp.centroid);
-  b.x.push_back(mp.centroid.x);
-  b.y.push_back(mp.centroid.y);
-  b.radius.push_back(bounding_radius(local, Vec2{0.0, 0.0}));
-  b.vbegin.push_back(static_cast<std::int32_t>(b.world.size()));
-  b.vcount.push_back(static_cast<std::int32_t>(world.size()));
-  for (const Vec2 v : world) {
-    b.world.push_back(v);
-    b.local.push_back(v - mp.centroid);
-  }
-}
-
 void add_pair(Set& s, const Poly& a, const Poly& bb) {
   const auto k = static_cast<std::int32_t>(s.b.x.size());
-  add_body(s.b, a);
-  add_body(s.b, bb);
+  test::add_kernel_body(s.b, a);
+  test::add_kernel_body(s.b, bb);
   s.i.push_back(k);
   s.j.push_back(k + 1);
 }
@@ -187,11 +173,12 @@ bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // Every field of every pair k in [first, first + n) of s, at `level`, against
 // the reference; returns the number of pairs compared that overlap.
-int check(const Set& s, SimdLevel level, std::size_t first, std::size_t n) {
+// Kernel counters (fallbacks among them) are added to *stats when given.
+int check(const Set& s, SimdLevel level, std::size_t first, std::size_t n, KernelStats* stats = nullptr) {
   NarrowOutput area_law, energy_law;
   Full full(n);
   KernelFull kf = full.view();
-  narrow_pairs(s.b, s.i.data() + first, s.j.data() + first, n, ContactLaw::area_depth, level, area_law, &kf);
+  narrow_pairs(s.b, s.i.data() + first, s.j.data() + first, n, ContactLaw::area_depth, level, area_law, &kf, stats);
   narrow_pairs(s.b, s.i.data() + first, s.j.data() + first, n, ContactLaw::energy_conserving, level, energy_law);
   int hits = 0, bad = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -229,18 +216,35 @@ int check(const Set& s, SimdLevel level, std::size_t first, std::size_t n) {
   return hits;
 }
 
-std::vector<SimdLevel> levels() {
-  std::vector<SimdLevel> out{SimdLevel::scalar};
-  for (const SimdLevel l : {SimdLevel::avx2, SimdLevel::avx512}) {
-    if (resolve_simd(l) == l)
-      out.push_back(l);
-    else
-      MESSAGE("this CPU lacks " << std::string(simd_name(l)) << ": not tested");
-  }
-  return out;
+std::vector<SimdLevel> levels() { return test::simd_levels(); }
+
+// Fallbacks allowed per pair compared. Measured: none in these batches at any
+// level (random and degenerate, scalar, AVX2, AVX-512); the bounds leave
+// room for rounding to differ on another compiler while catching a kernel
+// that gives up on a whole class of pairs.
+bool few_fallbacks(const KernelStats& st, std::size_t pairs, std::size_t per) {
+  return st.fallbacks * static_cast<std::int64_t>(per) <= static_cast<std::int64_t>(pairs);
 }
 
 }  // namespace
+
+// One test case per wide level, so that a level this CPU lacks shows as a
+// skipped test case in doctest's summary (and its warning above), not as a pass.
+TEST_CASE("the AVX2 kernels run on this CPU" * doctest::skip(!test::cpu_has(SimdLevel::avx2))) {
+  const Set dense = random_set(200, 21, 5, 8, 0.72, 0.97);
+  KernelStats st;
+  CHECK(check(dense, SimdLevel::avx2, 0, dense.i.size(), &st) > 100);
+  CHECK(st.batches > 0);  // the vector kernel ran, not only the fallback
+  CHECK(few_fallbacks(st, dense.i.size(), 200));
+}
+
+TEST_CASE("the AVX-512 kernels run on this CPU" * doctest::skip(!test::cpu_has(SimdLevel::avx512))) {
+  const Set dense = random_set(200, 21, 5, 8, 0.72, 0.97);
+  KernelStats st;
+  CHECK(check(dense, SimdLevel::avx512, 0, dense.i.size(), &st) > 100);
+  CHECK(st.batches > 0);
+  CHECK(few_fallbacks(st, dense.i.size(), 200));
+}
 
 TEST_CASE("resolve_simd returns what runs") {
   CHECK(resolve_simd(SimdLevel::scalar) == SimdLevel::scalar);
@@ -258,12 +262,21 @@ TEST_CASE("kernels equal the scalar reference on random batches") {
   for (const SimdLevel l : levels()) {
     const std::string level_name = simd_name(l);
     CAPTURE(level_name);
-    const int h1 = check(dense, l, 0, dense.i.size());
-    const int h2 = check(wide, l, 0, wide.i.size());
-    const int h3 = check(far, l, 0, far.i.size());
+    KernelStats st;
+    const int h1 = check(dense, l, 0, dense.i.size(), &st);
+    const int h2 = check(wide, l, 0, wide.i.size(), &st);
+    const int h3 = check(far, l, 0, far.i.size(), &st);
     CHECK(h1 > 300);  // most of them overlap: the comparison is not vacuous
     CHECK(h2 > 100);
     CHECK(h3 > 50);
+    MESSAGE(level_name << ": " << st.fallbacks << " fallbacks in " << st.clips << " clips");
+    CHECK(st.clips > 0);
+    // A pair falls back to the scalar reference only when a clip edge cuts the
+    // working polygon more than once, which needs a vertex within rounding of
+    // the edge: rare in random batches. A kernel that gave up on a whole class
+    // of pairs would pass the bit-for-bit comparison (the fallback is the
+    // reference) and fail here.
+    CHECK(few_fallbacks(st, dense.i.size() + wide.i.size() + far.i.size(), 200));
   }
 }
 
@@ -272,7 +285,10 @@ TEST_CASE("kernels equal the scalar reference on degenerate batches") {
   for (const SimdLevel l : levels()) {
     const std::string level_name = simd_name(l);
     CAPTURE(level_name);
-    CHECK(check(deg, l, 0, deg.i.size()) > 40);
+    KernelStats st;
+    CHECK(check(deg, l, 0, deg.i.size(), &st) > 40);
+    MESSAGE(level_name << ": " << st.fallbacks << " fallbacks in " << deg.i.size() << " degenerate pairs");
+    CHECK(few_fallbacks(st, deg.i.size(), 20));
   }
 }
 
