@@ -49,17 +49,10 @@ inline PairSet polygon_pairs(int n, int min_v, int max_v, std::uint64_t seed = 5
   PairSet s;
   Rng rng{seed, 0};
   for (int k = 0; k < n; ++k) {
-    auto a = random_angular_polygon(rng, min_v, max_v, rng.uniform(0.9, 1.1));
-    auto b = random_angular_polygon(rng, min_v, max_v, rng.uniform(0.9, 1.1));
-    const double ra = bounding_radius(a, {0.0, 0.0}), rb = bounding_radius(b, {0.0, 0.0});
-    const double ang = rng.uniform(0.0, 2.0 * trig_detail::kPiHi);
-    const double d = (ra + rb) * rng.uniform(0.72, 0.95);
-    const Vec2 ca{10.0 * (k % 64), 10.0 * (k / 64)};  // pairs far apart, coordinates ~ 100 m
-    const Vec2 cb = ca + Vec2{d * det_cos(ang), d * det_sin(ang)};
-    for (Vec2& v : a) v = v + ca;
-    for (Vec2& v : b) v = v + cb;
-    test::add_kernel_body(s.bodies, a);
-    test::add_kernel_body(s.bodies, b);
+    // Pairs far apart, coordinates ~ 100 m.
+    const auto p = test::random_pair(rng, min_v, max_v, 0.9, 1.1, 0.72, 0.95, {10.0 * (k % 64), 10.0 * (k / 64)});
+    test::add_kernel_body(s.bodies, p.a);
+    test::add_kernel_body(s.bodies, p.b);
     s.i.push_back(2 * k);
     s.j.push_back(2 * k + 1);
     s.slot.push_back(k);

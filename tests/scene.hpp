@@ -34,6 +34,27 @@ inline void add_kernel_body(Bodies& b, const std::vector<Vec2>& world) {
   }
 }
 
+/// Two random angular polygons (vmin..vmax vertices, diameters uniform in
+/// [size_lo, size_hi], m), A about `at` and B's centre in a random direction
+/// from A's at (near_lo .. near_hi) x (r_A + r_B): with near < 1 the bounding
+/// circles overlap. The kernel tests' and benchmarks' pairs.
+struct PolygonPair {
+  std::vector<Vec2> a, b;
+};
+inline PolygonPair random_pair(Rng& rng, int vmin, int vmax, double size_lo, double size_hi, double near_lo,
+                               double near_hi, Vec2 at) {
+  PolygonPair p;
+  p.a = random_angular_polygon(rng, vmin, vmax, rng.uniform(size_lo, size_hi));
+  p.b = random_angular_polygon(rng, vmin, vmax, rng.uniform(size_lo, size_hi));
+  const double ra = bounding_radius(p.a, {0.0, 0.0}), rb = bounding_radius(p.b, {0.0, 0.0});
+  const double ang = rng.uniform(0.0, 2.0 * trig_detail::kPiHi);
+  const double d = (ra + rb) * rng.uniform(near_lo, near_hi);
+  const Vec2 cb = at + Vec2{d * det_cos(ang), d * det_sin(ang)};
+  for (Vec2& v : p.a) v = v + at;
+  for (Vec2& v : p.b) v = v + cb;
+  return p;
+}
+
 /// n random angular polygons on a grid of pitch `pitch` d inside a box of
 /// walls, under gravity (at pitch 1.25 none touches at first; at 1.0 the
 /// larger ones overlap their neighbours slightly).

@@ -68,13 +68,9 @@ Set random_set(int n, std::uint64_t seed, int vmin, int vmax, double dmin, doubl
   Set s;
   Rng rng{seed, 0};
   for (int k = 0; k < n; ++k) {
-    Poly a = random_angular_polygon(rng, vmin, vmax, rng.uniform(0.3, 1.5));
-    Poly b = random_angular_polygon(rng, vmin, vmax, rng.uniform(0.3, 1.5));
-    const double ra = bounding_radius(a, {0.0, 0.0}), rb = bounding_radius(b, {0.0, 0.0});
-    const double ang = rng.uniform(0.0, 2.0 * trig_detail::kPiHi);
-    const double d = (ra + rb) * rng.uniform(dmin, dmax);
-    const Vec2 ca = origin + Vec2{5.0 * (k % 40), 5.0 * (k / 40)};
-    add_pair(s, shifted(a, ca), shifted(b, ca + Vec2{d * det_cos(ang), d * det_sin(ang)}));
+    const Vec2 at = origin + Vec2{5.0 * (k % 40), 5.0 * (k / 40)};
+    const auto p = test::random_pair(rng, vmin, vmax, 0.3, 1.5, dmin, dmax, at);
+    add_pair(s, p.a, p.b);
   }
   return s;
 }

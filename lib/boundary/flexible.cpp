@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "geom/polygon.hpp"
 #include "geom/trig.hpp"
 
 namespace breccia {
@@ -128,26 +129,16 @@ void boundary_geometry(FlexibleBoundary& fb, const World& w) {
   if (n < 3) return;
   std::vector<Vec2> p(n);
   for (std::size_t k = 0; k < n; ++k) p[k] = {b.x[fb.body[k]], b.y[fb.body[k]]};
-  // Shoelace area, centroid and second moments about the first vertex, then
-  // shifted to the centroid.
-  const Vec2 o = p[0];
-  double a2 = 0.0, cx = 0.0, cy = 0.0, ixx = 0.0, iyy = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 q0 = p[k] - o, q1 = p[(k + 1) % n] - o;
-    const double cr = cross(q0, q1);
-    a2 += cr;
-    cx += (q0.x + q1.x) * cr;
-    cy += (q0.y + q1.y) * cr;
-    iyy += (q0.y * q0.y + q0.y * q1.y + q1.y * q1.y) * cr;  // integral of y^2
-    ixx += (q0.x * q0.x + q0.x * q1.x + q1.x * q1.x) * cr;  // integral of x^2
-  }
-  const double area = 0.5 * a2;
+  // Area, centroid and second moments of the polygon of the boundary bodies'
+  // centroids, shifted to its centroid.
+  const ShoelaceSums s = shoelace_sums(p);
+  const double area = s.area();
   if (!(area > 0.0)) return;
-  const Vec2 cen{cx / (3.0 * a2), cy / (3.0 * a2)};
-  const double jx = ixx / 12.0 - area * cen.x * cen.x;
-  const double jy = iyy / 12.0 - area * cen.y * cen.y;
+  const Vec2 cen = s.centroid_from_origin();
+  const double jx = s.ixx / 12.0 - area * cen.x * cen.x;
+  const double jy = s.iyy / 12.0 - area * cen.y * cen.y;
   fb.area = area;
-  fb.centroid = o + cen;
+  fb.centroid = s.origin + cen;
   fb.width = 4.0 * std::sqrt(jx / area);
   fb.height = 4.0 * std::sqrt(jy / area);
 }

@@ -55,25 +55,35 @@ std::string validate_polygon(std::span<const Vec2> v) {
   return {};
 }
 
-MassProps mass_properties(std::span<const Vec2> v) {
-  // Shift to the first vertex for accuracy far from the origin.
+ShoelaceSums shoelace_sums(std::span<const Vec2> v) {
+  ShoelaceSums s;
   const std::size_t n = v.size();
-  const Vec2 o = v[0];
-  double a2 = 0.0, cx = 0.0, cy = 0.0, jo = 0.0;
+  if (n == 0) return s;
+  s.origin = v[0];
   for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 p = v[k] - o, q = v[(k + 1) % n] - o;
+    const Vec2 p = v[k] - s.origin, q = v[(k + 1) % n] - s.origin;
     const double w = cross(p, q);
-    a2 += w;
-    cx += (p.x + q.x) * w;
-    cy += (p.y + q.y) * w;
-    jo += (dot(p, p) + dot(p, q) + dot(q, q)) * w;
+    s.a2 += w;
+    s.cx += (p.x + q.x) * w;
+    s.cy += (p.y + q.y) * w;
+    s.ixx += (p.x * p.x + p.x * q.x + q.x * q.x) * w;
+    s.iyy += (p.y * p.y + p.y * q.y + q.y * q.y) * w;
+    // Not ixx + iyy: summed in this order since the first release (the bits of
+    // every body's inertia).
+    s.polar += (dot(p, p) + dot(p, q) + dot(q, q)) * w;
   }
+  return s;
+}
+
+MassProps mass_properties(std::span<const Vec2> v) {
+  const ShoelaceSums s = shoelace_sums(v);
   MassProps m;
-  m.area = 0.5 * a2;
-  const Vec2 c{cx / (3.0 * a2), cy / (3.0 * a2)};
-  m.centroid = c + o;
-  // jo/12 is J about o; the parallel-axis theorem moves it to the centroid.
-  m.polar_moment = jo / 12.0 - m.area * dot(c, c);
+  m.area = s.area();
+  const Vec2 c = s.centroid_from_origin();
+  m.centroid = c + s.origin;
+  // polar/12 is J about the first vertex; the parallel-axis theorem moves it
+  // to the centroid.
+  m.polar_moment = s.polar / 12.0 - m.area * dot(c, c);
   return m;
 }
 

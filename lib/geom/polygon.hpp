@@ -34,6 +34,20 @@ double signed_area(std::span<const Vec2> v);
 /// Mass properties of a simple polygon (shoelace formulas).
 MassProps mass_properties(std::span<const Vec2> v);
 
+/// The shoelace sums of a counter-clockwise polygon, taken about its first
+/// vertex `origin` (for accuracy far from the origin): twice the area, the
+/// centroid's first moments, and the second moments of x^2, y^2 and
+/// x^2 + y^2, each times 12 (per unit thickness, m^2, m^3, m^4). One loop for
+/// the mass properties of a body and the extent of the flexible boundary.
+struct ShoelaceSums {
+  Vec2 origin;
+  double a2 = 0.0, cx = 0.0, cy = 0.0;
+  double ixx = 0.0, iyy = 0.0, polar = 0.0;
+  double area() const { return 0.5 * a2; }
+  Vec2 centroid_from_origin() const { return {cx / (3.0 * a2), cy / (3.0 * a2)}; }
+};
+ShoelaceSums shoelace_sums(std::span<const Vec2> v);
+
 /// Radius of the smallest circle about `centre` that holds every vertex.
 double bounding_radius(std::span<const Vec2> v, Vec2 centre);
 

@@ -16,7 +16,6 @@ namespace breccia {
 
 namespace {
 
-constexpr std::size_t kLibVersionBytes = 32;
 constexpr int kZstdLevel = 3;  // zstd's default: fast, and the image is mostly doubles
 
 struct ZstdCCtx {
@@ -189,11 +188,7 @@ std::vector<std::uint8_t> encode_checkpoint(const World& w, std::string_view pro
   out.resize(kCheckpointHeaderSize + csize);
 
   ByteWriter h;
-  h.raw(kCheckpointMagic, 12);
-  h.u32(kEndianMarker);
-  h.u32(kCheckpointFormatVersion);
-  h.u32(static_cast<std::uint32_t>(kCheckpointHeaderSize));
-  h.fixed_string(BRECCIA_VERSION_STRING, kLibVersionBytes);
+  write_file_prefix(h, kCheckpointMagic, kCheckpointFormatVersion, kCheckpointHeaderSize);
   h.u64(layout_hash());
   h.u64(payload.size());
   h.u64(csize);

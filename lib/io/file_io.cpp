@@ -121,6 +121,14 @@ FileKind file_kind(std::span<const std::uint8_t> bytes) {
   return FileKind::unknown;
 }
 
+void write_file_prefix(ByteWriter& h, const char (&magic)[12], std::uint32_t version, std::size_t header_size) {
+  h.raw(magic, 12);
+  h.u32(kEndianMarker);
+  h.u32(version);
+  h.u32(static_cast<std::uint32_t>(header_size));
+  h.fixed_string(BRECCIA_VERSION_STRING, kLibVersionBytes);
+}
+
 std::uint32_t check_file_prefix(std::span<const std::uint8_t> bytes, const char (&magic)[12], const char* kind,
                                 std::uint32_t max_version, std::uint64_t base) {
   const std::string k(kind);

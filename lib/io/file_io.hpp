@@ -118,4 +118,11 @@ FileKind file_kind(std::span<const std::uint8_t> bytes);
 std::uint32_t check_file_prefix(std::span<const std::uint8_t> bytes, const char (&magic)[12], const char* kind,
                                 std::uint32_t max_version, std::uint64_t base_offset);
 
+/// The writer's library version after the prefix: BRECCIA_VERSION_STRING, NUL-padded.
+inline constexpr std::size_t kLibVersionBytes = 32;
+
+/// Writes what check_file_prefix reads, then the library version (bytes
+/// 24..55): the start of the header of every file kind.
+void write_file_prefix(ByteWriter& h, const char (&magic)[12], std::uint32_t version, std::size_t header_size);
+
 }  // namespace breccia

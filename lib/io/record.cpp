@@ -13,8 +13,6 @@ namespace breccia {
 
 namespace {
 
-constexpr std::size_t kLibVersionBytes = 32;
-
 std::string errno_text() { return std::strerror(errno); }
 
 /// The chunk checksum covers the first 24 header bytes and the payload, so a
@@ -91,11 +89,7 @@ RecordWriter::RecordWriter(const std::string& path, const World& w, std::int64_t
   const auto initial = encode_checkpoint(w, protocol_blob);
   fd_ = open_stream_target(path);
   ByteWriter h;
-  h.raw(kRecordMagic, 12);
-  h.u32(kEndianMarker);
-  h.u32(kRecordFormatVersion);
-  h.u32(static_cast<std::uint32_t>(kRecordHeaderSize));
-  h.fixed_string(BRECCIA_VERSION_STRING, kLibVersionBytes);
+  write_file_prefix(h, kRecordMagic, kRecordFormatVersion, kRecordHeaderSize);
   h.i64(hash_every_);
   h.i64(checkpoint_every_);
   h.u64(xxh3(h.bytes));

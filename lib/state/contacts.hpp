@@ -14,21 +14,25 @@ inline constexpr std::uint64_t pair_key(std::int32_t i, std::int32_t j) {
          static_cast<std::uint32_t>(j);
 }
 
-// The fields of Contacts, one line each (state/fields.hpp): this list declares
+// The fields of a list of touching pairs (Contacts: two bodies; WallContacts:
+// a wall and a body), one line each (state/fields.hpp): this list declares
 // them and drives resize, the checkpoint, the hash and validation.
-#define BRECCIA_CONTACTS_FIELDS(X)                                                \
-  X(std::uint64_t, key, 0, "pair_key(i, j), strictly increasing")                 \
-  X(std::int32_t, i, BRECCIA_FROM_KEY, "first body (high half of key)")          \
-  X(std::int32_t, j, BRECCIA_FROM_KEY, "second body, i < j (low half of key)")   \
-  X(double, ft, 1, "shear force along t = perp(n) (history), N")                  \
-  X(double, fn, 2, "normal force >= 0, N (on j, along n); output of the step")    \
-  X(double, nx, 3, "unit normal from i to j")                                     \
-  X(double, ny, 4, "")                                                            \
-  X(double, px, 5, "contact point, m")                                            \
-  X(double, py, 6, "")                                                            \
-  X(double, depth, 7, "area / chord length, m")                                   \
+#define BRECCIA_PAIR_CONTACT_FIELDS(X, first, second)                                       \
+  X(std::uint64_t, key, 0, "pair_key(first, second), strictly increasing")                  \
+  X(std::int32_t, first, BRECCIA_FROM_KEY, "high half of key")                              \
+  X(std::int32_t, second, BRECCIA_FROM_KEY, "low half of key")                              \
+  X(double, ft, 1, "shear force along t = perp(n) (history), N")                            \
+  X(double, fn, 2, "normal force >= 0 on the second, along n, N; output of the step")      \
+  X(double, nx, 3, "unit normal from the first to the second")                              \
+  X(double, ny, 4, "")                                                                      \
+  X(double, px, 5, "contact point, m")                                                      \
+  X(double, py, 6, "")                                                                      \
+  X(double, depth, 7, "area / chord length, m")                                             \
   X(double, area, 8, "overlap area, m^2")
+#define BRECCIA_CONTACTS_FIELDS(X) BRECCIA_PAIR_CONTACT_FIELDS(X, i, j)
+#define BRECCIA_WALL_CONTACTS_FIELDS(X) BRECCIA_PAIR_CONTACT_FIELDS(X, wall, body)
 
+/// Bodies i < j in contact, key = pair_key(i, j), sorted.
 struct Contacts {
   BRECCIA_CONTACTS_FIELDS(BRECCIA_DECLARE_FIELD)
 
@@ -38,19 +42,6 @@ struct Contacts {
 };
 
 /// A body touching a wall; key = pair_key(wall, body), sorted.
-#define BRECCIA_WALL_CONTACTS_FIELDS(X)                                 \
-  X(std::uint64_t, key, 0, "pair_key(wall, body), strictly increasing") \
-  X(std::int32_t, wall, BRECCIA_FROM_KEY, "")                           \
-  X(std::int32_t, body, BRECCIA_FROM_KEY, "")                           \
-  X(double, ft, 1, "shear history, N")                                  \
-  X(double, fn, 2, "normal force >= 0 on the body, N")                  \
-  X(double, nx, 3, "unit normal, from the wall into the body")          \
-  X(double, ny, 4, "")                                                  \
-  X(double, px, 5, "contact point, m")                                  \
-  X(double, py, 6, "")                                                  \
-  X(double, depth, 7, "m")                                              \
-  X(double, area, 8, "overlap area, m^2")
-
 struct WallContacts {
   BRECCIA_WALL_CONTACTS_FIELDS(BRECCIA_DECLARE_FIELD)
 

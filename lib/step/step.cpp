@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include <omp.h>
 
@@ -65,6 +66,32 @@ void refresh_live_pairs(World& w, bool changed) {
 }
 
 // ---- stage: contact merge -----------------------------------------------------
+// One merged entry, shared by the contact and the wall-contact lists: slot m of
+// `nc` gets `key`, its two ids (the key's halves), the geometry of slot k of
+// the narrow output, and the shear history of the same key in `old` (0 for a
+// new pair). `o` walks `old` forward: keys arrive in increasing order. Returns
+// whether the pair was in `old`.
+inline auto ids(Contacts& c) { return std::tie(c.i, c.j); }
+inline auto ids(WallContacts& c) { return std::tie(c.wall, c.body); }
+template <class List>
+bool put_contact(List& nc, std::size_t m, std::uint64_t key, const NarrowOutput& g, i64 k, const List& old,
+                 std::size_t& o) {
+  while (o < old.size() && old.key[o] < key) ++o;
+  const bool was = o < old.size() && old.key[o] == key;
+  nc.key[m] = key;
+  auto [a, b] = ids(nc);
+  a[m] = static_cast<std::int32_t>(key >> 32);
+  b[m] = static_cast<std::int32_t>(key & 0xffffffffu);
+  nc.ft[m] = was ? old.ft[o] : 0.0;
+  nc.area[m] = g.area[k];
+  nc.px[m] = g.px[k];
+  nc.py[m] = g.py[k];
+  nc.nx[m] = g.nx[k];
+  nc.ny[m] = g.ny[k];
+  nc.depth[m] = g.depth[k];
+  return was;
+}
+
 // New contact list = the overlapping candidates, in key order, with the shear
 // history of the pairs that were already in contact.
 void merge_contacts(World& w) {
@@ -75,7 +102,7 @@ void merge_contacts(World& w) {
   // Each thread copies a contiguous range of the candidates to its place in
   // the list (a count, a prefix, a copy): the same list for any thread count.
   const auto np = static_cast<i64>(pairs.size());
-  const int nt = np > 1024 ? w.config.threads : 1;
+  const int nt = np > kParallelItems ? w.config.threads : 1;
   std::vector<std::size_t>& first = w.scratch.merge_first;
   first.assign(static_cast<std::size_t>(nt) + 1, 0);
   std::vector<std::uint8_t>& kept = w.scratch.merge_kept;  // per thread: every contact was there before
@@ -97,20 +124,7 @@ void merge_contacts(World& w) {
                             : old.size();
     for (i64 k = lo; k < hi; ++k) {
       if (!g.hit[k]) continue;
-      const std::uint64_t key = pairs[k];
-      while (o < old.size() && old.key[o] < key) ++o;
-      const bool was = o < old.size() && old.key[o] == key;
-      if (!was) kept[t] = 0;
-      nc.key[m] = key;
-      nc.i[m] = static_cast<std::int32_t>(key >> 32);
-      nc.j[m] = static_cast<std::int32_t>(key & 0xffffffffu);
-      nc.ft[m] = was ? old.ft[o] : 0.0;
-      nc.area[m] = g.area[k];
-      nc.px[m] = g.px[k];
-      nc.py[m] = g.py[k];
-      nc.nx[m] = g.nx[k];
-      nc.ny[m] = g.ny[k];
-      nc.depth[m] = g.depth[k];
+      if (!put_contact(nc, m, pairs[k], g, k, old, o)) kept[t] = 0;
       ++m;
     }
   });
@@ -135,7 +149,7 @@ void contact_forces(World& w) {
   const auto n = static_cast<i64>(c.size());
   t_depth_rel.resize(c.size());
   double* rel = t_depth_rel.data();
-  parallel_for(n, w.config.threads, 1024, [&](i64 k) {
+  parallel_for(n, w.config.threads, kParallelItems, [&](i64 k) {
     const std::int32_t i = c.i[k], j = c.j[k];
     rel[k] = contact_depth(c, b, w.config.law, k) / equivalent_diameter(std::min(b.area[i], b.area[j]));
     const PairMaterial pm = combine(w.materials[b.material[i]], w.materials[b.material[j]]);
@@ -162,15 +176,9 @@ void wall_contacts(World& w) {
     w.wall_contacts.clear();
     return;
   }
-  auto& s = w.scratch;
-  s.hit.assign(static_cast<std::size_t>(n * nw), 0);
-  s.garea.resize(n * nw);
-  s.gpx.resize(n * nw);
-  s.gpy.resize(n * nw);
-  s.gnx.resize(n * nw);
-  s.gny.resize(n * nw);
-  s.gdepth.resize(n * nw);
-  parallel_for(n, w.config.threads, 1024, [&](i64 i) {
+  NarrowOutput& s = w.scratch.wall_geom;
+  s.resize(static_cast<std::size_t>(n * nw));
+  parallel_for(n, w.config.threads, kParallelItems, [&](i64 i) {
     for (i64 q = 0; q < nw; ++q) {
       const Wall& wl = w.walls[q];
       const double d = dot(wl.normal, Vec2{b.x[i], b.y[i]}) - wl.offset;
@@ -182,12 +190,12 @@ void wall_contacts(World& w) {
       const ContactGeom g = contact_from_overlap(o, cw, {b.x[i], b.y[i]}, lmin);
       const i64 slot = q * n + i;
       s.hit[slot] = 1;
-      s.garea[slot] = g.area;
-      s.gpx[slot] = g.point.x;
-      s.gpy[slot] = g.point.y;
-      s.gnx[slot] = g.normal.x;
-      s.gny[slot] = g.normal.y;
-      s.gdepth[slot] = g.depth;
+      s.area[slot] = g.area;
+      s.px[slot] = g.point.x;
+      s.py[slot] = g.point.y;
+      s.nx[slot] = g.normal.x;
+      s.ny[slot] = g.normal.y;
+      s.depth[slot] = g.depth;
     }
   });
   std::size_t count = 0;
@@ -198,18 +206,7 @@ void wall_contacts(World& w) {
     for (i64 i = 0; i < n; ++i) {
       const i64 slot = q * n + i;
       if (!s.hit[slot]) continue;
-      const std::uint64_t key = pair_key(static_cast<std::int32_t>(q), static_cast<std::int32_t>(i));
-      while (o < old.size() && old.key[o] < key) ++o;
-      nc.key[m] = key;
-      nc.wall[m] = static_cast<std::int32_t>(q);
-      nc.body[m] = static_cast<std::int32_t>(i);
-      nc.ft[m] = (o < old.size() && old.key[o] == key) ? old.ft[o] : 0.0;
-      nc.area[m] = s.garea[slot];
-      nc.px[m] = s.gpx[slot];
-      nc.py[m] = s.gpy[slot];
-      nc.nx[m] = s.gnx[slot];
-      nc.ny[m] = s.gny[slot];
-      nc.depth[m] = s.gdepth[slot];
+      put_contact(nc, m, pair_key(static_cast<std::int32_t>(q), static_cast<std::int32_t>(i)), s, slot, old, o);
       ++m;
     }
   const double dt = w.config.dt;
@@ -249,7 +246,7 @@ void bond_forces(World& w) {
   s.bm.assign(nb, 0.0);
   std::vector<std::uint8_t>& fail = s.bond_fail;
   fail.assign(nb, 0);
-  parallel_for(nb, w.config.threads, 1024, [&](i64 k) {
+  parallel_for(nb, w.config.threads, kParallelItems, [&](i64 k) {
     if (!bd.intact(k)) return;
     const std::int32_t i = bd.i[k], j = bd.j[k];
     const Rot qi{b.qc[i], b.qs[i]}, qj{b.qc[j], b.qs[j]};
@@ -362,7 +359,7 @@ void gather_and_integrate(World& w) {
   const Vec2 g = w.config.gravity;
   const Bonds& bd = w.bonds;
   const Integrator advance(w.config);
-  parallel_for(n, w.config.threads, 1024, [&](i64 i) {
+  parallel_for(n, w.config.threads, kParallelItems, [&](i64 i) {
     const Vec2 xi{b.x[i], b.y[i]};
     double fx = 0.0, fy = 0.0, tq = 0.0;
     for (std::int32_t e = s.body_start[i]; e < s.body_start[i + 1]; ++e) {

@@ -30,8 +30,7 @@ struct StepStats {
 /// Never part of the state or the hash.
 struct StepScratch {
   NarrowOutput narrow;                               // one slot per candidate pair
-  std::vector<std::uint8_t> hit;                     // wall contacts: one slot per (wall, body)
-  std::vector<double> garea, gpx, gpy, gnx, gny, gdepth;
+  NarrowOutput wall_geom;                            // wall contacts: one slot per (wall, body)
   std::vector<std::int32_t> body_start, body_items;  // CSR: per-body contact refs
   std::vector<std::int32_t> bond_start, bond_items;  // CSR: per-body bond refs
   std::vector<double> bfx, bfy, bpx, bpy, bm;      // bond force on i, point, moment on i
