@@ -73,8 +73,10 @@ void refresh_live_pairs(World& w, bool changed) {
 // whether the pair was in `old`.
 inline auto ids(Contacts& c) { return std::tie(c.i, c.j); }
 inline auto ids(WallContacts& c) { return std::tie(c.wall, c.body); }
+// Always inlined: it is the body of the merge loop (out of line it costs ~3 %
+// of a 1500-body step).
 template <class List>
-bool put_contact(List& nc, std::size_t m, std::uint64_t key, const NarrowOutput& g, i64 k, const List& old,
+[[gnu::always_inline]] inline bool put_contact(List& nc, std::size_t m, std::uint64_t key, const NarrowOutput& g, i64 k, const List& old,
                  std::size_t& o) {
   while (o < old.size() && old.key[o] < key) ++o;
   const bool was = o < old.size() && old.key[o] == key;
