@@ -55,7 +55,7 @@ struct Probe {
   int fields = 0;
 
   template <class T>
-  void check(const World& w, std::vector<T>& field, const char* name, int slot) {
+  void check(const World& w, std::vector<T>& field, const std::string& name, int slot) {
     ++fields;
     REQUIRE_MESSAGE(!field.empty(), name << " is empty in the test scene");
     nudge(field);
