@@ -155,6 +155,15 @@ void load_enum(A& ar, E& e) {
   e = static_cast<E>(u);  // range checked by validate_world
 }
 
+/// An enum as one byte, in either direction.
+template <class A, class E>
+void enum_u8(A& ar, E& e) {
+  if constexpr (A::is_loading::value)
+    load_enum(ar, e);
+  else
+    save_enum(ar, e);
+}
+
 }  // namespace ser
 
 template <class A>
@@ -191,31 +200,18 @@ void load(A& ar, StepConfig& c) {
   ser::load_enum(ar, c.simd);
 }
 
+// One list for saving and loading each (cereal calls serialize for both).
 template <class A>
-void save(A& ar, const Wall& q) {
+void serialize(A& ar, Wall& q) {
   ar(q.normal, q.offset, q.velocity);
-  ser::save_enum(ar, q.mode);
+  ser::enum_u8(ar, q.mode);
   ar(q.target_stress, q.servo_alpha, q.max_speed, q.span_a, q.span_b, q.length, q.material, q.mu, q.force_n,
      q.force_t, q.contacts, q.stress);
 }
 template <class A>
-void load(A& ar, Wall& q) {
-  ar(q.normal, q.offset, q.velocity);
-  ser::load_enum(ar, q.mode);
-  ar(q.target_stress, q.servo_alpha, q.max_speed, q.span_a, q.span_b, q.length, q.material, q.mu, q.force_n,
-     q.force_t, q.contacts, q.stress);
-}
-
-template <class A>
-void save(A& ar, const BreakEvent& e) {
+void serialize(A& ar, BreakEvent& e) {
   ar(e.step, e.time, e.bond, e.base, e.i, e.j);
-  ser::save_enum(ar, e.mode);
-  ar(e.sigma_tension, e.sigma_compression, e.tau, e.sigma_n);
-}
-template <class A>
-void load(A& ar, BreakEvent& e) {
-  ar(e.step, e.time, e.bond, e.base, e.i, e.j);
-  ser::load_enum(ar, e.mode);
+  ser::enum_u8(ar, e.mode);
   ar(e.sigma_tension, e.sigma_compression, e.tau, e.sigma_n);
 }
 
