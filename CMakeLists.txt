@@ -53,7 +53,7 @@ endif()
 # calibrated reproduction) and examples/paper_literal.toml (Tables 1-2 as printed).
 file(READ ${CMAKE_SOURCE_DIR}/examples/paper.toml BRECCIA_PAPER_TOML)
 file(READ ${CMAKE_SOURCE_DIR}/examples/paper_literal.toml BRECCIA_PAPER_LITERAL_TOML)
-configure_file(${CMAKE_SOURCE_DIR}/lib/io/paper_toml.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_toml.cpp @ONLY)
+configure_file(${CMAKE_SOURCE_DIR}/lib/app/paper_toml.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_toml.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml
              ${CMAKE_SOURCE_DIR}/examples/paper_literal.toml)
 add_library(breccia_core STATIC ${BRECCIA_CORE_SOURCES} ${BRECCIA_AVX2_SOURCES} ${BRECCIA_AVX512_SOURCES}

@@ -12,7 +12,7 @@
 #include "internal.hpp"
 #include "handles.hpp"
 #include "collide/narrowphase.hpp"
-#include "io/file_io.hpp"
+#include "format/file_io.hpp"
 #include "step/build.hpp"
 #include "step/world.hpp"
 

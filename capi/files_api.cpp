@@ -3,8 +3,8 @@
 #include <vector>
 
 #include "internal.hpp"
-#include "io/checkpoint.hpp"
-#include "io/protocol_blob.hpp"
+#include "format/checkpoint.hpp"
+#include "format/protocol_blob.hpp"
 #include "protocol/assembly.hpp"
 
 using namespace breccia;

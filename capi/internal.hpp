@@ -13,7 +13,7 @@
 
 #include "breccia/breccia.h"
 #include "journal.hpp"
-#include "io/record.hpp"
+#include "format/record.hpp"
 #include "protocol/biaxial.hpp"
 #include "step/world.hpp"
 

@@ -1,7 +1,7 @@
 // The journal: every state-changing C API call goes into the open run record
 // as a call chunk named after the C function, with its arguments encoded by
 // Call (journal.hpp). Each one is an entry of the registry of journalled calls
-// (io/call_registry.hpp) whose apply function re-executes it through the same
+// (format/call_registry.hpp) whose apply function re-executes it through the same
 // C function, so brc_replay and `breccia replay` (which links these objects)
 // replay C API records, CLI records and protocol records alike.
 #include <algorithm>
@@ -10,10 +10,10 @@
 
 #include "boundary/advance.hpp"
 #include "internal.hpp"
-#include "io/call_registry.hpp"
-#include "io/calls.hpp"
-#include "io/checkpoint.hpp"
-#include "io/protocol_calls.hpp"
+#include "format/call_registry.hpp"
+#include "format/calls.hpp"
+#include "format/checkpoint.hpp"
+#include "format/protocol_calls.hpp"
 
 namespace breccia::capi {
 

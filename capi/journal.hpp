@@ -1,20 +1,20 @@
 // The journal of C API calls: every state-changing call is encoded as its name
-// and arguments (io/call_args.hpp: little-endian, fixed width) so that a run
+// and arguments (format/call_args.hpp: little-endian, fixed width) so that a run
 // record can hold it; journal.cpp registers each one in the registry of
-// journalled calls (io/call_registry.hpp), through which both replays make the
+// journalled calls (format/call_registry.hpp), through which both replays make the
 // same call again.
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <string>
 
-#include "io/call_args.hpp"
+#include "format/call_args.hpp"
 
 namespace breccia::capi {
 
 struct Call {
   std::string name;  // the C function, e.g. "brc_world_add_polygon"
-  CallArgs args;     // the encoded arguments (io/call_args.hpp: little-endian)
+  CallArgs args;     // the encoded arguments (format/call_args.hpp: little-endian)
 
   explicit Call(std::string n) : name(std::move(n)) {}
   Call& u8(std::uint8_t v) { args.u8(v); return *this; }

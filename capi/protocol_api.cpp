@@ -6,7 +6,7 @@
 
 #include "handles.hpp"
 #include "internal.hpp"
-#include "io/scenario.hpp"
+#include "app/scenario.hpp"
 #include "measure/sample.hpp"
 #include "step/critical_dt.hpp"
 

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "internal.hpp"
-#include "io/replay.hpp"
+#include "format/replay.hpp"
 
 using namespace breccia;
 using namespace breccia::capi;

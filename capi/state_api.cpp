@@ -6,7 +6,7 @@
 
 #include "internal.hpp"
 #include "geom/trig.hpp"
-#include "io/state_hash.hpp"
+#include "format/state_hash.hpp"
 #include "measure/fragments.hpp"
 #include "step/contact_depth.hpp"
 #include "step/walls.hpp"

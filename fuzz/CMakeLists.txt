@@ -31,5 +31,6 @@ foreach(src ${BRECCIA_FUZZ_SOURCES})
 endforeach()
 
 # Regenerates the seed corpus (small valid files): fuzz_make_corpus DIR.
-add_executable(breccia_make_corpus make_corpus.cpp)
+add_executable(breccia_make_corpus make_corpus.cpp ${CMAKE_SOURCE_DIR}/tests/sample_world.cpp)
+target_include_directories(breccia_make_corpus PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(breccia_make_corpus PRIVATE breccia_core)

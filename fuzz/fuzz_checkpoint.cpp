@@ -1,4 +1,4 @@
-// Fuzz target: the checkpoint reader (io/checkpoint.hpp). Any input must give a
+// Fuzz target: the checkpoint reader (format/checkpoint.hpp). Any input must give a
 // FileError or a World that passes validation; never a crash, a leak or UB.
 // Decoding runs twice: as shipped, and with checksums off so that mutations
 // reach the decompressor and the deserialiser instead of stopping at the XXH3.
@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <span>
 
-#include "io/checkpoint.hpp"
-#include "io/state_hash.hpp"
+#include "format/checkpoint.hpp"
+#include "format/state_hash.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace breccia;

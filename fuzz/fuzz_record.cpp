@@ -1,12 +1,12 @@
-// Fuzz target: the run-record reader (io/record.hpp) and the chunk decoders.
+// Fuzz target: the run-record reader (format/record.hpp) and the chunk decoders.
 // Any input must give a FileError or a list of chunks whose payloads decode or
 // throw FileError; never a crash or UB.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "io/calls.hpp"
-#include "io/record.hpp"
+#include "format/calls.hpp"
+#include "format/record.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace breccia;

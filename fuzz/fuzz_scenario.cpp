@@ -1,11 +1,11 @@
-// Fuzz target: the scenario parser (io/scenario.hpp). Any text must give a
+// Fuzz target: the scenario parser (app/scenario.hpp). Any text must give a
 // ScenarioError or a scenario whose every test spec passes validate_spec;
 // never a crash, a leak or UB.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
-#include "io/scenario.hpp"
+#include "app/scenario.hpp"
 #include "protocol/assembly.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <string>
 
-#include "io/calls.hpp"
-#include "io/checkpoint.hpp"
-#include "io/record.hpp"
-#include "io/sample_world.hpp"
+#include "format/calls.hpp"
+#include "format/checkpoint.hpp"
+#include "format/record.hpp"
+#include "sample_world.hpp"
 
 using namespace breccia;
 

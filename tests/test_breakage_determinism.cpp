@@ -18,7 +18,7 @@
 #include "geom/generate.hpp"
 #include "geom/rng.hpp"
 #include "geom/split.hpp"
-#include "io/state_hash.hpp"
+#include "format/state_hash.hpp"
 #include "step/build.hpp"
 
 using namespace breccia;

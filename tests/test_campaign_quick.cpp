@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/campaign.hpp"
-#include "io/table3.hpp"
+#include "app/campaign.hpp"
+#include "app/table3.hpp"
 
 using namespace breccia;
 

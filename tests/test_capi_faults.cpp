@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "breccia/breccia.h"
-#include "io/checkpoint.hpp"
+#include "format/checkpoint.hpp"
 
 namespace {
 

@@ -21,12 +21,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "io/calls.hpp"
-#include "io/checkpoint.hpp"
-#include "io/diff.hpp"
-#include "io/sample_world.hpp"
-#include "io/state_arrays.hpp"
-#include "io/state_hash.hpp"
+#include "format/calls.hpp"
+#include "format/checkpoint.hpp"
+#include "format/diff.hpp"
+#include "sample_world.hpp"
+#include "format/state_arrays.hpp"
+#include "format/state_hash.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;

@@ -4,7 +4,7 @@
 // paths really run.
 #include <doctest/doctest.h>
 
-#include "io/state_hash.hpp"
+#include "format/state_hash.hpp"
 #include "scene.hpp"
 #include "state/parallel.hpp"
 

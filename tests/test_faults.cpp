@@ -15,14 +15,14 @@
 #include <vector>
 #include <xxhash.h>
 
-#include "io/checkpoint.hpp"
-#include "io/export_csv.hpp"
-#include "io/protocol_blob.hpp"
-#include "io/record.hpp"
-#include "io/replay.hpp"
-#include "io/sample_world.hpp"
-#include "io/scenario.hpp"
-#include "io/state_hash.hpp"
+#include "format/checkpoint.hpp"
+#include "app/export_csv.hpp"
+#include "format/protocol_blob.hpp"
+#include "format/record.hpp"
+#include "format/replay.hpp"
+#include "sample_world.hpp"
+#include "app/scenario.hpp"
+#include "format/state_hash.hpp"
 #include "geom/rng.hpp"
 #include "step/build.hpp"
 #include "step/contact_depth.hpp"

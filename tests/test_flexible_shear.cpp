@@ -10,8 +10,8 @@
 #include <cmath>
 #include <string>
 
-#include "io/campaign.hpp"
-#include "io/scenario.hpp"
+#include "app/campaign.hpp"
+#include "app/scenario.hpp"
 #include "protocol/biaxial.hpp"
 
 using namespace breccia;

@@ -15,8 +15,8 @@
 #include <string>
 
 #include "collide/narrowphase.hpp"
-#include "io/checkpoint.hpp"
-#include "io/state_hash.hpp"
+#include "format/checkpoint.hpp"
+#include "format/state_hash.hpp"
 #include "bond_scene.hpp"
 #include "scene.hpp"
 #include "state/parallel.hpp"

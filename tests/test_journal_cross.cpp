@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "breccia/breccia.h"
-#include "io/record.hpp"
-#include "io/sample_world.hpp"
+#include "format/record.hpp"
+#include "sample_world.hpp"
 
 namespace fs = std::filesystem;
 

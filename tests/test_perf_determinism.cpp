@@ -13,7 +13,7 @@
 #include "collide/narrowphase.hpp"
 #include "geom/generate.hpp"
 #include "geom/rng.hpp"
-#include "io/state_hash.hpp"
+#include "format/state_hash.hpp"
 #include "protocol/assembly.hpp"
 #include "protocol/biaxial.hpp"
 #include "protocol/spec.hpp"

@@ -1,4 +1,4 @@
-// Tests as units of work (lib/io/plan.hpp, test_unit.hpp, merge.hpp): spec
+// Tests as units of work (lib/app/plan.hpp, test_unit.hpp, merge.hpp): spec
 // files that round-trip bit-exact, plan + run each + merge giving the
 // campaign's files, missing tests named, mixed scenarios and builds refused.
 #include <doctest/doctest.h>
@@ -10,11 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/campaign.hpp"
-#include "io/merge.hpp"
-#include "io/plan.hpp"
-#include "io/protocol_blob.hpp"
-#include "io/test_unit.hpp"
+#include "app/campaign.hpp"
+#include "app/merge.hpp"
+#include "app/plan.hpp"
+#include "format/protocol_blob.hpp"
+#include "app/test_unit.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;

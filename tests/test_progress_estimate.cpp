@@ -1,10 +1,10 @@
-// The campaign's time left, from steps (lib/io/progress.cpp): right from the
+// The campaign's time left, from steps (lib/app/progress.cpp): right from the
 // first progress line, not only once compaction's step cap is approached.
 #include <doctest/doctest.h>
 
 #include <vector>
 
-#include "io/progress.hpp"
+#include "app/progress.hpp"
 
 using namespace breccia;
 

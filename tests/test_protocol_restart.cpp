@@ -5,12 +5,12 @@
 
 #include <filesystem>
 
-#include "io/campaign.hpp"
-#include "io/checkpoint.hpp"
-#include "io/protocol_blob.hpp"
-#include "io/protocol_calls.hpp"
-#include "io/replay.hpp"
-#include "io/state_hash.hpp"
+#include "app/campaign.hpp"
+#include "format/checkpoint.hpp"
+#include "format/protocol_blob.hpp"
+#include "format/protocol_calls.hpp"
+#include "format/replay.hpp"
+#include "format/state_hash.hpp"
 
 using namespace breccia;
 

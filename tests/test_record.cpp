@@ -14,13 +14,13 @@
 #include <cereal/archives/portable_binary.hpp>
 #include <sstream>
 
-#include "io/call_registry.hpp"
-#include "io/calls.hpp"
-#include "io/protocol_calls.hpp"
-#include "io/record.hpp"
-#include "io/replay.hpp"
-#include "io/sample_world.hpp"
-#include "io/state_hash.hpp"
+#include "format/call_registry.hpp"
+#include "format/calls.hpp"
+#include "format/protocol_calls.hpp"
+#include "format/record.hpp"
+#include "format/replay.hpp"
+#include "sample_world.hpp"
+#include "format/state_hash.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;

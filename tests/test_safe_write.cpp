@@ -19,15 +19,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "io/campaign.hpp"
-#include "io/checkpoint.hpp"
-#include "io/export_csv.hpp"
-#include "io/export_vtk.hpp"
-#include "io/file_io.hpp"
-#include "io/record.hpp"
-#include "io/safe_write.hpp"
-#include "io/state_hash.hpp"
-#include "io/table3.hpp"
+#include "app/campaign.hpp"
+#include "format/checkpoint.hpp"
+#include "app/export_csv.hpp"
+#include "app/export_vtk.hpp"
+#include "format/file_io.hpp"
+#include "format/record.hpp"
+#include "format/safe_write.hpp"
+#include "format/state_hash.hpp"
+#include "app/table3.hpp"
 #include "scene.hpp"
 
 using namespace breccia;

@@ -9,9 +9,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "io/file_io.hpp"
+#include "format/file_io.hpp"
 
-#include "io/scenario.hpp"
+#include "app/scenario.hpp"
 
 using namespace breccia;
 

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "io/campaign.hpp"
-#include "io/scenario.hpp"
+#include "app/campaign.hpp"
+#include "app/scenario.hpp"
 
 using namespace breccia;
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "io/checkpoint.hpp"
-#include "io/serialize.hpp"
-#include "io/state_hash.hpp"
+#include "format/checkpoint.hpp"
+#include "format/serialize.hpp"
+#include "format/state_hash.hpp"
 #include "scene.hpp"
 
 using namespace breccia;

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "io/checkpoint.hpp"
-#include "io/scenario.hpp"
+#include "format/checkpoint.hpp"
+#include "app/scenario.hpp"
 #include "protocol/assembly.hpp"
 #include "protocol/biaxial.hpp"
 #include "step/config.hpp"

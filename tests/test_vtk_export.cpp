@@ -1,4 +1,4 @@
-// VTK export (lib/io/export_vtk): per-body stress against hand-derived values,
+// VTK export (lib/app/export_vtk): per-body stress against hand-derived values,
 // and the structure of the .vtp / .pvd documents. The files are read back with
 // VTK's own reader by tests/plot.cmake (python3-vtk9).
 #include <doctest/doctest.h>
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "bond_scene.hpp"
-#include "io/checkpoint.hpp"
-#include "io/export_vtk.hpp"
+#include "format/checkpoint.hpp"
+#include "app/export_vtk.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;

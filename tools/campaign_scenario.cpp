@@ -2,7 +2,7 @@
 // embedded calibrated or literal campaign, with the command line's choices
 // applied, so that `breccia plan` plans exactly what `breccia run` runs.
 #include "commands.hpp"
-#include "io/scenario.hpp"
+#include "app/scenario.hpp"
 
 namespace breccia::cli {
 

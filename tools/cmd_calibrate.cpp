@@ -1,13 +1,13 @@
 // breccia calibrate [SCENARIO.toml]: fits s_k on series A and then lambda on
-// series B (lib/io/calibrate.hpp), writes calibration.json and calibrated.toml.
+// series B (lib/app/calibrate.hpp), writes calibration.json and calibrated.toml.
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "io/calibrate.hpp"
-#include "io/scenario.hpp"
+#include "app/calibrate.hpp"
+#include "app/scenario.hpp"
 
 namespace breccia::cli {
 

@@ -5,10 +5,10 @@
 #include <string>
 
 #include "commands.hpp"
-#include "io/diff.hpp"
-#include "io/protocol_blob.hpp"
-#include "io/record.hpp"
-#include "io/state_hash.hpp"
+#include "format/diff.hpp"
+#include "format/protocol_blob.hpp"
+#include "format/record.hpp"
+#include "format/state_hash.hpp"
 
 namespace breccia::cli {
 

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "io/export_csv.hpp"
-#include "io/export_vtk.hpp"
-#include "io/record.hpp"
+#include "app/export_csv.hpp"
+#include "app/export_vtk.hpp"
+#include "format/record.hpp"
 
 namespace breccia::cli {
 

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "io/checkpoint.hpp"
-#include "io/protocol_blob.hpp"
-#include "io/record.hpp"
-#include "io/state_hash.hpp"
+#include "format/checkpoint.hpp"
+#include "format/protocol_blob.hpp"
+#include "format/record.hpp"
+#include "format/state_hash.hpp"
 
 #include <nlohmann/json.hpp>
 

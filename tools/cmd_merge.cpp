@@ -1,9 +1,9 @@
 // breccia merge DIR: Table 3 and the manifest of hashes from the complete
-// tests of a plan folder; names the missing ones (lib/io/merge.hpp).
+// tests of a plan folder; names the missing ones (lib/app/merge.hpp).
 #include <cstdio>
 
 #include "commands.hpp"
-#include "io/merge.hpp"
+#include "app/merge.hpp"
 
 namespace breccia::cli {
 

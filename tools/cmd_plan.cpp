@@ -1,11 +1,11 @@
 // breccia plan [SCENARIO.toml] --out DIR: the campaign as one spec file per
-// test and a manifest (lib/io/plan.hpp), for `breccia run --test` on each (in
+// test and a manifest (lib/app/plan.hpp), for `breccia run --test` on each (in
 // Snakemake jobs, SLURM array tasks, by hand) and `breccia merge DIR`.
 #include <cstdio>
 
 #include "commands.hpp"
-#include "io/plan.hpp"
-#include "io/scenario.hpp"
+#include "app/plan.hpp"
+#include "app/scenario.hpp"
 
 namespace breccia::cli {
 

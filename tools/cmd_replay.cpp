@@ -8,13 +8,13 @@
 #include <string>
 
 #include "commands.hpp"
-#include "io/call_registry.hpp"
-#include "io/replay.hpp"
+#include "format/call_registry.hpp"
+#include "format/replay.hpp"
 
 namespace breccia::cli {
 
 // Calls are applied through the one registry of journalled calls
-// (io/call_registry.hpp): the core's, the protocol's and, since the CLI links
+// (format/call_registry.hpp): the core's, the protocol's and, since the CLI links
 // the C API's objects, the C API's, so records written through either replay.
 void add_replay(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("replay", "re-execute a run record and verify every recorded hash");

@@ -12,12 +12,12 @@
 #include <string>
 
 #include "commands.hpp"
-#include "io/campaign.hpp"
-#include "io/checkpoint.hpp"
-#include "io/interrupt.hpp"
-#include "io/protocol_blob.hpp"
-#include "io/state_hash.hpp"
-#include "io/test_tracker.hpp"
+#include "app/campaign.hpp"
+#include "format/checkpoint.hpp"
+#include "app/interrupt.hpp"
+#include "format/protocol_blob.hpp"
+#include "format/state_hash.hpp"
+#include "app/test_tracker.hpp"
 
 namespace breccia::cli {
 namespace {

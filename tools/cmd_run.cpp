@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "io/campaign.hpp"
-#include "io/scenario.hpp"
+#include "app/campaign.hpp"
+#include "app/scenario.hpp"
 
 namespace breccia::cli {
 

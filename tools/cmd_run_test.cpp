@@ -1,11 +1,11 @@
-// breccia run --test SPEC: runs exactly one planned test (lib/io/plan.hpp)
+// breccia run --test SPEC: runs exactly one planned test (lib/app/plan.hpp)
 // into its own folder, DIR/NAME beside the plan's specs/ (or --out).
 #include <cstdio>
 #include <filesystem>
 
 #include "commands.hpp"
-#include "io/plan.hpp"
-#include "io/test_unit.hpp"
+#include "app/plan.hpp"
+#include "app/test_unit.hpp"
 
 namespace fs = std::filesystem;
 

@@ -16,9 +16,9 @@
 
 #include "commands.hpp"
 #include "geom/polygon.hpp"
-#include "io/file_io.hpp"
-#include "io/record.hpp"
-#include "io/safe_write.hpp"
+#include "format/file_io.hpp"
+#include "format/record.hpp"
+#include "format/safe_write.hpp"
 #include "measure/fabric.hpp"
 #include "measure/sample.hpp"
 

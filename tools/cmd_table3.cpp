@@ -1,10 +1,10 @@
 // breccia table3 --literal DIR --calibrated DIR: Table 3 in three columns
 // (the paper read literally, calibrated, the paper) and the paper's findings
-// checked on the calibrated campaign (lib/io/table3.hpp).
+// checked on the calibrated campaign (lib/app/table3.hpp).
 #include <cstdio>
 
 #include "commands.hpp"
-#include "io/table3.hpp"
+#include "app/table3.hpp"
 
 namespace breccia::cli {
 

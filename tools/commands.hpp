@@ -2,7 +2,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include "io/scenario.hpp"
+#include "app/scenario.hpp"
 
 namespace breccia::cli {
 

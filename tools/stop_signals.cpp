@@ -4,7 +4,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "io/interrupt.hpp"
+#include "app/interrupt.hpp"
 
 namespace breccia::cli {
 namespace {

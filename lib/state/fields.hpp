@@ -1,8 +1,8 @@
 // Field lists of the structure-of-arrays structs. Each struct (Bodies, Bonds,
 // Contacts, WallContacts) is declared from one X-macro list,
 //   X(element type, name, hash slot, doc)
-// and the same list drives resize, the checkpoint (io/serialize.hpp), the
-// state hash (io/state_arrays.cpp) and validation (io/checkpoint.cpp), so a
+// and the same list drives resize, the checkpoint (format/serialize.hpp), the
+// state hash (format/state_arrays.cpp) and validation (format/checkpoint.cpp), so a
 // new field is one line and cannot be left out of the hash or the checkpoint.
 //
 // The list's order is the checkpoint's payload order. The hash slot is the

@@ -71,7 +71,7 @@ def clip_to_finished(fig):
 
 def write_target(path):
     """Where a write to path lands: through symlinks to a regular file; a
-    device, fifo or directory is refused (the rules of lib/io/safe_write.hpp)."""
+    device, fifo or directory is refused (the rules of lib/format/safe_write.hpp)."""
     real = os.path.realpath(path)
     if os.path.lexists(real) and not os.path.isfile(real):
         raise SystemExit(f"breccia plot: {path}: not a regular file: refusing to write over it")

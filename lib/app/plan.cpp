@@ -1,0 +1,282 @@
+#include "app/plan.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "format/checkpoint.hpp"
+#include "format/file_io.hpp"
+#include "format/protocol_blob.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace breccia {
+namespace {
+
+constexpr const char* kSpecFormat = "breccia-test-spec";
+constexpr const char* kPlanFormat = "breccia-plan";
+constexpr int kFormatVersion = 1;
+
+std::string to_hex(const std::string& bytes) {
+  static const char* d = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * bytes.size());
+  for (const unsigned char c : bytes) {
+    out += d[c >> 4];
+    out += d[c & 15];
+  }
+  return out;
+}
+
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+std::string from_hex(const std::string& hex, const std::string& origin) {
+  if (hex.size() % 2) throw std::runtime_error(origin + ": protocol_blob has an odd number of hex digits");
+  std::string out(hex.size() / 2, '\0');
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const int hi = hex_digit(hex[2 * k]), lo = hex_digit(hex[2 * k + 1]);
+    if (hi < 0 || lo < 0) throw std::runtime_error(origin + ": protocol_blob is not lower-case hex");
+    out[k] = static_cast<char>(hi * 16 + lo);
+  }
+  return out;
+}
+
+std::string hash_of(const std::string& bytes) {
+  return hex64(xxh3({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}));
+}
+
+// The readable copy of a spec: every parameter, SI units as in the struct.
+nlohmann::ordered_json readable(const BiaxialSpec& s) {
+  const auto& b = s.breakage;
+  return {{"material", {{"density_kg_m3", s.material.density}, {"kn_n_m", s.material.kn}, {"ks_n_m", s.material.ks},
+                        {"mu", s.material.mu}, {"contact_stiffness_scale", s.stiffness_scale}}},
+          {"step", {{"dt_s", s.step.dt}, {"damping_translational_per_s", s.step.damp_t},
+                    {"damping_rotational_per_s", s.step.damp_r}, {"gravity_m_s2", {s.step.gravity.x, s.step.gravity.y}},
+                    {"skin_m", s.step.skin}, {"dt_safety", s.step.dt_safety},
+                    {"contact_law", s.step.law == ContactLaw::area_depth ? "area_depth" : "energy_conserving"}}},
+          {"generation", {{"count", s.generation.count},
+                          {"vertices", {s.generation.min_vertices, s.generation.max_vertices}},
+                          {"d_min_m", s.generation.d_min}, {"d_max_m", s.generation.d_max},
+                          {"log_uniform", s.generation.log_uniform},
+                          {"region", s.generation.region == Region::circle ? "circle" : "box"},
+                          {"seed", s.generation.seed}}},
+          {"breakage", {{"enabled", b.enabled}, {"split", b.method == SplitMethod::voronoi ? "voronoi" : "chords"},
+                        {"subparticles", {b.k_min, b.k_max}}, {"lambda", b.lambda}, {"bond_width", b.width},
+                        {"min_bond_edge_fraction", b.min_edge_fraction}, {"sigma_t_pa", b.strength.sigma_t},
+                        {"sigma_c_pa", b.strength.sigma_c}, {"cohesion_pa", b.strength.cohesion},
+                        {"mu_b", b.strength.mu_b}, {"strength_scale", b.strength_scale},
+                        {"unbreakable", b.unbreakable}}},
+          {"boundary", {{"kind", s.boundary.kind == BoundaryKind::walls ? "walls" : "flexible"},
+                        {"wall_friction", s.boundary.wall_friction}, {"servo_alpha", s.boundary.servo_alpha},
+                        {"servo_integral_per_s", s.boundary.servo_integral},
+                        {"max_wall_speed_m_s", s.boundary.max_wall_speed},
+                        {"perimeter_sectors", s.boundary.perimeter_sectors},
+                        {"redetect_every", s.boundary.redetect_every}}},
+          {"compaction", {{"sigma3_pa", s.compaction.sigma3}, {"tolerance", s.compaction.tolerance},
+                          {"balance", s.compaction.balance}, {"min_steps", s.compaction.min_steps},
+                          {"max_steps", s.compaction.max_steps}, {"friction", s.compaction.friction}}},
+          {"shear", {{"strain_rate_per_s", s.shear.strain_rate}, {"final_strain", s.shear.final_strain}}},
+          {"output_every", s.output_every}};
+}
+
+// A spec with what does not change the bits normalised: the hash of physics.
+std::string physics_blob(BiaxialSpec s, bool shear) {
+  s.name.clear();
+  s.step.threads = 1;
+  s.step.simd = SimdLevel::automatic;
+  return encode_protocol({s, BiaxialState{}, shear});
+}
+
+json read_json(const std::string& path, const char* what) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read " + std::string(what) + " " + path);
+  try {
+    return json::parse(f);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + " is not valid JSON (" + e.what() + ")");
+  }
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  write_file_atomic(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+}
+
+}  // namespace
+
+std::string build_layout_hash() { return hex64(layout_hash()); }
+std::string build_version() { return BRECCIA_VERSION_STRING; }
+
+std::string scenario_hash(const Scenario& sc) {
+  std::string all = sc.shear ? "shear;" : "compaction;";
+  all += sc.quick ? "quick;" : "full;";
+  for (const BiaxialSpec* s : {&sc.series_a, &sc.series_b, &sc.series_binf}) all += physics_blob(*s, sc.shear);
+  return hash_of(all);
+}
+
+Plan make_plan(const Scenario& sc) {
+  Plan p;
+  p.scenario_name = sc.name;
+  p.quick = sc.quick;
+  p.scenario_hash = scenario_hash(sc);
+  p.layout_hash = build_layout_hash();
+  p.version = build_version();
+  for (const char se : sc.series)
+    for (const double s3 : sc.sigma3_mpa)
+      for (int k = 0; k < sc.seeds; ++k) {
+        PlannedTest t;
+        const BiaxialSpec spec = sc.test_spec(se, s3, sc.first_seed + k);
+        t.name = spec.name;
+        t.series = se;
+        t.sigma3_mpa = s3;
+        t.seed_index = sc.first_seed + k;
+        t.seed = spec.generation.seed;
+        t.shear = sc.shear;
+        t.checkpoint_every = sc.checkpoint_every;
+        t.blob = encode_protocol({spec, BiaxialState{}, sc.shear});
+        // Both paths (a campaign's thread, a spec file) run the decoded spec.
+        t.spec = decode_protocol(t.blob).spec;
+        t.spec_hash = hash_of(t.blob);
+        t.scenario_name = p.scenario_name;
+        t.quick = p.quick;
+        t.scenario_hash = p.scenario_hash;
+        t.layout_hash = p.layout_hash;
+        t.version = p.version;
+        p.tests.push_back(std::move(t));
+      }
+  return p;
+}
+
+std::string test_spec_json(const PlannedTest& t) {
+  nlohmann::ordered_json j;
+  j["format"] = kSpecFormat;
+  j["format_version"] = kFormatVersion;
+  j["name"] = t.name;
+  j["series"] = series_name(t.series);
+  j["sigma3_mpa"] = t.sigma3_mpa;
+  j["seed_index"] = t.seed_index;
+  j["seed"] = t.seed;
+  j["shear"] = t.shear;
+  j["checkpoint_every"] = t.checkpoint_every;
+  j["scenario"] = {{"name", t.scenario_name}, {"quick", t.quick}, {"hash", t.scenario_hash}};
+  j["build"] = {{"layout_hash", t.layout_hash}, {"breccia_version", t.version}};
+  j["spec_hash"] = t.spec_hash;
+  j["resolved"] = readable(t.spec);
+  j["resolved_note"] = "for reading: the test runs protocol_blob, the same spec bit for bit";
+  j["protocol_blob"] = to_hex(t.blob);
+  return j.dump(2) + "\n";
+}
+
+PlannedTest read_test_spec(const std::string& path) {
+  const json j = read_json(path, "test spec");
+  PlannedTest t;
+  try {
+    if (!j.is_object() || j.value("format", "") != kSpecFormat)
+      throw std::runtime_error(path + " is not a breccia test spec (written by `breccia plan`)");
+    if (j.at("format_version").get<int>() != kFormatVersion)
+      throw std::runtime_error(path + ": test spec format " + std::to_string(j.at("format_version").get<int>()) +
+                               " is not this build's (" + std::to_string(kFormatVersion) + "): plan again");
+    t.name = j.at("name").get<std::string>();
+    t.series = series_code(j.at("series").get<std::string>());
+    if (!t.series) throw std::runtime_error(path + ": series \"" + j.at("series").get<std::string>() + "\" is not A, B or B-inf");
+    t.sigma3_mpa = j.at("sigma3_mpa").get<double>();
+    t.seed_index = j.at("seed_index").get<int>();
+    t.seed = j.at("seed").get<std::uint64_t>();
+    t.shear = j.at("shear").get<bool>();
+    t.checkpoint_every = j.at("checkpoint_every").get<std::int64_t>();
+    t.scenario_name = j.at("scenario").at("name").get<std::string>();
+    t.quick = j.at("scenario").at("quick").get<bool>();
+    t.scenario_hash = j.at("scenario").at("hash").get<std::string>();
+    t.layout_hash = j.at("build").at("layout_hash").get<std::string>();
+    t.version = j.at("build").at("breccia_version").get<std::string>();
+    t.spec_hash = j.at("spec_hash").get<std::string>();
+    t.blob = from_hex(j.at("protocol_blob").get<std::string>(), path);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  if (hash_of(t.blob) != t.spec_hash)
+    throw std::runtime_error(path + ": protocol_blob does not match spec_hash " + t.spec_hash +
+                             " (the file was changed or damaged: plan again)");
+  try {
+    const ProtocolImage img = decode_protocol(t.blob);
+    t.spec = img.spec;
+    if (img.shear != t.shear) throw std::runtime_error("shear differs from the blob's");
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": protocol_blob: " + e.what());
+  }
+  if (t.spec.name != t.name)
+    throw std::runtime_error(path + ": name \"" + t.name + "\" differs from the spec's \"" + t.spec.name + "\"");
+  return t;
+}
+
+void write_plan(const Plan& plan, const std::string& dir, bool force) {
+  const std::string manifest = dir + "/plan.json";
+  std::error_code ec;
+  if (!force && fs::exists(manifest, ec)) {
+    const json old = read_json(manifest, "plan");
+    const std::string sh = old.value("scenario_hash", ""), lh = old.value("layout_hash", "");
+    if (sh != plan.scenario_hash || lh != plan.layout_hash)
+      throw std::runtime_error(dir + " holds the plan of another " +
+                               std::string(sh != plan.scenario_hash ? "scenario (scenario hash " + sh + ", this one " +
+                                                                          plan.scenario_hash + ")"
+                                                                    : "build (layout hash " + lh + ", this one " +
+                                                                          plan.layout_hash + ")") +
+                               ": choose another --out, or add --force to replace it");
+  }
+  fs::create_directories(dir + "/specs");
+  nlohmann::ordered_json tests = nlohmann::ordered_json::array();
+  std::string list;
+  for (const auto& t : plan.tests) {
+    const std::string rel = "specs/" + t.name + ".json";
+    write_text_atomic(dir + "/" + rel, test_spec_json(t));
+    tests.push_back({{"name", t.name}, {"spec", rel}, {"dir", t.name}, {"spec_hash", t.spec_hash}});
+    list += rel + "\n";
+  }
+  write_text_atomic(dir + "/tests.txt", list);
+  nlohmann::ordered_json j;
+  j["format"] = kPlanFormat;
+  j["format_version"] = kFormatVersion;
+  j["scenario"] = plan.scenario_name;
+  j["quick"] = plan.quick;
+  j["scenario_hash"] = plan.scenario_hash;
+  j["layout_hash"] = plan.layout_hash;
+  j["breccia_version"] = plan.version;
+  j["tests"] = tests;
+  write_text_atomic(manifest, j.dump(2) + "\n");
+}
+
+Plan read_plan(const std::string& dir) {
+  const std::string manifest = dir + "/plan.json";
+  const json j = read_json(manifest, "plan");
+  Plan p;
+  try {
+    if (!j.is_object() || j.value("format", "") != kPlanFormat)
+      throw std::runtime_error(manifest + " is not a breccia plan (written by `breccia plan` or `breccia run`)");
+    p.scenario_name = j.at("scenario").get<std::string>();
+    p.quick = j.at("quick").get<bool>();
+    p.scenario_hash = j.at("scenario_hash").get<std::string>();
+    p.layout_hash = j.at("layout_hash").get<std::string>();
+    p.version = j.at("breccia_version").get<std::string>();
+    for (const auto& e : j.at("tests")) {
+      PlannedTest t = read_test_spec(dir + "/" + e.at("spec").get<std::string>());
+      if (t.name != e.at("name").get<std::string>() || t.spec_hash != e.at("spec_hash").get<std::string>())
+        throw std::runtime_error(manifest + ": test " + e.at("name").get<std::string>() + ": its spec file " +
+                                 e.at("spec").get<std::string>() + " is not the one planned (spec hash differs)");
+      if (t.scenario_hash != p.scenario_hash)
+        throw std::runtime_error(manifest + ": spec " + t.name + " is of another scenario");
+      p.tests.push_back(std::move(t));
+    }
+  } catch (const json::exception& e) {
+    throw std::runtime_error(manifest + ": " + e.what());
+  }
+  return p;
+}
+
+}  // namespace breccia

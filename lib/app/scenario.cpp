@@ -1,0 +1,369 @@
+#include "app/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "format/file_io.hpp"
+
+namespace breccia {
+namespace {
+
+// Reads one table, remembering which keys were used so that an unknown key
+// (a typo) is an error rather than silently ignored.
+class Table {
+ public:
+  Table(const toml::table* t, std::string path, const std::string& origin)
+      : t_(t), path_(std::move(path)), origin_(origin) {}
+
+  bool present() const { return t_ != nullptr; }
+
+  double number(const char* key, double def, double lo, double hi, const char* unit) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    double v;
+    if (auto d = n->value<double>()) v = *d;
+    else fail(key, "must be a number (" + std::string(unit) + ")", *n);
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream os;
+      os << "= " << v << " is out of range [" << lo << ", " << hi << "] " << unit;
+      fail(key, os.str(), *n);
+    }
+    return v;
+  }
+  std::int64_t integer(const char* key, std::int64_t def, std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    // Check the type first: toml++'s value<int64_t>() on a float converts it,
+    // which is undefined for values out of range (found by fuzz_scenario).
+    if (!n->is_integer()) fail(key, "must be an integer", *n);
+    const std::optional<std::int64_t> v = n->as_integer()->get();
+    if (*v < lo || *v > hi)
+      fail(key, "= " + std::to_string(*v) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", *n);
+    return *v;
+  }
+  bool boolean(const char* key, bool def) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    if (!n->is_boolean()) fail(key, "must be true or false", *n);
+    return *n->value<bool>();
+  }
+  std::string choice(const char* key, const std::string& def, std::initializer_list<const char*> allowed) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    auto v = n->value<std::string>();
+    std::string list;
+    for (const char* a : allowed) {
+      if (v && *v == a) return *v;
+      list += std::string(list.empty() ? "" : ", ") + '"' + a + '"';
+    }
+    fail(key, (v ? "= \"" + *v + "\"" : std::string("must be a string")) + "; allowed: " + list, *n);
+  }
+  std::string string(const char* key, const std::string& def) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    if (!n->is_string()) fail(key, "must be a string", *n);
+    return *n->value<std::string>();
+  }
+  std::vector<double> numbers(const char* key, const std::vector<double>& def, std::size_t min_len,
+                              std::size_t max_len, double lo, double hi, const char* unit) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() < min_len || a->size() > max_len)
+      fail(key, "must be an array of " + std::to_string(min_len) + " to " + std::to_string(max_len) + " numbers", *n);
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      auto v = e.value<double>();
+      if (!v || !std::isfinite(*v) || *v < lo || *v > hi) {
+        std::ostringstream os;
+        os << "has an element out of range [" << lo << ", " << hi << "] " << unit;
+        fail(key, os.str(), e);
+      }
+      out.push_back(*v);
+    }
+    return out;
+  }
+  std::vector<std::string> strings(const char* key, const std::vector<std::string>& def,
+                                   std::initializer_list<const char*> allowed) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) fail(key, "must be a non-empty array of strings", *n);
+    std::vector<std::string> out;
+    for (const auto& e : *a) {
+      auto v = e.value<std::string>();
+      bool ok = false;
+      for (const char* s : allowed) ok = ok || (v && *v == s);
+      if (!ok) fail(key, "has an element that is not one of the allowed values", e);
+      out.push_back(*v);
+    }
+    return out;
+  }
+  Table sub(const char* key) {
+    const toml::node* n = find(key);
+    if (n && !n->is_table()) fail(key, "must be a table", *n);
+    return Table(n ? n->as_table() : nullptr, path_.empty() ? key : path_ + "." + key, origin_);
+  }
+  /// A value that breaks a rule between keys: names the file, line and key
+  /// (the first of `keys` present in the file) with `msg`.
+  [[noreturn]] void invalid(std::initializer_list<const char*> keys, const std::string& msg) const {
+    for (const char* k : keys)
+      if (const toml::node* n = t_ ? t_->get(k) : nullptr) fail(k, msg, *n);
+    throw ScenarioError(origin_ + ": " + qualified(*keys.begin()) + " " + msg);
+  }
+  void finish() const {
+    if (!t_) return;
+    for (const auto& [k, v] : *t_)
+      if (!used_.count(std::string(k.str())))
+        throw ScenarioError(where(v) + ": unknown key '" + qualified(std::string(k.str())) + "'");
+  }
+
+ private:
+  const toml::node* find(const char* key) {
+    used_.insert(key);
+    return t_ ? t_->get(key) : nullptr;
+  }
+  std::string qualified(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string where(const toml::node& n) const {
+    const auto& s = n.source().begin;
+    return origin_ + ":" + std::to_string(s.line) + ":" + std::to_string(s.column);
+  }
+  [[noreturn]] void fail(const char* key, const std::string& msg, const toml::node& n) const {
+    throw ScenarioError(where(n) + ": " + qualified(key) + " " + msg);
+  }
+  const toml::table* t_;
+  std::string path_;
+  const std::string& origin_;
+  std::set<std::string> used_;
+};
+
+void read_series(Table t, BiaxialSpec& s) {
+  if (!t.present()) return;
+  s.step.dt = t.number("dt", s.step.dt, kDtMin, kDtMax, "s");  // dt's one range (step/config.hpp)
+  s.step.damp_t = t.number("damping_translational", s.step.damp_t, 0.0, 1e6, "1/s");
+  s.step.damp_r = t.number("damping_rotational", s.step.damp_r, 0.0, 1e6, "1/s");
+  auto& b = s.breakage;
+  b.enabled = t.boolean("breakage", b.enabled);
+  b.method = t.choice("split", b.method == SplitMethod::voronoi ? "voronoi" : "chords", {"voronoi", "chords"}) == "voronoi"
+                 ? SplitMethod::voronoi : SplitMethod::chords;
+  const auto k = t.numbers("subparticles", {double(b.k_min), double(b.k_max)}, 2, 2, 1, 16, "");
+  b.k_min = static_cast<int>(k[0]);
+  b.k_max = static_cast<int>(k[1]);
+  if (b.k_min > b.k_max)
+    t.invalid({"subparticles"}, "= [" + std::to_string(b.k_min) + ", " + std::to_string(b.k_max) +
+                                    "] must be [min, max] with min <= max");
+  b.lambda = t.number("lambda", b.lambda, 1e-3, 1e3, "(bond / contact stiffness)");
+  b.min_edge_fraction = t.number("min_bond_edge_fraction", b.min_edge_fraction, 0.0, 0.5, "");
+  b.width = t.number("bond_width", b.width, 1e-4, 1.0, "(fraction of the shared edge)");
+  b.strength.sigma_t = 1e6 * t.number("sigma_t_mpa", b.strength.sigma_t / 1e6, 1e-6, 1e6, "MPa");
+  b.strength.sigma_c = 1e6 * t.number("sigma_c_mpa", b.strength.sigma_c / 1e6, 1e-6, 1e6, "MPa");
+  b.strength.cohesion = 1e6 * t.number("cohesion_mpa", b.strength.cohesion / 1e6, 0.0, 1e6, "MPa");
+  b.strength.mu_b = t.number("mu_b", b.strength.mu_b, 0.0, 100.0, "");
+  const double alpha = t.number("strength_scale", 1.0, 1e-3, 1e6, "(Table 2 strengths divided by it)");
+  if (alpha != 1.0) apply_strength_scale(s, alpha);
+  t.finish();
+}
+
+void read_common(Table& root, BiaxialSpec& s, bool& scale_bonds) {
+  Table m = root.sub("material");
+  s.material.density = m.number("density", s.material.density, 1e-3, 1e6, "kg/m^3");
+  s.material.kn = m.number("kn", s.material.kn, 1.0, 1e15, "N/m");
+  s.material.ks = m.number("ks", s.material.ks, 0.0, 1e15, "N/m");
+  s.material.mu = m.number("mu", s.material.mu, 0.0, 10.0, "");
+  s.stiffness_scale = m.number("contact_stiffness_scale", 1.0, 1e-3, 1e6, "(s_k: kn, ks x s_k)");
+  scale_bonds = m.boolean("scale_bond_stiffness", true);
+  m.finish();
+  Table g = root.sub("generation");
+  auto& gen = s.generation;
+  gen.count = static_cast<int>(g.integer("count", gen.count, 1, 2000000));
+  const auto v = g.numbers("vertices", {double(gen.min_vertices), double(gen.max_vertices)}, 2, 2, 3, 16, "");
+  gen.min_vertices = static_cast<int>(v[0]);
+  gen.max_vertices = static_cast<int>(v[1]);
+  if (gen.min_vertices > gen.max_vertices)
+    g.invalid({"vertices"}, "= [" + std::to_string(gen.min_vertices) + ", " + std::to_string(gen.max_vertices) +
+                                "] must be [min, max] with min <= max");
+  const auto d = g.numbers("diameter_m", {gen.d_min, gen.d_max}, 2, 2, 1e-6, 1e3, "m");
+  gen.d_min = d[0];
+  gen.d_max = d[1];
+  if (gen.d_min > gen.d_max) {
+    std::ostringstream os;
+    os << "= [" << gen.d_min << ", " << gen.d_max << "] must be [min, max] with min <= max (m)";
+    g.invalid({"diameter_m"}, os.str());
+  }
+  gen.log_uniform = g.choice("gradation", gen.log_uniform ? "log_uniform" : "uniform", {"uniform", "log_uniform"}) == "log_uniform";
+  gen.region = g.choice("region", gen.region == Region::circle ? "circle" : "box", {"circle", "box"}) == "circle"
+                   ? Region::circle : Region::box;
+  gen.seed = static_cast<std::uint64_t>(g.integer("seed", static_cast<std::int64_t>(gen.seed), 0, INT64_MAX));
+  g.finish();
+  Table b = root.sub("boundary");
+  auto& bd = s.boundary;
+  bd.kind = b.choice("kind", bd.kind == BoundaryKind::flexible ? "flexible" : "walls", {"flexible", "walls"}) == "flexible"
+                ? BoundaryKind::flexible : BoundaryKind::walls;
+  bd.wall_friction = b.number("wall_friction", bd.wall_friction, 0.0, 10.0, "");
+  bd.servo_alpha = b.number("servo_alpha", bd.servo_alpha, 1e-6, 1.0, "");
+  bd.servo_integral = b.number("servo_integral", bd.servo_integral, 0.0, 1e6, "1/s");
+  bd.max_wall_speed = b.number("max_wall_speed", bd.max_wall_speed, 1e-9, 1e3, "m/s");
+  bd.perimeter_sectors = static_cast<int>(b.integer("perimeter_sectors", bd.perimeter_sectors, 0, 1000000));
+  bd.redetect_every = static_cast<int>(b.integer("redetect_every", bd.redetect_every, 0, 1000000000));
+  b.finish();
+  Table c = root.sub("compaction");
+  s.compaction.tolerance = c.number("tolerance", s.compaction.tolerance, 1e-6, 0.5, "");
+  s.compaction.balance = c.number("balance", s.compaction.balance, 1e-9, 1.0, "");
+  s.compaction.min_steps = c.integer("min_steps", s.compaction.min_steps, 0, INT64_MAX / 2);
+  s.compaction.max_steps = c.integer("max_steps", s.compaction.max_steps, 1, INT64_MAX / 2);
+  s.compaction.friction = c.number("friction", s.compaction.friction, -1.0, 10.0, "(-1: the material's mu)");
+  if (s.compaction.max_steps < s.compaction.min_steps)
+    c.invalid({"max_steps", "min_steps"}, "= " + std::to_string(s.compaction.max_steps) + " is below min_steps = " +
+                                              std::to_string(s.compaction.min_steps) + " (max_steps must be >= min_steps)");
+  c.finish();
+  Table sh = root.sub("shear");
+  s.shear.strain_rate = sh.number("strain_rate", s.shear.strain_rate, 1e-9, 10.0, "1/s");
+  s.shear.final_strain = sh.number("final_strain", s.shear.final_strain, 1e-6, 0.5, "");
+  sh.finish();
+  Table sim = root.sub("simulation");
+  const auto gv = sim.numbers("gravity", {s.step.gravity.x, s.step.gravity.y}, 2, 2, -1e4, 1e4, "m/s^2");
+  s.step.gravity = {gv[0], gv[1]};
+  s.step.threads = static_cast<int>(sim.integer("threads", s.step.threads, 1, 1024));
+  const std::string simd = sim.choice("simd", "auto", {"auto", "scalar", "avx2", "avx512"});
+  s.step.simd = simd == "scalar" ? SimdLevel::scalar : simd == "avx2" ? SimdLevel::avx2
+              : simd == "avx512" ? SimdLevel::avx512 : SimdLevel::automatic;
+  s.step.law = sim.choice("contact_law", "area_depth", {"area_depth", "energy_conserving"}) == "area_depth"
+                   ? ContactLaw::area_depth : ContactLaw::energy_conserving;
+  s.step.skin = sim.number("skin_m", s.step.skin, 0.0, 1e3, "m");
+  sim.finish();
+  Table o = root.sub("output");
+  s.output_every = o.integer("every_steps", s.output_every, 0, INT64_MAX / 2);
+  o.finish();
+}
+
+}  // namespace
+
+const BiaxialSpec& Scenario::series_spec(char which) const {
+  return which == 'B' ? series_b : which == 'I' ? series_binf : series_a;
+}
+
+BiaxialSpec Scenario::test_spec(char which, double sigma3, int seed_index) const {
+  BiaxialSpec s = series_spec(which);
+  s.compaction.sigma3 = sigma3 * 1e6;
+  s.generation.seed += static_cast<std::uint64_t>(seed_index);
+  char buf[96];
+  if (seeds > 1 || first_seed > 0)
+    std::snprintf(buf, sizeof buf, "%s_%gMPa_s%d", series_name(which), sigma3, seed_index + 1);
+  else std::snprintf(buf, sizeof buf, "%s_%gMPa", series_name(which), sigma3);
+  s.name = buf;
+  return s;
+}
+
+Scenario parse_scenario(std::string_view text, const std::string& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    const auto& s = e.source().begin;
+    throw ScenarioError(origin + ":" + std::to_string(s.line) + ":" + std::to_string(s.column) + ": " +
+                        std::string(e.description()));
+  }
+  Scenario sc;
+  Table r(&root, "", origin);
+  sc.name = r.string("name", sc.name);
+  Table camp = r.sub("campaign");
+  std::vector<std::string> ser;
+  for (char c : sc.series) ser.emplace_back(series_name(c));
+  ser = camp.strings("series", ser, {"A", "B", "B-inf"});
+  sc.series.clear();
+  for (const auto& x : ser) sc.series.push_back(series_code(x));
+  sc.seeds = static_cast<int>(camp.integer("seeds", 1, 1, 1000));
+  sc.sigma3_mpa = camp.numbers("sigma3_mpa", sc.sigma3_mpa, 1, 64, 1e-6, 1e4, "MPa");
+  // A test compacts, then may shear: the two sequences there are.
+  const auto st = camp.strings("stages", {"compaction", "shear"}, {"compaction", "shear"});
+  const bool compaction_only = st == std::vector<std::string>{"compaction"};
+  if (!compaction_only && st != std::vector<std::string>{"compaction", "shear"})
+    camp.invalid({"stages"}, "must be [\"compaction\"] or [\"compaction\", \"shear\"]");
+  sc.shear = !compaction_only;
+  sc.checkpoint_every = camp.integer("checkpoint_every", 0, 0, INT64_MAX / 2);
+  camp.finish();
+  BiaxialSpec base;
+  read_common(r, base, sc.scale_bonds);
+  sc.series_a = base;
+  sc.series_b = paper_spec('B', 1e6);
+  {
+    // Series B starts from the common keys too, with the paper's B values for
+    // what only a series sets (dt, damping, breakage).
+    BiaxialSpec b = base;
+    b.step.dt = sc.series_b.step.dt;
+    b.step.damp_t = sc.series_b.step.damp_t;
+    b.step.damp_r = sc.series_b.step.damp_r;
+    b.breakage.enabled = true;
+    sc.series_b = b;
+  }
+  Table series = r.sub("series");
+  read_series(series.sub("A"), sc.series_a);
+  read_series(series.sub("B"), sc.series_b);
+  // B-inf is B (its own keys on top) with bonds that never break.
+  sc.series_binf = sc.series_b;
+  read_series(series.sub("B-inf"), sc.series_binf);
+  make_unbreakable(sc.series_binf);
+  series.finish();
+  r.finish();
+  // The stiffness scale acts on the values as tabled (dt and damping of each
+  // series included), so it is applied once everything is read.
+  sc.stiffness_scale = base.stiffness_scale;
+  for (BiaxialSpec* s : {&sc.series_a, &sc.series_b, &sc.series_binf}) {
+    s->stiffness_scale = 1.0;
+    if (sc.stiffness_scale != 1.0) apply_stiffness_scale(*s, sc.stiffness_scale, sc.scale_bonds);
+  }
+  return sc;
+}
+
+std::string read_scenario_text(const std::string& path) {
+  const std::vector<std::uint8_t> b = read_file(path, kMaxScenarioBytes);
+  return std::string(b.begin(), b.end());
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::string text;
+  try {
+    text = read_scenario_text(path);
+  } catch (const FileError& e) {
+    throw ScenarioError(e.what());
+  }
+  return parse_scenario(text, path);
+}
+
+Scenario paper_scenario() { return parse_scenario(paper_scenario_toml(), "<embedded paper.toml>"); }
+Scenario paper_literal_scenario() {
+  return parse_scenario(paper_literal_scenario_toml(), "<embedded paper_literal.toml>");
+}
+
+Scenario quick_scenario(const Scenario& full) {
+  Scenario q = full;
+  q.name = full.name + "-quick";
+  for (BiaxialSpec* s : {&q.series_a, &q.series_b, &q.series_binf}) {
+    s->generation.count = std::min(s->generation.count, 60);
+    s->shear.strain_rate *= 4.0;  // still slow against the sample's ~1 s relaxation
+    s->shear.final_strain = std::min(s->shear.final_strain, 0.05);
+    s->compaction.min_steps = std::min<std::int64_t>(s->compaction.min_steps, 500);
+    // dt / sqrt(s_k) needs sqrt(s_k) times the steps for the same compaction.
+    s->compaction.max_steps = std::min<std::int64_t>(
+        s->compaction.max_steps, std::llround(15000.0 * std::max(1.0, std::sqrt(s->stiffness_scale))));
+    s->compaction.tolerance = std::max(s->compaction.tolerance, 0.03);
+    s->compaction.balance = std::max(s->compaction.balance, 0.05);
+    // Weaker bonds so that a 5 % strain smoke test exercises breakage at all;
+    // the full campaign keeps Table 2's strengths (docs/validation.md).
+    // (Only Table 2's own strengths: a calibrated strength scale already
+    // makes bonds break.)
+    if (!s->breakage.unbreakable && s->breakage.strength_scale == 1.0) {
+      s->breakage.strength.sigma_t *= 0.05;
+      s->breakage.strength.sigma_c *= 0.05;
+      s->breakage.strength.cohesion *= 0.05;
+    }
+  }
+  q.quick = true;
+  return q;
+}
+
+}  // namespace breccia

@@ -1,0 +1,79 @@
+#include "app/test_tracker.hpp"
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "format/file_io.hpp"
+
+namespace breccia {
+
+namespace {
+// Kept as a list of (name, member) pairs so save and load cannot drift apart.
+template <class F>
+void each_number(TestTracker& t, F&& f) {
+  f("best_sin_phi", t.best_sin_phi);
+  f("sum_residual", t.sum_residual);
+  f("max_dilation", t.max_dilation);
+  f("last_volumetric", t.last_volumetric);
+  f("lateral_sum", t.lateral_sum);
+  f("lateral_error_max", t.lateral_error_max);
+  f("lateral_error_at_peak", t.lateral_error_at_peak);
+  f("axial_strain_at_peak", t.axial_strain_at_peak);
+  f("damping_stress_ratio", t.damping_stress_ratio);
+  f("bonds_broken_pct_third", t.bonds_broken_pct_third);
+  f("z_initial", t.z_initial);
+  f("z_final", t.z_final);
+  f("wall_seconds", t.wall_seconds);
+}
+}  // namespace
+
+std::string tracker_path(const std::string& checkpoint_path) {
+  std::filesystem::path p(checkpoint_path);
+  return p.replace_extension(".json").string();
+}
+
+void save_tracker(const std::string& path, const TestTracker& t0) {
+  TestTracker t = t0;
+  nlohmann::json j;
+  j["format"] = "breccia test tracker 1";
+  j["step"] = t.step;
+  each_number(t, [&](const char* k, double& v) { j[k] = v; });
+  j["n_residual"] = t.n_residual;
+  j["lateral_n"] = t.lateral_n;
+  j["first_shear"] = t.first_shear;
+  j["first_row_done"] = t.first_row_done;
+  j["compaction_steps"] = t.compaction_steps;
+  j["compaction_converged"] = t.compaction_converged;
+  j["warning"] = t.warning;
+  j["grading_before"] = {{"sizes", t.before.sizes}, {"percent_passing", t.before.percent_passing}};
+  const std::string s = j.dump(1) + "\n";
+  write_file_atomic(path, {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
+}
+
+TestTracker load_tracker(const std::string& path) {
+  const auto bytes = read_file(path);
+  TestTracker t;
+  try {
+    const auto j = nlohmann::json::parse(bytes.begin(), bytes.end());
+    if (j.at("format") != "breccia test tracker 1") throw FileError("not a breccia test tracker");
+    t.step = j.at("step").get<std::int64_t>();
+    each_number(t, [&](const char* k, double& v) { v = j.at(k).get<double>(); });
+    t.n_residual = j.at("n_residual").get<int>();
+    t.lateral_n = j.at("lateral_n").get<int>();
+    t.first_shear = j.at("first_shear").get<bool>();
+    t.first_row_done = j.at("first_row_done").get<bool>();
+    t.compaction_steps = j.at("compaction_steps").get<std::int64_t>();
+    t.compaction_converged = j.at("compaction_converged").get<bool>();
+    t.warning = j.at("warning").get<std::string>();
+    t.before.sizes = j.at("grading_before").at("sizes").get<std::vector<double>>();
+    t.before.percent_passing = j.at("grading_before").at("percent_passing").get<std::vector<double>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw FileError(path + ": malformed test tracker: " + e.what());
+  } catch (const FileError& e) {
+    throw e.with_prefix(path + ": ");
+  }
+  return t;
+}
+
+}  // namespace breccia

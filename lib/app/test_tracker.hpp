@@ -1,0 +1,37 @@
+// What run_test accumulates over a test's samples (the peak, the residual, the
+// servo's error, dilation, the grading before shearing), saved beside each
+// checkpoint of the test (checkpoint.json) so that a test resumed from that
+// checkpoint ends with the summary of the uninterrupted run.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "measure/grading.hpp"
+
+namespace breccia {
+
+struct TestTracker {
+  std::int64_t step = 0;  ///< the checkpoint's step
+  double best_sin_phi = -1.0, sum_residual = 0.0, max_dilation = 0.0, last_volumetric = 0.0;
+  int n_residual = 0;
+  bool first_shear = true, first_row_done = false;
+  double lateral_sum = 0.0;
+  int lateral_n = 0;
+  double lateral_error_max = 0.0, lateral_error_at_peak = 0.0, axial_strain_at_peak = 0.0;
+  double damping_stress_ratio = 0.0, bonds_broken_pct_third = 0.0, z_initial = 0.0, z_final = 0.0;
+  std::int64_t compaction_steps = 0;
+  bool compaction_converged = false;
+  double wall_seconds = 0.0;  ///< spent on the test up to the checkpoint
+  GradingCurve before;        ///< grading of the assembly as generated
+  std::string warning;        ///< the test's warning when it was set up
+};
+
+/// The tracker beside a checkpoint: DIR/NAME.brc -> DIR/NAME.json.
+std::string tracker_path(const std::string& checkpoint_path);
+
+/// Writes `path` (JSON; doubles round-trip exactly) via a temporary file.
+void save_tracker(const std::string& path, const TestTracker& t);
+/// Throws FileError (format/file_io.hpp) naming the file when it is missing or malformed.
+TestTracker load_tracker(const std::string& path);
+
+}  // namespace breccia
