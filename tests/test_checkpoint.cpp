@@ -27,6 +27,7 @@
 #include "sample_world.hpp"
 #include "format/state_arrays.hpp"
 #include "format/state_hash.hpp"
+#include "test_dir.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;
@@ -53,10 +54,7 @@ void run_to(World& w, std::int64_t step) {
 }
 
 std::string test_dir(const char* name) {
-  const fs::path p = fs::path(BRECCIA_BINARY_DIR) / "test_output" / "checkpoint" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
+  return fresh_test_dir("checkpoint", name);
 }
 
 // ---- child processes ------------------------------------------------------------

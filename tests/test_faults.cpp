@@ -27,6 +27,7 @@
 #include "step/build.hpp"
 #include "step/contact_depth.hpp"
 #include "scene.hpp"
+#include "test_dir.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;
@@ -34,10 +35,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string test_dir(const char* name) {
-  const fs::path p = fs::path(BRECCIA_BINARY_DIR) / "test_output" / "faults" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
+  return fresh_test_dir("faults", name);
 }
 
 ProtocolImage paper_test() {

@@ -17,16 +17,14 @@
 #include "breccia/breccia.h"
 #include "format/record.hpp"
 #include "sample_world.hpp"
+#include "test_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 std::string dir_for(const char* name) {
-  const fs::path p = fs::path(BRECCIA_BINARY_DIR) / "test_output" / "journal_cross" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
+  return fresh_test_dir("journal_cross", name);
 }
 
 struct Cli {

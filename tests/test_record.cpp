@@ -21,6 +21,7 @@
 #include "format/replay.hpp"
 #include "sample_world.hpp"
 #include "format/state_hash.hpp"
+#include "test_dir.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;
@@ -30,10 +31,7 @@ namespace {
 constexpr std::int64_t kShearStep = 2000;
 
 std::string test_dir(const char* name) {
-  const fs::path p = fs::path(BRECCIA_BINARY_DIR) / "test_output" / "record" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
+  return fresh_test_dir("record", name);
 }
 
 struct Run {
