@@ -125,14 +125,16 @@ World build_assembly(const BiaxialSpec& s) {
       y1 = std::max(y1, v.y + pitch);
     }
     add_box_walls(w, x0, y0, x1, y1, mat);
-    for (Wall& q : w.walls) {
-      q.mu = s.boundary.wall_friction;
-      q.servo_alpha = s.boundary.servo_alpha;
-      q.servo_integral = s.boundary.servo_integral;
-      q.max_speed = s.boundary.max_wall_speed;
-    }
+    for (Wall& q : w.walls) apply_wall_settings(q, s.boundary);
   }
   return w;
+}
+
+void apply_wall_settings(Wall& q, const BoundarySpec& b) {
+  q.mu = b.wall_friction;
+  q.servo_alpha = b.servo_alpha;
+  q.servo_integral = b.servo_integral;
+  q.max_speed = b.max_wall_speed;
 }
 
 }  // namespace breccia

@@ -12,6 +12,10 @@ namespace breccia {
 /// bad parameter.
 World build_assembly(const BiaxialSpec& spec);
 
+/// A wall's settings from the boundary spec: friction, servo gain, integral
+/// action and speed limit (the box's walls and the flexible test's platens).
+void apply_wall_settings(Wall& q, const BoundarySpec& b);
+
 /// Throws std::invalid_argument for a parameter out of its range.
 void validate_spec(const BiaxialSpec& spec);
 

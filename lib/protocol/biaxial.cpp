@@ -118,9 +118,6 @@ void BiaxialTest::begin_compaction() {
     for (Wall& q : world_.walls) {
       q.mode = WallMode::stress;
       q.target_stress = s3;
-      q.servo_alpha = spec_.boundary.servo_alpha;
-      q.servo_integral = spec_.boundary.servo_integral;
-      q.max_speed = spec_.boundary.max_wall_speed;
     }
     schedule_boundary();
     state_.flex = f;
@@ -143,7 +140,7 @@ void BiaxialTest::place_platens() {
     Wall q;
     q.normal = n;
     q.offset = off;
-    q.mu = spec_.boundary.wall_friction;
+    apply_wall_settings(q, spec_.boundary);
     q.length = width;
     world_.walls.push_back(q);
   }
