@@ -3,6 +3,8 @@ project(breccia VERSION 0.1.0 LANGUAGES C CXX)
 
 # Build settings shared by every target. Determinism (docs/determinism.md) needs
 # -ffp-contract=off and no fast-math everywhere the step path is compiled.
+# -fno-math-errno changes no result (sqrt is IEEE's either way); it lets sqrt
+# stay one instruction, so that loops holding one vectorise.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -16,7 +18,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic
                     -Wshadow -Wno-unknown-pragmas)
 option(BRECCIA_WERROR "Treat warnings as errors" OFF)
 if(BRECCIA_WERROR)

@@ -65,34 +65,36 @@ KernelBodies kernel_view(const Bodies& b) {
 }
 
 // Per-thread work lists, kept between calls. i/j/slot/cap: the pairs whose
-// bounding circles overlap, in candidate order; stale: the indices among them
-// to classify (all of them without a cache).
+// bounding circles overlap, in candidate order (the first `count` entries);
+// stale: the indices among them to classify (the first `stale_count`; all of
+// them without a cache). The arrays only grow, so that the candidate loop
+// writes every candidate's entry unconditionally and advances the counts by
+// its predicates: no branch on the data, which is what made that loop cost
+// ~11 % of a bonded step.
 struct NarrowScratch {
   std::vector<std::int32_t> i, j, bi, bj, ci, cj;
   std::vector<std::int64_t> slot, bslot, cslot, fallback;
   std::vector<std::uint32_t> cap, bcap, ccap;
   std::vector<double> cmargin;
   std::vector<std::int32_t> start, stale;
-  void clear() {
-    i.clear();
-    j.clear();
-    slot.clear();
-    cap.clear();
-    stale.clear();
-  }
+  std::size_t count = 0, stale_count = 0;
+  void clear() { count = stale_count = 0; }
+  /// Room for n entries (must precede push and the candidate loop).
   void reserve(std::size_t n) {
-    i.reserve(n);
-    j.reserve(n);
-    slot.reserve(n);
-    cap.reserve(n);
-    stale.reserve(n);
+    if (i.size() >= n) return;
+    i.resize(n);
+    j.resize(n);
+    slot.resize(n);
+    cap.resize(n);
+    stale.resize(n);
   }
   void push(std::int32_t pi, std::int32_t pj, std::int64_t k, std::uint32_t c, bool classify) {
-    if (classify) stale.push_back(static_cast<std::int32_t>(i.size()));
-    i.push_back(pi);
-    j.push_back(pj);
-    slot.push_back(k);
-    cap.push_back(c);
+    if (classify) stale[stale_count++] = static_cast<std::int32_t>(count);
+    i[count] = pi;
+    j[count] = pj;
+    slot[count] = k;
+    cap[count] = c;
+    ++count;
   }
 };
 
@@ -132,9 +134,9 @@ inline double pair_bound(const PairBody& A, const PairBody& B) { return A.a + B.
 // clearance beyond the reference (NarrowCache).
 void classify_stale(const KernelBodies& kb, const Kernels& kern, NarrowScratch& s,
                     NarrowCache* cache, const PairBody* pb) {
-  const std::size_t m = s.stale.size();
+  const std::size_t m = s.stale_count;
   if (m == 0) return;
-  const bool all = m == s.i.size();
+  const bool all = m == s.count;
   KernelPairs kp;
   if (all) {
     kp.i = s.i.data();
@@ -177,7 +179,7 @@ void classify_stale(const KernelBodies& kb, const Kernels& kern, NarrowScratch& 
 // that a window's polygons stay in cache however large the world.
 void run_pairs(const Bodies& b, const KernelBodies& kb, const Kernels& kern, NarrowScratch& s, bool energy,
                NarrowOutput& out, KernelFull* full, KernelStats* stats) {
-  const std::size_t m = s.i.size();
+  const std::size_t m = s.count;
   if (m == 0) return;
   KernelPairs kp;
   constexpr int kKeys = 17 * 17;
@@ -271,6 +273,7 @@ void narrow_pairs(const Bodies& b, const std::int32_t* i, const std::int32_t* j,
   out.resize(n);
   static thread_local NarrowScratch s;
   s.clear();
+  s.reserve(n);
   for (std::size_t k = 0; k < n; ++k)
     if (circles_overlap(b, i[k], j[k])) s.push(i[k], j[k], static_cast<std::int64_t>(k), 0, true);
   const KernelBodies kb = kernel_view(b);
@@ -312,6 +315,50 @@ bool stage_bodies(std::vector<PairBody>& pb, const NarrowCache* c, const Bodies&
     out[i] = {x[i], y[i], r[i], dtr + drot * r[i], drot};
     return !(drot < 0.05);
   });
+}
+
+// The candidate loop over keys [lo, hi): keeps the pairs whose bounding
+// circles overlap (the test of pair_geometry), less those whose cached
+// classification still holds and says separated, and marks the ones to
+// classify. Written without branches on the data (see NarrowScratch): every
+// candidate's entry is written and the counts advance by the predicates.
+// Returns the number of pairs that reused their classification.
+template <bool kCache>
+std::int64_t scan_candidates(const std::uint64_t* key, std::int64_t lo, std::int64_t hi, const PairBody* pb,
+                             const std::uint32_t* ccap, const double* cmargin, NarrowScratch& s) {
+  std::int32_t* I = s.i.data();
+  std::int32_t* J = s.j.data();
+  std::int64_t* slot = s.slot.data();
+  std::uint32_t* cap = s.cap.data();
+  std::int32_t* stale = s.stale.data();
+  std::size_t n = 0, ns = 0;
+  std::int64_t reused = 0;
+  for (std::int64_t k = lo; k < hi; ++k) {
+    const auto i = static_cast<std::int32_t>(key[k] >> 32), j = static_cast<std::int32_t>(key[k] & 0xffffffffu);
+    const PairBody& A = pb[i];
+    const PairBody& B = pb[j];
+    const double dx = B.x - A.x, dy = B.y - A.y, r = A.r + B.r;
+    const bool overlap = !(dx * dx + dy * dy >= r * r);
+    bool reuse = false;  // (false for a NaN margin: never classified)
+    std::uint32_t c = 0;
+    if constexpr (kCache) {
+      reuse = pair_bound(A, B) < cmargin[k];
+      c = reuse ? ccap[k] : 0u;
+    }
+    const bool classify = overlap & !reuse;
+    const bool keep = classify | (overlap & reuse & (c != kSeparated));
+    I[n] = i;
+    J[n] = j;
+    slot[n] = k;
+    cap[n] = c;
+    stale[ns] = static_cast<std::int32_t>(n);
+    ns += classify;
+    n += keep;
+    reused += overlap & reuse;
+  }
+  s.count = n;
+  s.stale_count = ns;
+  return reused;
 }
 
 // Each thread takes a contiguous range of the candidates, drops bonded pairs
@@ -358,26 +405,22 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
     const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
     s.clear();
     s.reserve(static_cast<std::size_t>(hi - lo));
-    std::vector<std::uint64_t>::const_iterator bp;
-    if (bonded) bp = std::lower_bound(bonded->begin(), bonded->end(), key[lo]);
-    for (std::int64_t k = lo; k < hi; ++k) {
-      if (bonded) {
+    if (bonded) {
+      // (Bonded exclusion, for the overload that takes the bonded list: a
+      // merge walk of two sorted lists; the step forms its list without them.)
+      auto bp = std::lower_bound(bonded->begin(), bonded->end(), key[lo]);
+      for (std::int64_t k = lo; k < hi; ++k) {
         while (bp != bonded->end() && *bp < key[k]) ++bp;
         if (bp != bonded->end() && *bp == key[k]) continue;
+        const auto i = static_cast<std::int32_t>(key[k] >> 32), j = static_cast<std::int32_t>(key[k] & 0xffffffffu);
+        if (circles_overlap(b, i, j)) s.push(i, j, k, 0, true);
       }
-      const auto i = static_cast<std::int32_t>(key[k] >> 32), j = static_cast<std::int32_t>(key[k] & 0xffffffffu);
-      const PairBody& A = pb[i];
-      const PairBody& B = pb[j];
-      const double dx = B.x - A.x, dy = B.y - A.y, r = A.r + B.r;
-      if (dx * dx + dy * dy >= r * r) continue;  // the test of pair_geometry
-      if (ccap && pair_bound(A, B) < cmargin[k]) {  // (false for NaN: never classified)
-        ++reused;
-        if (ccap[k] != kSeparated) s.push(i, j, k, ccap[k], false);
-        continue;
-      }
-      s.push(i, j, k, 0, true);
+    } else if (ccap) {
+      reused = scan_candidates<true>(key, lo, hi, pb, ccap, cmargin, s);
+    } else {
+      scan_candidates<false>(key, lo, hi, pb, nullptr, nullptr, s);
     }
-    counts[2 * t] = static_cast<std::int64_t>(s.stale.size());
+    counts[2 * t] = static_cast<std::int64_t>(s.stale_count);
     counts[2 * t + 1] = reused;
     classify_stale(kb, kern, s, cache, pb);
     run_pairs(b, kb, kern, s, energy, out, nullptr, nullptr);

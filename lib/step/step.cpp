@@ -2,6 +2,7 @@
 // reads and writes whole arrays; every per-body sum runs in a fixed order, so the
 // result is the same for any thread count (docs/determinism.md).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
@@ -138,10 +139,10 @@ void merge_contacts(World& w) {
   std::swap(w.contacts, nc);
 }
 
-// Depth / equivalent diameter of each contact, computed in the parallel
-// contact-force loop and summed in contact order by overlap_stats. Per calling
-// thread (a campaign steps several worlds at once), not state.
-thread_local std::vector<double> t_depth_rel;
+// Depth and depth / equivalent diameter of each contact, computed in the
+// parallel contact-force loop and summed in contact order by overlap_stats.
+// Per calling thread (a campaign steps several worlds at once), not state.
+thread_local std::vector<double> t_depth, t_depth_rel;
 
 // ---- stage: contact forces ----------------------------------------------------
 void contact_forces(World& w) {
@@ -149,11 +150,14 @@ void contact_forces(World& w) {
   const Bodies& b = w.bodies;
   const double dt = w.config.dt;
   const auto n = static_cast<i64>(c.size());
+  t_depth.resize(c.size());
   t_depth_rel.resize(c.size());
+  double* depth = t_depth.data();
   double* rel = t_depth_rel.data();
   parallel_for(n, w.config.threads, kParallelItems, [&](i64 k) {
     const std::int32_t i = c.i[k], j = c.j[k];
-    rel[k] = contact_depth(c, b, w.config.law, k) / equivalent_diameter(std::min(b.area[i], b.area[j]));
+    depth[k] = contact_depth(c, b, w.config.law, k);
+    rel[k] = depth[k] / equivalent_diameter(std::min(b.area[i], b.area[j]));
     const PairMaterial pm = combine(w.materials[b.material[i]], w.materials[b.material[j]]);
     const Vec2 nrm{c.nx[k], c.ny[k]}, p{c.px[k], c.py[k]};
     const Vec2 vi = point_velocity({b.vx[i], b.vy[i]}, b.w[i], {b.x[i], b.y[i]}, p);
@@ -296,7 +300,33 @@ void bond_forces(World& w) {
   w.stats.bonds_broken_this_step = broke;
 }
 
-// Integration of one body (used by gather_and_integrate).
+// The integration loop of Integrator, over raw restrict-qualified arrays and
+// without a branch, so that the compiler vectorises it: the same IEEE
+// operations per body (no FMA, no reassociation), two bodies at a time, which
+// keeps each body's square root and division from waiting on the last one's.
+void integrate_range(double* __restrict vx, double* __restrict vy, double* __restrict w, double* __restrict x,
+                     double* __restrict y, double* __restrict th, double* __restrict qc, double* __restrict qs,
+                     const double* __restrict fx, const double* __restrict fy, const double* __restrict tq,
+                     const double* __restrict im, const double* __restrict ii, i64 lo, i64 hi, double dt,
+                     double at, double bt, double ar, double br) {
+  for (i64 i = lo; i < hi; ++i) {
+    vx[i] = (at * vx[i] + dt * fx[i] * im[i]) * bt;
+    vy[i] = (at * vy[i] + dt * fy[i] * im[i]) * bt;
+    w[i] = (ar * w[i] + dt * tq[i] * ii[i]) * br;
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    const double da = dt * w[i];
+    th[i] += da;
+    const double c = qc[i] - da * qs[i], sn = qs[i] + da * qc[i];
+    const double inv = 1.0 / std::sqrt(c * c + sn * sn);
+    qc[i] = c * inv;
+    qs[i] = sn * inv;
+  }
+}
+
+// Integration of bodies [lo, hi) (used by gather_and_integrate). Fixed bodies
+// (inv_mass 0) keep their state: saved before the loop and put back after it
+// (a select in the loop would stop the vectoriser).
 struct Integrator {
   double dt, at, bt, ar, br;
   explicit Integrator(const StepConfig& c)
@@ -305,19 +335,21 @@ struct Integrator {
         bt(1.0 / (1.0 + 0.5 * c.damp_t * c.dt)),
         ar(1.0 - 0.5 * c.damp_r * c.dt),
         br(1.0 / (1.0 + 0.5 * c.damp_r * c.dt)) {}
-  void operator()(Bodies& b, i64 i) const {
-    if (b.inv_mass[i] == 0.0) return;  // fixed body
-    b.vx[i] = (at * b.vx[i] + dt * b.fx[i] * b.inv_mass[i]) * bt;
-    b.vy[i] = (at * b.vy[i] + dt * b.fy[i] * b.inv_mass[i]) * bt;
-    b.w[i] = (ar * b.w[i] + dt * b.tq[i] * b.inv_inertia[i]) * br;
-    b.x[i] += dt * b.vx[i];
-    b.y[i] += dt * b.vy[i];
-    const double da = dt * b.w[i];
-    b.theta[i] += da;
-    const double c = b.qc[i] - da * b.qs[i], s = b.qs[i] + da * b.qc[i];
-    const double inv = 1.0 / std::sqrt(c * c + s * s);
-    b.qc[i] = c * inv;
-    b.qs[i] = s * inv;
+  void operator()(Bodies& b, i64 lo, i64 hi) const {
+    std::vector<double>* arrays[8] = {&b.vx, &b.vy, &b.w, &b.x, &b.y, &b.theta, &b.qc, &b.qs};
+    static thread_local std::vector<std::pair<i64, std::array<double, 8>>> fixed;
+    fixed.clear();
+    for (i64 i = lo; i < hi; ++i)
+      if (b.inv_mass[i] == 0.0) {
+        std::array<double, 8> v;
+        for (int f = 0; f < 8; ++f) v[f] = (*arrays[f])[i];
+        fixed.emplace_back(i, v);
+      }
+    integrate_range(b.vx.data(), b.vy.data(), b.w.data(), b.x.data(), b.y.data(), b.theta.data(), b.qc.data(),
+                    b.qs.data(), b.fx.data(), b.fy.data(), b.tq.data(), b.inv_mass.data(), b.inv_inertia.data(), lo,
+                    hi, dt, at, bt, ar, br);
+    for (const auto& [i, v] : fixed)
+      for (int f = 0; f < 8; ++f) (*arrays[f])[i] = v[f];
   }
 };
 
@@ -325,8 +357,8 @@ struct Integrator {
 // Leapfrog with semi-implicit mass-proportional damping (docs/model.md section 4):
 // v+ = ((1 - c dt/2) v- + dt F/m) / (1 + c dt/2). The orientation advances as a
 // unit complex number, renormalised with sqrt: no trigonometry in the step.
-// One loop over the bodies: body i's gather reads no other body's state, and
-// its integration writes only body i, so the two share a parallel loop.
+// Body i's gather reads no other body's state and its integration writes only
+// body i; the integration is a second loop so that it vectorises.
 void gather_and_integrate(World& w) {
   Bodies& b = w.bodies;
   const Contacts& c = w.contacts;
@@ -402,7 +434,9 @@ void gather_and_integrate(World& w) {
     b.fx[i] = fx;
     b.fy[i] = fy;
     b.tq[i] = tq;
-    advance(b, i);
+  });
+  parallel_region(w.config.threads, n > kParallelItems, [&](int t, int tn) {
+    advance(b, n * t / tn, n * (t + 1) / tn);
   });
 }
 
@@ -419,13 +453,12 @@ void check_finite(const World& w) {
 
 void overlap_stats(World& w) {
   const Contacts& c = w.contacts;
-  const Bodies& b = w.bodies;
   double mx = 0.0, sum = 0.0, mxr = 0.0, sumr = 0.0;
-  // In contact order (the sums' bits depend on it); d / dia from contact_forces.
+  // In contact order (the sums' bits depend on it); d and d / dia from contact_forces.
+  const double* depth = t_depth.data();
   const double* rel = t_depth_rel.data();
-  (void)b;
   for (std::size_t k = 0; k < c.size(); ++k) {
-    const double d = contact_depth(c, b, w.config.law, k);
+    const double d = depth[k];
     mx = std::max(mx, d);
     sum += d;
     mxr = std::max(mxr, rel[k]);
