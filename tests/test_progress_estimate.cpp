@@ -46,3 +46,15 @@ TEST_CASE("compaction longer than the estimate: never negative, and nothing run 
   CHECK(estimate_steps(ts).left == 100000.0);
   CHECK(time_left_text(0.0, estimate_steps(std::vector<TestProgress>{test_at(-1, 0)})) == "0.0 s, ~? s left");
 }
+
+TEST_CASE("steps count by their cost: a cheap test's steps do not weigh like a costly one's") {
+  // One costly test (3 bodies' worth a step) done, one cheap test not started.
+  TestProgress done = test_at(2, 8000), next = test_at(-1, 0);
+  done.step_cost = 3.0;
+  next.step_cost = 1.0;
+  const StepEstimate e = estimate_steps(std::vector<TestProgress>{done, next});
+  CHECK(e.done == 3.0 * (8000.0 + 100000.0));
+  CHECK(e.left == 1.0 * (8000.0 + 100000.0));
+  // 324 s for the costly one: the cheap one takes a third of that.
+  CHECK(time_left_text(324.0, e) == "324 s, ~108 s left");
+}

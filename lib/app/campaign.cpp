@@ -41,6 +41,12 @@ namespace {
 
 double deg(double sin_phi) { return std::asin(std::clamp(sin_phi, -1.0, 1.0)) * 180.0 / std::numbers::pi; }
 
+// Bodies per grain a test will have: a bonded grain is ~(k_min + k_max) / 2
+// sub-particles. What a step costs, for the order of the tests and the time left.
+double expected_bodies_per_grain(const BiaxialSpec& sp) {
+  return sp.breakage.enabled ? 0.5 * (sp.breakage.k_min + sp.breakage.k_max) : 1.0;
+}
+
 // Grading by fragment (equivalent diameter, area) on log-spaced sieves.
 GradingCurve fragment_grading(const World& w, std::span<const double> sieves) {
   const Fragments fr = world_fragments(w);
@@ -404,6 +410,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     j->limits.compaction_min = sp.compaction.min_steps;
     j->limits.compaction_max = std::max<std::int64_t>(1, sp.compaction.max_steps);
     j->limits.shear_steps = t.shear ? std::llround(sp.shear.final_strain / (sp.shear.strain_rate * sp.step.dt)) : 0;
+    j->limits.step_cost = sp.generation.count * expected_bodies_per_grain(sp);
     jobs.push_back(std::move(j));
   }
   std::vector<TestResult> results(jobs.size());
@@ -418,15 +425,13 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   };
   log_line("breccia " BRECCIA_VERSION_STRING ": campaign " + sc.name + ", " + std::to_string(jobs.size()) +
            " tests into " + opt.out_dir);
-  // Longest first (bodies / dt; a bonded grain is ~(k_min + k_max) / 2
-  // sub-particles), so that no worker is left alone with a long test at the
+  // Longest first (bodies / dt), so that no worker is left alone with a long test at the
   // end. Results keep the campaign's order.
   std::vector<std::size_t> order(jobs.size());
   std::vector<double> cost(jobs.size());
   for (std::size_t k = 0; k < jobs.size(); ++k) {
     const BiaxialSpec& sp = plan.tests[k].spec;
-    const double per_grain = sp.breakage.enabled ? 0.5 * (sp.breakage.k_min + sp.breakage.k_max) : 1.0;
-    cost[k] = sp.generation.count * per_grain / sp.step.dt;
+    cost[k] = sp.generation.count * expected_bodies_per_grain(sp) / sp.step.dt;
     order[k] = k;
   }
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });

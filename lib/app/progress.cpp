@@ -29,20 +29,20 @@ StepEstimate estimate_steps(std::span<const TestProgress> tests) {
     }
   StepEstimate e;
   for (const auto& t : tests) {
-    const double shear = static_cast<double>(t.shear_steps);
+    const double shear = static_cast<double>(t.shear_steps), w = t.step_cost;
     if (t.stage >= 2) {
-      e.done += static_cast<double>(t.compaction_done) + shear;
+      e.done += w * (static_cast<double>(t.compaction_done) + shear);
     } else if (t.stage == 1) {
-      e.done += static_cast<double>(t.compaction_done) + t.shear_fraction * shear;
-      e.left += (1.0 - t.shear_fraction) * shear;
+      e.done += w * (static_cast<double>(t.compaction_done) + t.shear_fraction * shear);
+      e.left += w * (1.0 - t.shear_fraction) * shear;
     } else if (t.stage == 0) {
-      e.done += static_cast<double>(t.compaction_done);
-      e.left += expected_compaction(t) - static_cast<double>(t.compaction_done) + shear;
+      e.done += w * static_cast<double>(t.compaction_done);
+      e.left += w * (expected_compaction(t) - static_cast<double>(t.compaction_done) + shear);
     } else {
       const double c = past_n > 0     ? past_sum / past_n
                      : unknown_n > 0 ? unknown_sum / unknown_n
                                      : static_cast<double>(std::max(t.compaction_min, std::int64_t{1}));
-      e.left += c + shear;
+      e.left += w * (c + shear);
     }
   }
   return e;
