@@ -182,39 +182,51 @@ void wall_contacts(World& w) {
     w.wall_contacts.clear();
     return;
   }
+  // Slot q n + i for (wall q, body i). Most bodies are far from every wall:
+  // a first pass only measures distances (one loop per wall, which
+  // vectorises), the overlaps are computed for the slots it keeps, and the
+  // merge walks those slots alone, in slot order.
   NarrowOutput& s = w.scratch.wall_geom;
   s.resize(static_cast<std::size_t>(n * nw));
-  parallel_for(n, w.config.threads, kParallelItems, [&](i64 i) {
-    for (i64 q = 0; q < nw; ++q) {
-      const Wall& wl = w.walls[q];
-      const double d = dot(wl.normal, Vec2{b.x[i], b.y[i]}) - wl.offset;
-      if (d >= b.radius[i]) continue;
-      Overlap o;
-      if (!overlap_halfplane(wl.normal, wl.offset, &b.world[b.vbegin[i]], b.vcount[i], o)) continue;
-      const double lmin = kChordMinFraction * b.radius[i];
-      const Vec2 cw = Vec2{b.x[i], b.y[i]} - (d + b.radius[i]) * wl.normal;  // a point behind the wall
-      const ContactGeom g = contact_from_overlap(o, cw, {b.x[i], b.y[i]}, lmin);
-      const i64 slot = q * n + i;
-      s.hit[slot] = 1;
-      s.area[slot] = g.area;
-      s.px[slot] = g.point.x;
-      s.py[slot] = g.point.y;
-      s.nx[slot] = g.normal.x;
-      s.ny[slot] = g.normal.y;
-      s.depth[slot] = g.depth;
+  const double *x = b.x.data(), *y = b.y.data(), *rad = b.radius.data();
+  for (i64 q = 0; q < nw; ++q) {
+    const double nx = w.walls[q].normal.x, ny = w.walls[q].normal.y, off = w.walls[q].offset;
+    std::uint8_t* near = s.hit.data() + q * n;
+    for (i64 i = 0; i < n; ++i) near[i] = !((nx * x[i] + ny * y[i]) - off >= rad[i]);  // (d >= r: no contact)
+  }
+  std::vector<std::int64_t>& kept = w.scratch.wall_slots;
+  kept.clear();
+  for (i64 slot = 0; slot < n * nw; ++slot)
+    if (s.hit[slot]) kept.push_back(slot);
+  parallel_for(static_cast<i64>(kept.size()), w.config.threads, kParallelItems, [&](i64 k) {
+    const i64 slot = kept[k], q = slot / n, i = slot - q * n;
+    const Wall& wl = w.walls[q];
+    const double d = dot(wl.normal, Vec2{b.x[i], b.y[i]}) - wl.offset;
+    Overlap o;
+    if (!overlap_halfplane(wl.normal, wl.offset, &b.world[b.vbegin[i]], b.vcount[i], o)) {
+      s.hit[slot] = 0;
+      return;
     }
+    const double lmin = kChordMinFraction * b.radius[i];
+    const Vec2 cw = Vec2{b.x[i], b.y[i]} - (d + b.radius[i]) * wl.normal;  // a point behind the wall
+    const ContactGeom g = contact_from_overlap(o, cw, {b.x[i], b.y[i]}, lmin);
+    s.area[slot] = g.area;
+    s.px[slot] = g.point.x;
+    s.py[slot] = g.point.y;
+    s.nx[slot] = g.normal.x;
+    s.ny[slot] = g.normal.y;
+    s.depth[slot] = g.depth;
   });
   std::size_t count = 0;
-  for (const auto h : s.hit) count += h;
+  for (const auto slot : kept) count += s.hit[slot];
   nc.resize(count);
   std::size_t m = 0, o = 0;
-  for (i64 q = 0; q < nw; ++q)
-    for (i64 i = 0; i < n; ++i) {
-      const i64 slot = q * n + i;
-      if (!s.hit[slot]) continue;
-      put_contact(nc, m, pair_key(static_cast<std::int32_t>(q), static_cast<std::int32_t>(i)), s, slot, old, o);
-      ++m;
-    }
+  for (const auto slot : kept) {
+    if (!s.hit[slot]) continue;
+    const i64 q = slot / n, i = slot - q * n;
+    put_contact(nc, m, pair_key(static_cast<std::int32_t>(q), static_cast<std::int32_t>(i)), s, slot, old, o);
+    ++m;
+  }
   const double dt = w.config.dt;
   for (auto& wl : w.walls) wl.force_n = wl.force_t = 0.0;
   for (std::size_t k = 0; k < nc.size(); ++k) {

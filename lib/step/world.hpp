@@ -32,6 +32,7 @@ struct StepStats {
 struct StepScratch {
   NarrowOutput narrow;                               // one slot per candidate pair
   NarrowOutput wall_geom;                            // wall contacts: one slot per (wall, body)
+  std::vector<std::int64_t> wall_slots;              // the slots near their wall, in slot order
   std::vector<std::int32_t> body_start, body_items;  // CSR: per-body contact refs
   std::vector<std::int32_t> bond_start, bond_items;  // CSR: per-body bond refs
   std::vector<double> bfx, bfy, bpx, bpy, bm;      // bond force on i, point, moment on i
