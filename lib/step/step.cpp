@@ -152,6 +152,10 @@ void contact_forces(World& w) {
   const auto n = static_cast<i64>(c.size());
   t_depth.resize(c.size());
   t_depth_rel.resize(c.size());
+  w.scratch.cfx.resize(c.size());
+  w.scratch.cfy.resize(c.size());
+  double* cfx = w.scratch.cfx.data();
+  double* cfy = w.scratch.cfy.data();
   double* depth = t_depth.data();
   double* rel = t_depth_rel.data();
   parallel_for(n, w.config.threads, kParallelItems, [&](i64 k) {
@@ -168,6 +172,9 @@ void contact_forces(World& w) {
     const ContactForce f = contact_force(pm.kn, pm.ks, pm.mu, c.depth[k], vt, c.ft[k], dt);
     c.fn[k] = f.fn;
     c.ft[k] = f.ft;
+    const Vec2 on_j = f.fn * nrm + f.ft * perp(nrm);  // (once here, not once per body in the gather)
+    cfx[k] = on_j.x;
+    cfy[k] = on_j.y;
   });
 }
 
@@ -411,8 +418,7 @@ void gather_and_integrate(World& w) {
     for (std::int32_t e = s.body_start[i]; e < s.body_start[i + 1]; ++e) {
       const std::int32_t item = s.body_items[e];
       const std::int32_t k = item >> 1;
-      const Vec2 nrm{c.nx[k], c.ny[k]};
-      Vec2 f = c.fn[k] * nrm + c.ft[k] * perp(nrm);  // on j
+      Vec2 f{s.cfx[k], s.cfy[k]};  // on j (contact_forces)
       if ((item & 1) == 0) f = -f;
       fx += f.x;
       fy += f.y;

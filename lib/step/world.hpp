@@ -36,6 +36,7 @@ struct StepScratch {
   std::vector<std::int32_t> body_start, body_items;  // CSR: per-body contact refs
   std::vector<std::int32_t> bond_start, bond_items;  // CSR: per-body bond refs
   std::vector<double> bfx, bfy, bpx, bpy, bm;      // bond force on i, point, moment on i
+  std::vector<double> cfx, cfy;                      // contact force on j (contact_forces), N
   std::vector<std::uint64_t> bonded_keys;            // sorted keys of intact bonds
   std::size_t bonds_seen = SIZE_MAX;                 // rebuild trigger
   std::int64_t broken_seen = -1;
