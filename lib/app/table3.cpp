@@ -289,6 +289,32 @@ void write_table3_comparison(const std::string& literal_dir, const std::vector<s
     }
     row("axial strain at the peak grows with sigma_3 (0.5 -> 4 MPa)", rising, nums);
   }
+  {
+    // A's level: within 1.5 deg of the paper at 1 and 2 MPa once the mean
+    // difference over the four pressures (a common offset, at most 2 deg)
+    // is taken off.
+    double offset = 0.0;
+    for (const double s3 : {0.5, 1.0, 2.0, 4.0}) offset += 0.25 * (phi("A", s3) - paper_phi_deg('A', s3));
+    const double d1 = phi("A", 1.0) - paper_phi_deg('A', 1.0) - offset;
+    const double d2 = phi("A", 2.0) - paper_phi_deg('A', 2.0) - offset;
+    std::snprintf(n1, sizeof n1, "common offset %+.1f deg; then 1 MPa %+.1f, 2 MPa %+.1f deg", offset, d1, d2);
+    row("A at 1 and 2 MPa within 1.5 deg of the paper after a common offset of at most 2 deg",
+        std::fabs(offset) <= 2.0 && std::fabs(d1) <= 1.5 && std::fabs(d2) <= 1.5, n1);
+    bool rising = cell("A", 0.5).strain <= 0.05;
+    double prev_strain = -1.0;
+    std::string strains;
+    for (const double s3 : {0.5, 1.0, 2.0, 4.0}) {
+      rising = rising && cell("A", s3).strain > prev_strain;
+      prev_strain = cell("A", s3).strain;
+      std::snprintf(n1, sizeof n1, "%.1f ", 100.0 * cell("A", s3).strain);
+      strains += n1;
+    }
+    row("A peaks by 5 % axial strain at 0.5 MPa, later at each higher sigma_3", rising, strains + "%");
+    std::snprintf(n1, sizeof n1, "0.5 MPa: %+.2f %%, 1 MPa: %+.2f %%", 100.0 * cell("A", 0.5).vol,
+                  100.0 * cell("A", 1.0).vol);
+    row("A dilates at 0.5 and 1 MPa (final volumetric strain < 0)", cell("A", 0.5).vol < 0.0 && cell("A", 1.0).vol < 0.0,
+        n1);
+  }
   const double fall = phi("A", 0.5) - phi("A", 4.0);
   std::snprintf(n1, sizeof n1, "%.1f deg (paper 4.2)", fall);
   row("A: phi falls by 4.2 +- 0.5 deg from 0.5 to 4 MPa (fitted)", std::fabs(fall - 4.2) <= 0.5, n1);
