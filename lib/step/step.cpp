@@ -264,14 +264,13 @@ void bond_forces(World& w) {
   const Bodies& b = w.bodies;
   auto& s = w.scratch;
   const auto nb = static_cast<i64>(bd.size());
-  s.bfx.assign(nb, 0.0);
-  s.bfy.assign(nb, 0.0);
-  s.bpx.assign(nb, 0.0);
-  s.bpy.assign(nb, 0.0);
-  s.bm.assign(nb, 0.0);
+  // (Sized, not cleared: the gather reads a bond's entries only while it is
+  // intact, and a bond that fails here is broken before the gather.)
+  for (auto* v : {&s.bfx, &s.bfy, &s.bpx, &s.bpy, &s.bm}) v->resize(nb);
   std::vector<std::uint8_t>& fail = s.bond_fail;
-  fail.assign(nb, 0);
+  fail.resize(nb);
   parallel_for(nb, w.config.threads, kParallelItems, [&](i64 k) {
+    fail[k] = 0;
     if (!bd.intact(k)) return;
     const std::int32_t i = bd.i[k], j = bd.j[k];
     const Rot qi{b.qc[i], b.qs[i]}, qj{b.qc[j], b.qs[j]};
