@@ -69,8 +69,8 @@ KernelBodies kernel_view(const Bodies& b) {
 // stale: the indices among them to classify (the first `stale_count`; all of
 // them without a cache). The arrays only grow, so that the candidate loop
 // writes every candidate's entry unconditionally and advances the counts by
-// its predicates: no branch on the data, which is what made that loop cost
-// ~11 % of a bonded step.
+// its predicates: no branch on the data (unpredictable branches were much of
+// that loop's cost, ~11 % of a bonded step).
 struct NarrowScratch {
   std::vector<std::int32_t> i, j, bi, bj, ci, cj;
   std::vector<std::int64_t> slot, bslot, cslot, fallback;
