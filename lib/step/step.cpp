@@ -411,7 +411,7 @@ void gather_and_integrate(World& w) {
   const Vec2 g = w.config.gravity;
   const Bonds& bd = w.bonds;
   const Integrator advance(w.config);
-  parallel_for(n, w.config.threads, kParallelItems, [&](i64 i) {
+  auto gather = [&](i64 i) {
     const Vec2 xi{b.x[i], b.y[i]};
     double fx = 0.0, fy = 0.0, tq = 0.0;
     for (std::int32_t e = s.body_start[i]; e < s.body_start[i + 1]; ++e) {
@@ -451,9 +451,13 @@ void gather_and_integrate(World& w) {
     b.fx[i] = fx;
     b.fy[i] = fy;
     b.tq[i] = tq;
-  });
+  };
+  // One region: each thread gathers its range of bodies, then integrates it
+  // (no barrier between: a gather reads no other body's state).
   parallel_region(w.config.threads, n > kParallelItems, [&](int t, int tn) {
-    advance(b, n * t / tn, n * (t + 1) / tn);
+    const i64 lo = n * t / tn, hi = n * (t + 1) / tn;
+    for (i64 i = lo; i < hi; ++i) gather(i);
+    advance(b, lo, hi);
   });
 }
 
