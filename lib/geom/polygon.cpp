@@ -93,6 +93,4 @@ double bounding_radius(std::span<const Vec2> v, Vec2 centre) {
   return std::sqrt(r2);
 }
 
-double equivalent_diameter(double area) { return 2.0 * std::sqrt(area / std::numbers::pi); }
-
 }  // namespace breccia

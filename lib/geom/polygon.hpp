@@ -1,6 +1,8 @@
 // Convex polygons in a local or world frame: validation and mass properties
 // (docs/model.md section 1).
 #pragma once
+#include <cmath>
+#include <numbers>
 #include <span>
 #include <string>
 
@@ -51,7 +53,8 @@ ShoelaceSums shoelace_sums(std::span<const Vec2> v);
 /// Radius of the smallest circle about `centre` that holds every vertex.
 double bounding_radius(std::span<const Vec2> v, Vec2 centre);
 
-/// Diameter of the circle with the same area, m.
-double equivalent_diameter(double area);
+/// Diameter of the circle with the same area, m. (Inline: the contact loop
+/// calls it once per contact.)
+inline double equivalent_diameter(double area) { return 2.0 * std::sqrt(area / std::numbers::pi); }
 
 }  // namespace breccia
