@@ -15,6 +15,7 @@
 #include "geom/polygon.hpp"
 #include "format/checkpoint.hpp"
 #include "format/file_io.hpp"
+#include "app/curves_resume.hpp"
 #include "app/export_csv.hpp"
 #include "app/export_vtk.hpp"
 #include "app/interrupt.hpp"
@@ -133,26 +134,6 @@ double paper_phi_deg(char series, double s3) {
 
 namespace {
 
-/// curves.csv of a resumed test: the rows before the checkpoint's step kept
-/// (the loop writes the row at that step again), the rest dropped.
-void truncate_curves(const std::string& path, std::int64_t step) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": missing: cannot continue the test's curves");
-  std::string text, line;
-  std::getline(in, line);
-  if (line != sample_csv_header())
-    throw std::runtime_error(path + ": its header is not this version's curves.csv header: cannot continue it");
-  text = line + "\n";
-  while (std::getline(in, line)) {
-    if (line.empty() || std::stoll(line.substr(0, line.find(','))) >= step) break;
-    text += line + "\n";
-  }
-  in.close();
-  std::ofstream out(path, std::ios::trunc);
-  out << text;
-  if (!out.flush()) throw std::runtime_error("cannot write " + path);
-}
-
 /// A periodic dump: DIR/vtk/NAME_<step>_*.vtp, and DIR/vtk/series.pvd listing
 /// every dump in the folder (a resumed test's earlier ones too), so ParaView
 /// can follow a running test.
@@ -250,16 +231,21 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   const double wall_before = tk.wall_seconds;
   auto blob = [&] { return encode_protocol({test.spec(), test.state(), shear}); };
   auto save_point = [&](const std::string& path) {
-    // The tracker first: a checkpoint is only resumed with a tracker of its step.
-    tk.step = w.step;
-    tk.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    save_tracker(tracker_path(path), tk);
-    save_checkpoint(path, w, blob());
+    // In the order a kill (-9, at any instant) needs. The rows and the peak
+    // first: a checkpoint on disk must never be ahead of them (a row still in
+    // the stream's buffer would be lost; a resumed test re-finds a peak newer
+    // than its checkpoint, but cannot recover an older one). Then the
+    // tracker, then the checkpoint: a checkpoint is only resumed with a
+    // tracker of its step, and a kill between the two runs the test afresh.
+    if (!curves.flush()) throw std::runtime_error("cannot write " + dir + "/curves.csv");
     if (peak_world && !peak_saved) {
       save_checkpoint(dir + "/peak.brc", *peak_world, peak_blob);
       peak_saved = true;
     }
-    curves.flush();
+    tk.step = w.step;
+    tk.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    save_tracker(tracker_path(path), tk);
+    save_checkpoint(path, w, blob());
   };
   std::unique_ptr<RecordWriter> rec;
   if (!record_path.empty()) {
