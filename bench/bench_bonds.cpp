@@ -1,8 +1,12 @@
-// Bond force and failure evaluation (bonds per second per core), the loop of
-// the step's bond stage (lib/step/step.cpp bond_forces) over the bonds of the
-// paper's series-B assembly (500 grains, ~1400 bonds) replicated to 1e5 bonds.
+// Bond force and failure evaluation (bonds per second per core) over the bonds
+// of the paper's series-B assembly (500 grains, ~1400 bonds) replicated to
+// 1e5 bonds: the bond law called bond by bond (BM_bond_force_failure, what the
+// step did before its kernel) and the step's kernel (force/bond_kernel.hpp)
+// at each SIMD level (1 scalar, 2 AVX2, 3 AVX-512; the same bits).
 #include <benchmark/benchmark.h>
 
+#include "collide/narrowphase.hpp"
+#include "force/bond_kernel.hpp"
 #include "force/bond_law.hpp"
 #include "scenes.hpp"
 
@@ -61,8 +65,57 @@ void BM_bond_force_failure(benchmark::State& st) {
   st.counters["bonds"] = static_cast<double>(n);
 }
 
+// The assembly's bonds repeated to 1e5 (contiguous, as the kernel reads them).
+const Bonds& bond_copies() {
+  static const Bonds b = [] {
+    const BondCase& c = bond_case();
+    Bonds r;
+    for (const std::int32_t k : c.order) {
+#define BRECCIA_BENCH_COPY(type, name, id, doc) r.name.push_back(c.w.bonds.name[k]);
+      BRECCIA_BONDS_FIELDS(BRECCIA_BENCH_COPY)
+#undef BRECCIA_BENCH_COPY
+    }
+    return r;
+  }();
+  return b;
+}
+
+void BM_bond_kernel(benchmark::State& st) {
+  const auto level = static_cast<SimdLevel>(st.range(0));
+  if (resolve_simd(level) != level) {
+    st.SkipWithError("this CPU lacks the level");
+    return;
+  }
+  const BondCase& c = bond_case();
+  const Bodies& b = c.w.bodies;
+  Bonds bd = bond_copies();
+  const auto n = static_cast<std::int64_t>(bd.size());
+  std::vector<double> fx(n), fy(n), px(n), py(n), m(n);
+  std::vector<std::uint8_t> fail(n);
+  const BondKernelArgs a{b.x.data(), b.y.data(), b.qc.data(), b.qs.data(), b.theta.data(),
+                         bd.i.data(), bd.j.data(), bd.strength.data(), bd.mode.data(),
+                         bd.aix.data(), bd.aiy.data(), bd.ajx.data(), bd.ajy.data(),
+                         bd.nix.data(), bd.niy.data(), bd.njx.data(), bd.njy.data(),
+                         bd.length.data(), bd.kn.data(), bd.ks.data(), bd.kr.data(), bd.theta0.data(),
+                         reinterpret_cast<const double*>(c.w.bond_strengths.data()),
+                         bd.fn.data(), bd.fs.data(), bd.moment.data(), fail.data(),
+                         fx.data(), fy.data(), px.data(), py.data(), m.data()};
+  auto* kernel = level == SimdLevel::avx512 ? bond_kernel_avx512
+                 : level == SimdLevel::avx2 ? bond_kernel_avx2
+                                            : bond_kernel_scalar;
+  for (auto _ : st) {
+    kernel(a, 0, n);
+    benchmark::DoNotOptimize(fx.data());
+    benchmark::DoNotOptimize(fail.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations() * n);
+  st.counters["bonds"] = static_cast<double>(n);
+}
+
 }  // namespace
 
 BENCHMARK(BM_bond_force_failure)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_bond_kernel)->Arg(1)->Arg(2)->Arg(3)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK_MAIN();

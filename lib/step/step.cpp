@@ -3,6 +3,7 @@
 // result is the same for any thread count (docs/determinism.md).
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 
 #include "collide/broadphase.hpp"
 #include "collide/narrowphase.hpp"
+#include "force/bond_kernel.hpp"
 #include "force/bond_law.hpp"
 #include "force/contact_law.hpp"
 #include "geom/polygon.hpp"
@@ -269,30 +271,25 @@ void bond_forces(World& w) {
   for (auto* v : {&s.bfx, &s.bfy, &s.bpx, &s.bpy, &s.bm}) v->resize(nb);
   std::vector<std::uint8_t>& fail = s.bond_fail;
   fail.resize(nb);
-  parallel_for(nb, w.config.threads, kParallelItems, [&](i64 k) {
-    fail[k] = 0;
-    if (!bd.intact(k)) return;
-    const std::int32_t i = bd.i[k], j = bd.j[k];
-    const Rot qi{b.qc[i], b.qs[i]}, qj{b.qc[j], b.qs[j]};
-    const Vec2 mi = Vec2{b.x[i], b.y[i]} + rotate(qi, {bd.aix[k], bd.aiy[k]});
-    const Vec2 mj = Vec2{b.x[j], b.y[j]} + rotate(qj, {bd.ajx[k], bd.ajy[k]});
-    const BondForce f = bond_force(mi, mj, rotate(qi, {bd.nix[k], bd.niy[k]}),
-                                   rotate(qj, {bd.njx[k], bd.njy[k]}),
-                                   (b.theta[j] - b.theta[i]) - bd.theta0[k], bd.kn[k], bd.ks[k], bd.kr[k]);
-    bd.fn[k] = f.fn;
-    bd.fs[k] = f.fs;
-    bd.moment[k] = f.m;
-    const BondStress st = bond_stress(f.fn, f.fs, f.m, bd.length[k]);
-    const BreakMode mode = bond_failure(st, w.bond_strengths[bd.strength[k]]);
-    if (mode != BreakMode::none) {
-      fail[k] = static_cast<std::uint8_t>(mode);
-      return;  // a failing bond carries nothing from this step on
-    }
-    s.bfx[k] = f.force_on_i.x;
-    s.bfy[k] = f.force_on_i.y;
-    s.bpx[k] = f.point.x;
-    s.bpy[k] = f.point.y;
-    s.bm[k] = f.moment_on_i;
+  static_assert(sizeof(BondStrength) == 4 * sizeof(double) && offsetof(BondStrength, sigma_c) == 8 &&
+                offsetof(BondStrength, cohesion) == 16 && offsetof(BondStrength, mu_b) == 24);
+  const BondKernelArgs args{b.x.data(), b.y.data(), b.qc.data(), b.qs.data(), b.theta.data(),
+                            bd.i.data(), bd.j.data(), bd.strength.data(), bd.mode.data(),
+                            bd.aix.data(), bd.aiy.data(), bd.ajx.data(), bd.ajy.data(),
+                            bd.nix.data(), bd.niy.data(), bd.njx.data(), bd.njy.data(),
+                            bd.length.data(), bd.kn.data(), bd.ks.data(), bd.kr.data(), bd.theta0.data(),
+                            reinterpret_cast<const double*>(w.bond_strengths.data()),
+                            bd.fn.data(), bd.fs.data(), bd.moment.data(), fail.data(),
+                            s.bfx.data(), s.bfy.data(), s.bpx.data(), s.bpy.data(), s.bm.data()};
+  // (Every level gives the same bits: force/bond_kernel.hpp.)
+  auto* kernel = bond_kernel_scalar;
+  switch (resolve_simd(w.config.simd)) {
+    case SimdLevel::avx512: kernel = bond_kernel_avx512; break;
+    case SimdLevel::avx2: kernel = bond_kernel_avx2; break;
+    default: break;
+  }
+  parallel_region(w.config.threads, nb > kParallelItems, [&](int t, int tn) {
+    kernel(args, nb * t / tn, nb * (t + 1) / tn);
   });
   // Events in bond order, whatever the thread count.
   i64 broke = 0;
