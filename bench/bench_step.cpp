@@ -38,6 +38,14 @@ void report(benchmark::State& st, const World& w, int threads) {
   st.counters["bodies"] = static_cast<double>(w.bodies.size());
   st.counters["contacts"] = static_cast<double>(w.contacts.size());
   st.counters["bonds_intact"] = static_cast<double>(w.bonds.size() - w.breaks.size());
+  // The narrow phase's load: candidates, of them scanned (not dormant), with
+  // overlapping bounding circles, and classified afresh this step; the
+  // scanned list's builds since the scene was made.
+  st.counters["candidates"] = static_cast<double>(w.scratch.live_pairs.size());
+  st.counters["circles"] = static_cast<double>(w.scratch.narrow_cache.classified + w.scratch.narrow_cache.reused);
+  st.counters["classified"] = static_cast<double>(w.scratch.narrow_cache.classified);
+  st.counters["scanned"] = static_cast<double>(w.scratch.narrow_cache.active.size());
+  st.counters["list_builds"] = static_cast<double>(w.scratch.narrow_cache.active_builds);
   st.counters["body_steps_per_s"] = benchmark::Counter(static_cast<double>(w.bodies.size()),
                                                        benchmark::Counter::kIsIterationInvariantRate);
 }

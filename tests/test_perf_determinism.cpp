@@ -1,7 +1,8 @@
 // The performance paths change no bit (docs/determinism.md, docs/performance.md):
 // the full step gives the same final state hash for every SIMD level this CPU
 // has (scalar, avx2, avx512), for 1 and 2 threads, and with or without the
-// reuse of narrow-phase classifications between steps, with breakage on. The
+// reuse of narrow-phase classifications between steps (and with it the
+// dormant candidates left out of the scan), with breakage on. The
 // reference is the plainest path: scalar, 1 thread, every pair classified
 // every step.
 #include <doctest/doctest.h>
@@ -31,11 +32,14 @@ struct Run {
   std::uint64_t hash = 0;
   std::size_t breaks = 0, bonds = 0, contacts = 0;
   std::int64_t reused = 0, classified = 0;  // narrow-phase pairs of the last step
+  std::int64_t list_builds = 0;             // lists of scanned candidates built (NarrowCache::active)
+  std::size_t scanned = 0, candidates = 0;  // of the last list; the candidates
 };
 
 Run result(const World& w) {
-  return {state_hash(w), w.breaks.size(), w.bonds.size(), w.contacts.size(), w.scratch.narrow_cache.reused,
-          w.scratch.narrow_cache.classified};
+  const NarrowCache& c = w.scratch.narrow_cache;
+  return {state_hash(w), w.breaks.size(), w.bonds.size(), w.contacts.size(), c.reused, c.classified,
+          c.active_builds, c.active.size(), w.scratch.live_pairs.size()};
 }
 
 // A small series-B assembly (bonded sub-particles), weakened so that bonds
@@ -96,8 +100,13 @@ TEST_CASE("bonded assembly with breakage: one hash for every SIMD level, 1 or 2 
       const Run r = bonded_run(l, threads);
       CHECK(r.hash == ref.hash);
       CHECK(r.breaks == ref.breaks);
-      // The reuse is exercised: most pairs keep their classification.
+      // The reuse is exercised: most pairs keep their classification; and
+      // the dormant candidates were left out of the scan, by lists rebuilt
+      // as the bodies moved.
       CHECK(r.reused > 2 * r.classified);
+      MESSAGE("list builds " << r.list_builds << ", scanned " << r.scanned << " of " << r.candidates);
+      CHECK(r.list_builds >= 3);
+      CHECK(r.scanned < r.candidates);
     }
 }
 

@@ -294,6 +294,81 @@ void reset_cache(NarrowCache& c, const Bodies& b, std::size_t pairs, std::uint64
   c.margin.assign(pairs, std::numeric_limits<double>::quiet_NaN());
   c.list_version = version;
   c.renew = false;
+  c.active_limit = -1.0;  // (the displacements are measured from the new reference)
+}
+
+// The largest pair bound of this step, D >= pair_bound(A, B) for every pair:
+// pair_bound's operations on the largest a, w and r, in its order (rounding
+// is monotone, so the inequality holds in floating point too).
+struct BoundScale {
+  double d = 0.0, r_mean = 0.0;
+};
+BoundScale bound_scale(const std::vector<PairBody>& pb) {
+  double amax = 0.0, wmax = 0.0, rmax = 0.0, rsum = 0.0;
+  for (const PairBody& p : pb) {
+    amax = std::max(amax, p.a);
+    wmax = std::max(wmax, p.w);
+    rmax = std::max(rmax, p.r);
+    rsum += p.r;
+  }
+  return {amax + amax + 2.0 * wmax * rmax, pb.empty() ? 0.0 : rsum / static_cast<double>(pb.size())};
+}
+
+// The scanned list (NarrowCache::active) for a limit of D + kDormantSlack
+// mean radii: rebuilt when D passes it. Measured on the series-B assembly in
+// shearing: 0.02 rebuilds it about every 60 steps and leaves a third of the
+// candidates dormant (bench_step's counters); 0.005 and 0.05 measured no better.
+constexpr double kDormantSlack = 0.02;
+
+void build_active(NarrowCache& c, const std::uint64_t* key, std::size_t n, const PairBody* pb, BoundScale bs) {
+  const double limit = bs.d + kDormantSlack * bs.r_mean;
+  c.active.clear();
+  c.dormant_reused = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::int32_t>(key[k] >> 32), j = static_cast<std::int32_t>(key[k] & 0xffffffffu);
+    const PairBody& A = pb[i];
+    const PairBody& B = pb[j];
+    const double dx = B.x - A.x, dy = B.y - A.y, r = A.r + B.r, d2 = dx * dx + dy * dy;
+    // (NaN margins, never classified, compare false: scanned)
+    const bool separated = c.cap[k] == kSeparated && c.margin[k] > limit;
+    // Apart by more than either body can travel before D passes the limit
+    // (since the build: a_now + a_build each), with room for rounding.
+    const double g = r + limit + bs.d + 1e-9 * r;
+    const bool apart = d2 > g * g;
+    if (separated || apart) {
+      c.dormant_reused += separated && !(d2 >= r * r);
+      continue;
+    }
+    c.active.push_back(static_cast<std::uint32_t>(k));
+  }
+  c.active_limit = limit;
+  c.active_base = bs.d;
+  c.calls_since_build = 0;
+  ++c.active_builds;
+}
+
+// Whether this call scans the list (built or rebuilt here when needed). In a
+// lively scene (a pile settling) D passes the limit within a few steps, and
+// a build every step costs more than it saves: the list is then left for
+// kFullScans calls, every candidate scanned as without it.
+constexpr int kMinCallsPerBuild = 4, kFullScans = 64;
+
+bool update_active(NarrowCache& c, const std::vector<std::uint64_t>& pairs, const std::vector<PairBody>& pb) {
+  if (c.full_scans_left > 0) {
+    if (--c.full_scans_left == 0) c.active_limit = -1.0;
+    return false;
+  }
+  const BoundScale bs = bound_scale(pb);
+  if (c.active_limit >= 0.0 && bs.d <= c.active_limit) {
+    ++c.calls_since_build;
+    return true;
+  }
+  if (c.active_limit >= 0.0 && c.calls_since_build < kMinCallsPerBuild) {
+    c.full_scans_left = kFullScans;
+    return false;
+  }
+  build_active(c, pairs.data(), pairs.size(), pb.data(), bs);
+  return true;
 }
 
 // This step's per-body data; with a cache, the displacement from its
@@ -317,15 +392,16 @@ bool stage_bodies(std::vector<PairBody>& pb, const NarrowCache* c, const Bodies&
   });
 }
 
-// The candidate loop over keys [lo, hi): keeps the pairs whose bounding
+// The candidate loop over keys [lo, hi) (of list[lo, hi), when a list of
+// the scanned candidates is given): keeps the pairs whose bounding
 // circles overlap (the test of pair_geometry), less those whose cached
 // classification still holds and says separated, and marks the ones to
 // classify. Written without branches on the data (see NarrowScratch): every
 // candidate's entry is written and the counts advance by the predicates.
 // Returns the number of pairs that reused their classification.
 template <bool kCache>
-std::int64_t scan_candidates(const std::uint64_t* key, std::int64_t lo, std::int64_t hi, const PairBody* pb,
-                             const std::uint32_t* ccap, const double* cmargin, NarrowScratch& s) {
+std::int64_t scan_candidates(const std::uint64_t* key, const std::uint32_t* list, std::int64_t lo, std::int64_t hi,
+                             const PairBody* pb, const std::uint32_t* ccap, const double* cmargin, NarrowScratch& s) {
   std::int32_t* I = s.i.data();
   std::int32_t* J = s.j.data();
   std::int64_t* slot = s.slot.data();
@@ -333,7 +409,8 @@ std::int64_t scan_candidates(const std::uint64_t* key, std::int64_t lo, std::int
   std::int32_t* stale = s.stale.data();
   std::size_t n = 0, ns = 0;
   std::int64_t reused = 0;
-  for (std::int64_t k = lo; k < hi; ++k) {
+  for (std::int64_t q = lo; q < hi; ++q) {
+    const std::int64_t k = list ? list[q] : q;
     const auto i = static_cast<std::int32_t>(key[k] >> 32), j = static_cast<std::int32_t>(key[k] & 0xffffffffu);
     const PairBody& A = pb[i];
     const PairBody& B = pb[j];
@@ -378,6 +455,7 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
   const KernelBodies kb = kernel_view(b);
   const int nt = std::max(1, threads);
   static thread_local std::vector<PairBody> t_bodies;  // (per calling thread: worlds step in parallel)
+  bool use_list = false;
   if (cache) {
     // A new reference when the list changed, when bodies turned too far, or
     // when a quarter of the pairs had to be classified last step (their
@@ -389,20 +467,25 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
       reset_cache(*cache, b, pairs.size(), version);
       stage_bodies(t_bodies, cache, b, nt);
     }
+    use_list = update_active(*cache, pairs, t_bodies);
   } else {
     stage_bodies(t_bodies, nullptr, b, nt);
   }
   const PairBody* pb = t_bodies.data();
   const std::uint64_t* key = pairs.data();
+  // With a cache, only the list's candidates are scanned (the others would be
+  // dropped by the scan: the same pairs reach the kernel in the same order).
+  const std::uint32_t* list = use_list ? cache->active.data() : nullptr;
+  const std::int64_t scanned = use_list ? static_cast<std::int64_t>(cache->active.size()) : n;
   std::uint32_t* ccap = cache ? cache->cap.data() : nullptr;
   const double* cmargin = cache ? cache->margin.data() : nullptr;
   static thread_local std::vector<std::int64_t> t_counts;  // classified, reused per thread (summed below)
   t_counts.assign(2 * static_cast<std::size_t>(nt), 0);
   std::int64_t* counts = t_counts.data();
-  parallel_region(nt, n > kParallelItems, [&](int t, int tn) {
+  parallel_region(nt, scanned > kParallelItems, [&](int t, int tn) {
     static thread_local NarrowScratch s;
     std::int64_t reused = 0;
-    const std::int64_t lo = n * t / tn, hi = n * (t + 1) / tn;
+    const std::int64_t lo = scanned * t / tn, hi = scanned * (t + 1) / tn;
     s.clear();
     s.reserve(static_cast<std::size_t>(hi - lo));
     if (bonded) {
@@ -416,16 +499,16 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
         if (circles_overlap(b, i, j)) s.push(i, j, k, 0, true);
       }
     } else if (ccap) {
-      reused = scan_candidates<true>(key, lo, hi, pb, ccap, cmargin, s);
+      reused = scan_candidates<true>(key, list, lo, hi, pb, ccap, cmargin, s);
     } else {
-      scan_candidates<false>(key, lo, hi, pb, nullptr, nullptr, s);
+      scan_candidates<false>(key, nullptr, lo, hi, pb, nullptr, nullptr, s);
     }
     counts[2 * t] = static_cast<std::int64_t>(s.stale_count);
     counts[2 * t + 1] = reused;
     classify_stale(kb, kern, s, cache, pb);
     run_pairs(b, kb, kern, s, energy, out, nullptr, nullptr);
   });
-  std::int64_t classified = 0, reused = 0;
+  std::int64_t classified = 0, reused = use_list ? cache->dormant_reused : 0;
   for (int t = 0; t < nt; ++t) {
     classified += counts[2 * t];
     reused += counts[2 * t + 1];

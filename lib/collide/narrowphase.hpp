@@ -44,6 +44,18 @@ struct NarrowCache {
   std::uint64_t list_version = ~std::uint64_t{0};
   std::int64_t classified = 0, reused = 0;  ///< pairs of the last call
   bool renew = false;                       ///< take a new reference at the next call
+  /// The candidates scanned (indices into the list, ascending): the others
+  /// are dormant, provably dropped by the scan while the largest pair bound
+  /// D stays at or under `active_limit` (m): those whose classification says
+  /// separated with a clearance above the limit, and those whose bounding
+  /// circles were further apart, at the list's build, than the limit plus
+  /// the D of then. A limit < 0: no list yet (built at the next call).
+  std::vector<std::uint32_t> active;
+  double active_limit = -1.0, active_base = 0.0;
+  std::int64_t dormant_reused = 0;  ///< dormant pairs whose circles overlapped at the build (counted as reused)
+  std::int64_t active_builds = 0;   ///< lists built since the cache was made (for the benchmarks)
+  int calls_since_build = 0;        ///< calls that used the list since it was built
+  int full_scans_left = 0;          ///< calls to scan every candidate before trying a list again
 };
 
 /// Geometry of candidate pairs `pairs` (sorted keys, none of them bonded),
