@@ -1,13 +1,12 @@
 // Bond force and failure evaluation (bonds per second per core) over the bonds
 // of the paper's series-B assembly (500 grains, ~1400 bonds) replicated to
-// 1e5 bonds: the bond law called bond by bond (BM_bond_force_failure, what the
-// step did before its kernel) and the step's kernel (force/bond_kernel.hpp)
-// at each SIMD level (1 scalar, 2 AVX2, 3 AVX-512; the same bits).
+// 1e5 bonds: the step's kernel (force/bond_kernel.hpp) at each SIMD level
+// (1 scalar: the bond law called bond by bond, what the step did before the
+// kernel; 2 AVX2; 3 AVX-512; the same bits).
 #include <benchmark/benchmark.h>
 
 #include "collide/narrowphase.hpp"
 #include "force/bond_kernel.hpp"
-#include "force/bond_law.hpp"
 #include "scenes.hpp"
 
 using namespace breccia;
@@ -31,38 +30,6 @@ const BondCase& bond_case() {
     return x;
   }();
   return c;
-}
-
-void BM_bond_force_failure(benchmark::State& st) {
-  const BondCase& c = bond_case();
-  const Bodies& b = c.w.bodies;
-  const Bonds& bd = c.w.bonds;
-  const std::size_t n = c.order.size();
-  std::vector<double> fx(n), fy(n), px(n), py(n), m(n);
-  std::vector<std::uint8_t> fail(n);
-  for (auto _ : st) {
-    for (std::size_t q = 0; q < n; ++q) {
-      const std::int32_t k = c.order[q];
-      const std::int32_t i = bd.i[k], j = bd.j[k];
-      const Rot qi{b.qc[i], b.qs[i]}, qj{b.qc[j], b.qs[j]};
-      const Vec2 mi = Vec2{b.x[i], b.y[i]} + rotate(qi, {bd.aix[k], bd.aiy[k]});
-      const Vec2 mj = Vec2{b.x[j], b.y[j]} + rotate(qj, {bd.ajx[k], bd.ajy[k]});
-      const BondForce f = bond_force(mi, mj, rotate(qi, {bd.nix[k], bd.niy[k]}), rotate(qj, {bd.njx[k], bd.njy[k]}),
-                                     (b.theta[j] - b.theta[i]) - bd.theta0[k], bd.kn[k], bd.ks[k], bd.kr[k]);
-      const BondStress s = bond_stress(f.fn, f.fs, f.m, bd.length[k]);
-      fail[q] = static_cast<std::uint8_t>(bond_failure(s, c.w.bond_strengths[bd.strength[k]]));
-      fx[q] = f.force_on_i.x;
-      fy[q] = f.force_on_i.y;
-      px[q] = f.point.x;
-      py[q] = f.point.y;
-      m[q] = f.moment_on_i;
-    }
-    benchmark::DoNotOptimize(fx.data());
-    benchmark::DoNotOptimize(fail.data());
-    benchmark::ClobberMemory();
-  }
-  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * n));
-  st.counters["bonds"] = static_cast<double>(n);
 }
 
 // The assembly's bonds repeated to 1e5 (contiguous, as the kernel reads them).
@@ -115,7 +82,6 @@ void BM_bond_kernel(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_bond_force_failure)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_bond_kernel)->Arg(1)->Arg(2)->Arg(3)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK_MAIN();
