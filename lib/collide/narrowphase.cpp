@@ -342,7 +342,6 @@ void build_active(NarrowCache& c, const std::uint64_t* key, std::size_t n, const
     c.active.push_back(static_cast<std::uint32_t>(k));
   }
   c.active_limit = limit;
-  c.active_base = bs.d;
   c.calls_since_build = 0;
   ++c.active_builds;
 }

@@ -51,7 +51,7 @@ struct NarrowCache {
   /// circles were further apart, at the list's build, than the limit plus
   /// the D of then. A limit < 0: no list yet (built at the next call).
   std::vector<std::uint32_t> active;
-  double active_limit = -1.0, active_base = 0.0;
+  double active_limit = -1.0;
   std::int64_t dormant_reused = 0;  ///< dormant pairs whose circles overlapped at the build (counted as reused)
   std::int64_t active_builds = 0;   ///< lists built since the cache was made (for the benchmarks)
   int calls_since_build = 0;        ///< calls that used the list since it was built

@@ -29,7 +29,8 @@ struct BondKernelArgs {
   // Outputs. fn, fs, moment (N, N, N m) are written for intact bonds only
   // (a broken bond keeps its values at failure); fail is the BreakMode this
   // step (0 for a broken or holding bond); fx..m, the loads on body i (N, m,
-  // N m), are written for every bond and meaningful for holding ones only.
+  // N m), are written for every intact bond (by the wide levels for every
+  // bond) and are meaningful for holding ones only.
   double *fn, *fs, *moment;
   std::uint8_t* fail;
   double *fx, *fy, *px, *py, *m;
