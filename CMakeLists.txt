@@ -51,9 +51,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 else()
   set_source_files_properties(${BRECCIA_AVX512_SOURCES} PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma")
 endif()
-# The bond kernel's selects become blends only when the compiler may evaluate
-# both sides (no trap can be observed: the values are the same).
-file(GLOB BRECCIA_BOND_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/force/bond_kernel*.cpp)
+# The wide bond kernels' selects become blends only when the compiler may
+# evaluate both sides (no trap can be observed: the values are the same).
+file(GLOB BRECCIA_BOND_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/force/bond_kernel_*.cpp)
 set_property(SOURCE ${BRECCIA_BOND_KERNEL_SOURCES} APPEND PROPERTY COMPILE_OPTIONS "-fno-trapping-math")
 # The paper's campaigns are embedded in the library: examples/paper.toml (the
 # calibrated reproduction) and examples/paper_literal.toml (Tables 1-2 as printed).

@@ -59,14 +59,8 @@ void BM_bond_kernel(benchmark::State& st) {
   const auto n = static_cast<std::int64_t>(bd.size());
   std::vector<double> fx(n), fy(n), px(n), py(n), m(n);
   std::vector<std::uint8_t> fail(n);
-  const BondKernelArgs a{b.x.data(), b.y.data(), b.qc.data(), b.qs.data(), b.theta.data(),
-                         bd.i.data(), bd.j.data(), bd.strength.data(), bd.mode.data(),
-                         bd.aix.data(), bd.aiy.data(), bd.ajx.data(), bd.ajy.data(),
-                         bd.nix.data(), bd.niy.data(), bd.njx.data(), bd.njy.data(),
-                         bd.length.data(), bd.kn.data(), bd.ks.data(), bd.kr.data(), bd.theta0.data(),
-                         reinterpret_cast<const double*>(c.w.bond_strengths.data()),
-                         bd.fn.data(), bd.fs.data(), bd.moment.data(), fail.data(),
-                         fx.data(), fy.data(), px.data(), py.data(), m.data()};
+  const BondKernelArgs a = bond_kernel_args(b, bd, c.w.bond_strengths.data(), fail.data(), fx.data(), fy.data(),
+                                            px.data(), py.data(), m.data());
   auto* kernel = level == SimdLevel::avx512 ? bond_kernel_avx512
                  : level == SimdLevel::avx2 ? bond_kernel_avx2
                                             : bond_kernel_scalar;

@@ -3,9 +3,27 @@
 // bonds' body values first, which one lane at a time only costs).
 #include "force/bond_kernel.hpp"
 
+#include <cstddef>
+
 #include "force/bond_law.hpp"
+#include "state/bodies.hpp"
 
 namespace breccia {
+
+BondKernelArgs bond_kernel_args(const Bodies& b, Bonds& bd, const BondStrength* strengths, std::uint8_t* fail,
+                                double* fx, double* fy, double* px, double* py, double* m) {
+  // (The kernels read the strengths as rows of 4 doubles.)
+  static_assert(sizeof(BondStrength) == 4 * sizeof(double) && offsetof(BondStrength, sigma_c) == 8 &&
+                offsetof(BondStrength, cohesion) == 16 && offsetof(BondStrength, mu_b) == 24);
+  return {b.x.data(), b.y.data(), b.qc.data(), b.qs.data(), b.theta.data(),
+          bd.i.data(), bd.j.data(), bd.strength.data(), bd.mode.data(),
+          bd.aix.data(), bd.aiy.data(), bd.ajx.data(), bd.ajy.data(),
+          bd.nix.data(), bd.niy.data(), bd.njx.data(), bd.njy.data(),
+          bd.length.data(), bd.kn.data(), bd.ks.data(), bd.kr.data(), bd.theta0.data(),
+          reinterpret_cast<const double*>(strengths),
+          bd.fn.data(), bd.fs.data(), bd.moment.data(), fail,
+          fx, fy, px, py, m};
+}
 
 void bond_kernel_scalar(const BondKernelArgs& a, std::int64_t lo, std::int64_t hi) {
   for (std::int64_t k = lo; k < hi; ++k) {

@@ -17,6 +17,10 @@
 
 namespace breccia {
 
+struct Bodies;
+struct Bonds;
+struct BondStrength;
+
 struct BondKernelArgs {
   // bodies (Bodies' arrays)
   const double *x, *y, *qc, *qs, *theta;
@@ -35,6 +39,13 @@ struct BondKernelArgs {
   std::uint8_t* fail;
   double *fx, *fy, *px, *py, *m;
 };
+
+/// The arguments for the bonds of `bd` between the bodies of `b`, with the
+/// strengths `strengths` (World::bond_strengths) and the loads on body i
+/// written to fx..m (one entry per bond each). Defined in bond_kernel.cpp, so
+/// that the wide units see no inline function of Bodies or Bonds.
+BondKernelArgs bond_kernel_args(const Bodies& b, Bonds& bd, const BondStrength* strengths, std::uint8_t* fail,
+                                double* fx, double* fy, double* px, double* py, double* m);
 
 /// Bonds [lo, hi).
 void bond_kernel_scalar(const BondKernelArgs& a, std::int64_t lo, std::int64_t hi);

@@ -3,7 +3,6 @@
 // result is the same for any thread count (docs/determinism.md).
 #include <algorithm>
 #include <array>
-#include <cstddef>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
@@ -271,16 +270,8 @@ void bond_forces(World& w) {
   for (auto* v : {&s.bfx, &s.bfy, &s.bpx, &s.bpy, &s.bm}) v->resize(nb);
   std::vector<std::uint8_t>& fail = s.bond_fail;
   fail.resize(nb);
-  static_assert(sizeof(BondStrength) == 4 * sizeof(double) && offsetof(BondStrength, sigma_c) == 8 &&
-                offsetof(BondStrength, cohesion) == 16 && offsetof(BondStrength, mu_b) == 24);
-  const BondKernelArgs args{b.x.data(), b.y.data(), b.qc.data(), b.qs.data(), b.theta.data(),
-                            bd.i.data(), bd.j.data(), bd.strength.data(), bd.mode.data(),
-                            bd.aix.data(), bd.aiy.data(), bd.ajx.data(), bd.ajy.data(),
-                            bd.nix.data(), bd.niy.data(), bd.njx.data(), bd.njy.data(),
-                            bd.length.data(), bd.kn.data(), bd.ks.data(), bd.kr.data(), bd.theta0.data(),
-                            reinterpret_cast<const double*>(w.bond_strengths.data()),
-                            bd.fn.data(), bd.fs.data(), bd.moment.data(), fail.data(),
-                            s.bfx.data(), s.bfy.data(), s.bpx.data(), s.bpy.data(), s.bm.data()};
+  const BondKernelArgs args = bond_kernel_args(b, bd, w.bond_strengths.data(), fail.data(), s.bfx.data(),
+                                               s.bfy.data(), s.bpx.data(), s.bpy.data(), s.bm.data());
   // (Every level gives the same bits: force/bond_kernel.hpp.)
   auto* kernel = bond_kernel_scalar;
   switch (resolve_simd(w.config.simd)) {
