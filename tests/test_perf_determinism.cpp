@@ -31,14 +31,14 @@ std::vector<SimdLevel> levels() { return test::simd_levels(); }
 struct Run {
   std::uint64_t hash = 0;
   std::size_t breaks = 0, bonds = 0, contacts = 0;
-  std::int64_t reused = 0, classified = 0;  // narrow-phase pairs of the last step
+  std::int64_t reused = 0, classified = 0;  // narrow-phase pairs over the run
   std::int64_t list_builds = 0;             // lists of scanned candidates built (NarrowCache::active)
   std::size_t scanned = 0, candidates = 0;  // of the last list; the candidates
 };
 
 Run result(const World& w) {
   const NarrowCache& c = w.scratch.narrow_cache;
-  return {state_hash(w), w.breaks.size(), w.bonds.size(), w.contacts.size(), c.reused, c.classified,
+  return {state_hash(w), w.breaks.size(), w.bonds.size(), w.contacts.size(), c.reused_total, c.classified_total,
           c.active_builds, c.active.size(), w.scratch.live_pairs.size()};
 }
 

@@ -15,6 +15,7 @@ void rebuild_broadphase(BroadPhase& bp, const Bodies& b, double skin, int thread
   bp.ref_x = b.x;
   bp.ref_y = b.y;
   bp.skin = skin;
+  bp.max_disp = 0.0;
   bp.valid = true;
   ++bp.rebuilds;
   if (n < 2) return;
@@ -75,17 +76,55 @@ void rebuild_broadphase(BroadPhase& bp, const Bodies& b, double skin, int thread
   for (auto& p : part) bp.pairs.insert(bp.pairs.end(), p.begin(), p.end());
 }
 
+namespace {
+
+// The two largest squared displacements since the rebuild (of any partition
+// of the bodies: the same pair, so the decision does not depend on threads).
+struct TopTwo {
+  double a = 0.0, b = 0.0;  // a >= b
+  void add(double v) {
+    if (v > b) {
+      if (v > a) {
+        b = a;
+        a = v;
+      } else {
+        b = v;
+      }
+    }
+  }
+};
+
+}  // namespace
+
 bool update_broadphase(BroadPhase& bp, const Bodies& b, double skin, int threads) {
   bool need = !bp.valid || bp.ref_x.size() != b.size() || bp.skin != skin;
   if (!need) {
-    // Rebuild when any body moved more than half the skin: two bodies closing
-    // on each other then still cannot have skipped the skin between them.
-    const double lim2 = 0.25 * skin * skin;
+    // Two bodies have closed on each other by at most the sum of their
+    // displacements, so a pair left out (apart by more than the skin at the
+    // rebuild) cannot overlap while the two largest displacements sum to less
+    // than the skin. (Rebuilding when any one body passes half the skin, the
+    // usual rule, rebuilt ~2x as often on large worlds, where the largest
+    // displacement of any body is an outlier.)
     const auto n = static_cast<std::int64_t>(b.size());
-    need = parallel_any(n, threads, kParallelBroad, [&](std::int64_t i) {
-      const double dx = b.x[i] - bp.ref_x[i], dy = b.y[i] - bp.ref_y[i];
-      return dx * dx + dy * dy > lim2;
+    const double *x = b.x.data(), *y = b.y.data(), *rx = bp.ref_x.data(), *ry = bp.ref_y.data();
+    const int nt = std::max(1, threads);
+    std::vector<TopTwo> part(static_cast<std::size_t>(nt));
+    parallel_region(nt, n > kParallelBroad, [&](int t, int tn) {
+      TopTwo m;
+      for (std::int64_t i = n * t / tn, hi = n * (t + 1) / tn; i < hi; ++i) {
+        const double dx = x[i] - rx[i], dy = y[i] - ry[i];
+        m.add(dx * dx + dy * dy);
+      }
+      part[static_cast<std::size_t>(t)] = m;
     });
+    TopTwo all;
+    for (const TopTwo& m : part) {
+      all.add(m.a);
+      all.add(m.b);
+    }
+    // (1e-9: room for the rounding of the square roots and the sum)
+    bp.max_disp = std::sqrt(all.a);
+    need = bp.max_disp + std::sqrt(all.b) > skin * (1.0 - 1e-9);
   }
   if (need) rebuild_broadphase(bp, b, skin, threads);
   return need;

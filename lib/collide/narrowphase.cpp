@@ -285,16 +285,40 @@ void narrow_pairs(const Bodies& b, const std::int32_t* i, const std::int32_t* j,
 namespace {
 
 // A new reference configuration: every pair is classified afresh.
-void reset_cache(NarrowCache& c, const Bodies& b, std::size_t pairs, std::uint64_t version) {
+void reset_cache(NarrowCache& c, const Bodies& b, const std::vector<std::uint64_t>& pairs, std::uint64_t version) {
   c.rx = b.x;
   c.ry = b.y;
   c.rqc = b.qc;
   c.rqs = b.qs;
-  c.cap.assign(pairs, 0);
-  c.margin.assign(pairs, std::numeric_limits<double>::quiet_NaN());
+  c.cap.assign(pairs.size(), 0);
+  c.margin.assign(pairs.size(), std::numeric_limits<double>::quiet_NaN());
+  c.keys = pairs;
   c.list_version = version;
   c.renew = false;
   c.active_limit = -1.0;  // (the displacements are measured from the new reference)
+}
+
+// A new candidate list under the same reference: a pair in both lists keeps
+// its classification and margin (each depends on the pair and the reference
+// alone), a new pair is classified at this call. Without this, every
+// broad-phase rebuild (and every broken bond) cost a step that classified
+// every pair.
+void carry_cache(NarrowCache& c, const std::vector<std::uint64_t>& pairs, std::uint64_t version) {
+  std::vector<std::uint32_t> cap(pairs.size(), 0);
+  std::vector<double> margin(pairs.size(), std::numeric_limits<double>::quiet_NaN());
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    while (o < c.keys.size() && c.keys[o] < pairs[k]) ++o;
+    if (o < c.keys.size() && c.keys[o] == pairs[k]) {
+      cap[k] = c.cap[o];
+      margin[k] = c.margin[o];
+    }
+  }
+  c.cap.swap(cap);
+  c.margin.swap(margin);
+  c.keys = pairs;
+  c.list_version = version;
+  c.active_limit = -1.0;  // (the scanned list holds indices into the old list)
 }
 
 // The largest pair bound of this step, D >= pair_bound(A, B) for every pair:
@@ -459,11 +483,12 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
     // A new reference when the list changed, when bodies turned too far, or
     // when a quarter of the pairs had to be classified last step (their
     // clearances used up): one step that classifies everything.
-    if (cache->list_version != version || cache->rx.size() != b.size() || cache->cap.size() != pairs.size() ||
-        cache->renew)
-      reset_cache(*cache, b, pairs.size(), version);
+    const bool same_bodies = cache->rx.size() == b.size() && cache->keys.size() == cache->cap.size();
+    if (same_bodies && !cache->renew && cache->list_version != version) carry_cache(*cache, pairs, version);
+    if (!same_bodies || cache->list_version != version || cache->cap.size() != pairs.size() || cache->renew)
+      reset_cache(*cache, b, pairs, version);
     if (!stage_bodies(t_bodies, cache, b, nt)) {
-      reset_cache(*cache, b, pairs.size(), version);
+      reset_cache(*cache, b, pairs, version);
       stage_bodies(t_bodies, cache, b, nt);
     }
     use_list = update_active(*cache, pairs, t_bodies);
@@ -516,6 +541,8 @@ void narrow_core(const Bodies& b, const std::vector<std::uint64_t>& pairs, const
     cache->renew = reused > 0 && 4 * classified > classified + reused;
     cache->classified = classified;
     cache->reused = reused;
+    cache->classified_total += classified;
+    cache->reused_total += reused;
   }
 }
 

@@ -41,8 +41,13 @@ struct NarrowCache {
   std::vector<double> rx, ry, rqc, rqs;  ///< reference configuration per body
   std::vector<std::uint32_t> cap;        ///< per pair of the list (kSeparated or the edges that may cut)
   std::vector<double> margin;            ///< per pair: clearance beyond the reference, m (NaN: classify)
+  /// The candidate keys cap and margin are for: when the list changes (a
+  /// broad-phase rebuild, a bond broken), the pairs in both lists keep their
+  /// entries, which hold as long as the reference does.
+  std::vector<std::uint64_t> keys;
   std::uint64_t list_version = ~std::uint64_t{0};
   std::int64_t classified = 0, reused = 0;  ///< pairs of the last call
+  std::int64_t classified_total = 0, reused_total = 0;  ///< since the cache was made (for tests and benchmarks)
   bool renew = false;                       ///< take a new reference at the next call
   /// The candidates scanned (indices into the list, ascending): the others
   /// are dormant, provably dropped by the scan while the largest pair bound

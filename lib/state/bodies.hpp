@@ -56,6 +56,13 @@ struct Bodies {
 
   std::size_t size() const { return x.size(); }
   std::size_t vertex_count() const { return local.size(); }
+  /// Capacity down to size: the arrays grow by doubling while a world is
+  /// built (up to 2x the memory); the step calls this once after each change.
+  void shrink_to_fit() {
+    BRECCIA_BODIES_FIELDS(BRECCIA_SHRINK_FIELD)
+    BRECCIA_BODY_VERTEX_FIELDS(BRECCIA_SHRINK_FIELD)
+    world.shrink_to_fit();
+  }
 
   /// Adds a body whose local vertices (about the centroid, counter-clockwise)
   /// are given; returns its id. The caller has validated the polygon.

@@ -48,6 +48,8 @@ struct Bonds {
 
   std::size_t size() const { return i.size(); }
   bool intact(std::size_t b) const { return mode[b] == 0; }
+  /// Capacity down to size (the arrays grow by doubling while a world is built).
+  void shrink_to_fit() { BRECCIA_BONDS_FIELDS(BRECCIA_SHRINK_FIELD) }
 };
 
 /// One bond failure, kept in the state so it survives checkpoints.

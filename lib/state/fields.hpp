@@ -16,6 +16,7 @@
 
 #define BRECCIA_FROM_KEY (-1)
 #define BRECCIA_DECLARE_FIELD(T, name, hash, doc) std::vector<T> name;
+#define BRECCIA_SHRINK_FIELD(T, name, hash, doc) name.shrink_to_fit();
 
 namespace breccia {
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <iterator>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -19,6 +20,7 @@
 #include "geom/polygon.hpp"
 #include "state/parallel.hpp"
 #include "step/contact_depth.hpp"
+#include "step/wall_near.hpp"
 #include "step/walls.hpp"
 #include "step/world.hpp"
 
@@ -191,21 +193,27 @@ void wall_contacts(World& w) {
     return;
   }
   // Slot q n + i for (wall q, body i). Most bodies are far from every wall:
-  // a first pass only measures distances (one loop per wall, which
-  // vectorises), the overlaps are computed for the slots it keeps, and the
-  // merge walks those slots alone, in slot order.
+  // the slots that may touch are kept between steps (step/wall_near.hpp); of
+  // those, the ones whose bounding circle reaches past the wall, in slot
+  // order, get their overlap computed, and the merge walks them alone.
   NarrowOutput& s = w.scratch.wall_geom;
-  s.resize(static_cast<std::size_t>(n * nw));
-  const double *x = b.x.data(), *y = b.y.data(), *rad = b.radius.data();
-  for (i64 q = 0; q < nw; ++q) {
-    const double nx = w.walls[q].normal.x, ny = w.walls[q].normal.y, off = w.walls[q].offset;
-    std::uint8_t* near = s.hit.data() + q * n;
-    for (i64 i = 0; i < n; ++i) near[i] = !((nx * x[i] + ny * y[i]) - off >= rad[i]);  // (d >= r: no contact)
+  const auto slots = static_cast<std::size_t>(n * nw);
+  // (Sized, not cleared: only the kept slots are read.)
+  s.hit.resize(slots);
+  for (auto* v : {&s.area, &s.px, &s.py, &s.nx, &s.ny, &s.depth}) v->resize(slots);
+  const std::span<const std::int64_t> near = near_wall_slots(w.scratch.wall_near, b, w.walls, w.broad.max_disp,
+                                                             w.stats.rebuilt, 4.0 * w.broad.skin);
+  std::vector<std::int64_t>& slot_list = w.scratch.wall_slots;
+  slot_list.resize(near.size());
+  std::size_t nkept = 0;
+  for (const std::int64_t slot : near) {
+    const i64 q = slot / n, i = slot - q * n;
+    const Wall& wl = w.walls[q];
+    slot_list[nkept] = slot;
+    nkept += !((wl.normal.x * b.x[i] + wl.normal.y * b.y[i]) - wl.offset >= b.radius[i]);  // (d >= r: no contact)
   }
-  std::vector<std::int64_t>& kept = w.scratch.wall_slots;
-  kept.clear();
-  for (i64 slot = 0; slot < n * nw; ++slot)
-    if (s.hit[slot]) kept.push_back(slot);
+  const std::span<const std::int64_t> kept(slot_list.data(), nkept);
+  for (const std::int64_t slot : kept) s.hit[slot] = 1;
   parallel_for(static_cast<i64>(kept.size()), w.config.threads, kParallelItems, [&](i64 k) {
     const i64 slot = kept[k], q = slot / n, i = slot - q * n;
     const Wall& wl = w.walls[q];
@@ -498,6 +506,12 @@ void invalidate_caches(World& w) {
 void step_world(World& w) {
   const int threads = std::max(1, w.config.threads);
   w.config.threads = threads;
+  // (An invalid broad phase: the world was built, changed or loaded since the
+  // last step; its arrays lose the spare capacity of their growth.)
+  if (!w.broad.valid) {
+    w.bodies.shrink_to_fit();
+    w.bonds.shrink_to_fit();
+  }
   // 1. world vertices from the orientations
   w.bodies.transform_vertices(threads);
   // 2. bonded pairs are not contacts while their bond is intact

@@ -13,6 +13,7 @@
 #include "state/material.hpp"
 #include "state/walls.hpp"
 #include "step/config.hpp"
+#include "step/wall_near.hpp"
 
 namespace breccia {
 
@@ -33,6 +34,7 @@ struct StepScratch {
   NarrowOutput narrow;                               // one slot per candidate pair
   NarrowOutput wall_geom;                            // wall contacts: one slot per (wall, body)
   std::vector<std::int64_t> wall_slots;              // the slots near their wall, in slot order
+  WallNear wall_near;                                // the slots that may touch, kept between steps
   std::vector<std::int32_t> body_start, body_items;  // CSR: per-body contact refs
   std::vector<std::int32_t> bond_start, bond_items;  // CSR: per-body bond refs
   std::vector<double> bfx, bfy, bpx, bpy, bm;      // bond force on i, point, moment on i
