@@ -516,7 +516,7 @@ void step_world(World& w) {
   w.bodies.transform_vertices(threads);
   // 2. bonded pairs are not contacts while their bond is intact
   const bool bonds_changed = refresh_bonded_keys(w);
-  // 3. broad phase (rebuilt only when a body moved more than skin/2)
+  // 3. broad phase (rebuilt only when the two largest displacements pass the skin)
   w.stats.rebuilt = update_broadphase(w.broad, w.bodies, w.effective_skin(), threads);
   w.stats.candidate_pairs = static_cast<i64>(w.broad.pairs.size());
   refresh_live_pairs(w, bonds_changed || w.stats.rebuilt);
