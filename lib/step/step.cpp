@@ -517,7 +517,11 @@ void step_world(World& w) {
   // 2. bonded pairs are not contacts while their bond is intact
   const bool bonds_changed = refresh_bonded_keys(w);
   // 3. broad phase (rebuilt only when the two largest displacements pass the skin)
-  w.stats.rebuilt = update_broadphase(w.broad, w.bodies, w.effective_skin(), threads);
+  // (The skin from the radii is kept: a pass over every body each step
+  // otherwise. Radii change only with the bodies, which resets the scratch.)
+  if (w.config.skin <= 0.0 && w.scratch.auto_skin < 0.0) w.scratch.auto_skin = w.effective_skin();
+  const double skin = w.config.skin > 0.0 ? w.config.skin : w.scratch.auto_skin;
+  w.stats.rebuilt = update_broadphase(w.broad, w.bodies, skin, threads);
   w.stats.candidate_pairs = static_cast<i64>(w.broad.pairs.size());
   refresh_live_pairs(w, bonds_changed || w.stats.rebuilt);
   // 4. narrow phase over the candidates (scalar or SIMD, identical bits;

@@ -35,6 +35,7 @@ struct StepScratch {
   NarrowOutput wall_geom;                            // wall contacts: one slot per (wall, body)
   std::vector<std::int64_t> wall_slots;              // the slots near their wall, in slot order
   WallNear wall_near;                                // the slots that may touch, kept between steps
+  double auto_skin = -1.0;                           // effective_skin() without config.skin (< 0: not yet)
   std::vector<std::int32_t> body_start, body_items;  // CSR: per-body contact refs
   std::vector<std::int32_t> bond_start, bond_items;  // CSR: per-body bond refs
   std::vector<double> bfx, bfy, bpx, bpy, bm;      // bond force on i, point, moment on i
