@@ -108,20 +108,24 @@ bool update_broadphase(BroadPhase& bp, const Bodies& b, double skin, int threads
     // largest displacement is often one body's alone.)
     const auto n = static_cast<std::int64_t>(b.size());
     const double *x = b.x.data(), *y = b.y.data(), *rx = bp.ref_x.data(), *ry = bp.ref_y.data();
-    const int nt = std::max(1, threads);
-    std::vector<TopTwo> part(static_cast<std::size_t>(nt));
-    parallel_region(nt, n > kParallelBroad, [&](int t, int tn) {
+    auto scan = [&](std::int64_t lo, std::int64_t hi) {
       TopTwo m;
-      for (std::int64_t i = n * t / tn, hi = n * (t + 1) / tn; i < hi; ++i) {
+      for (std::int64_t i = lo; i < hi; ++i) {
         const double dx = x[i] - rx[i], dy = y[i] - ry[i];
         m.add(dx * dx + dy * dy);
       }
-      part[static_cast<std::size_t>(t)] = m;
-    });
+      return m;
+    };
     TopTwo all;
-    for (const TopTwo& m : part) {
-      all.add(m.a);
-      all.add(m.b);
+    if (threads > 1 && n > kParallelBroad) {
+      std::vector<TopTwo> part(static_cast<std::size_t>(threads));
+      parallel_region(threads, true, [&](int t, int tn) { part[t] = scan(n * t / tn, n * (t + 1) / tn); });
+      for (const TopTwo& m : part) {
+        all.add(m.a);
+        all.add(m.b);
+      }
+    } else {
+      all = scan(0, n);  // (no allocation on one thread: this runs every step)
     }
     // (1e-9: room for the rounding of the square roots and the sum)
     bp.max_disp = std::sqrt(all.a);

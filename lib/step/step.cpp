@@ -208,16 +208,15 @@ void wall_contacts(World& w) {
   std::size_t nkept = 0;
   for (const std::int64_t slot : near) {
     const i64 q = slot / n, i = slot - q * n;
-    const Wall& wl = w.walls[q];
     slot_list[nkept] = slot;
-    nkept += !((wl.normal.x * b.x[i] + wl.normal.y * b.y[i]) - wl.offset >= b.radius[i]);  // (d >= r: no contact)
+    nkept += !(wall_gap(w.walls[q], b.x[i], b.y[i]) >= b.radius[i]);  // (gap >= r: no contact)
   }
   const std::span<const std::int64_t> kept(slot_list.data(), nkept);
   for (const std::int64_t slot : kept) s.hit[slot] = 1;
   parallel_for(static_cast<i64>(kept.size()), w.config.threads, kParallelItems, [&](i64 k) {
     const i64 slot = kept[k], q = slot / n, i = slot - q * n;
     const Wall& wl = w.walls[q];
-    const double d = dot(wl.normal, Vec2{b.x[i], b.y[i]}) - wl.offset;
+    const double d = wall_gap(wl, b.x[i], b.y[i]);
     Overlap o;
     if (!overlap_halfplane(wl.normal, wl.offset, &b.world[b.vbegin[i]], b.vcount[i], o)) {
       s.hit[slot] = 0;

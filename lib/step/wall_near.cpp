@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "state/bodies.hpp"
-#include "state/walls.hpp"
 
 namespace breccia {
 namespace {
@@ -30,10 +29,9 @@ void build(WallNear& wn, const Bodies& b, const std::vector<Wall>& walls, double
   wn.normal.clear();
   for (std::size_t q = 0; q < walls.size(); ++q) {
     const Wall& wl = walls[q];
-    const double nx = wl.normal.x, ny = wl.normal.y, off = wl.offset;
     for (std::int64_t i = 0; i < n; ++i)
-      if (!((nx * x[i] + ny * y[i]) - off >= rad[i] + reach)) wn.slots.push_back(static_cast<std::int64_t>(q) * n + i);
-    wn.offset.push_back(off);
+      if (!(wall_gap(wl, x[i], y[i]) >= rad[i] + reach)) wn.slots.push_back(static_cast<std::int64_t>(q) * n + i);
+    wn.offset.push_back(wl.offset);
     wn.normal.push_back(wl.normal);
   }
   wn.reach = reach;
