@@ -9,7 +9,10 @@ BUILD_DIR (default build) holds bin/bench_*; each program writes DIR/NAME.json
 (default BUILD_DIR/bench-report); --reuse reads those files instead of running
 again. Times are medians of the repetitions each benchmark declares (CPU time
 for the single-thread kernels and the scaling runs, wall time where threads
-are compared). The machine is shared: run it alone if you can.
+are compared). The machine is shared: run it alone if you can. Before and
+after the programs, the same 1-thread step runs pinned to each CPU in turn
+(DIR/cores.json); the 2-thread targets are marked when the CPUs' speeds
+differed by more than 10 %.
 """
 import argparse
 import json
@@ -31,6 +34,45 @@ def run(build, out, name, reuse):
         subprocess.run([exe, f"--benchmark_out={path}", "--benchmark_out_format=json"], check=True,
                        stdout=subprocess.DEVNULL)
     return json.load(open(path))
+
+
+def core_speeds(build):
+    """Median microseconds of the same 1-thread step (the settled pile) pinned
+    to each CPU in turn. A shared host can run one vCPU 1.4-1.5x slower than
+    another for minutes at a time, which no 2-thread figure survives and which
+    splits 1-thread figures by the CPU they landed on (docs/performance.md,
+    "Two vCPUs of unequal speed")."""
+    exe = os.path.join(build, "bin", "bench_step")
+    if not os.path.exists(exe):
+        return {}
+    speeds = {}
+    for cpu in sorted(os.sched_getaffinity(0)):
+        r = subprocess.run([exe, "--benchmark_filter=BM_step_pile1500/1/0/", "--benchmark_format=json"],
+                           capture_output=True, text=True, check=True,
+                           preexec_fn=lambda c=cpu: os.sched_setaffinity(0, {c}))
+        med = [b for b in json.loads(r.stdout)["benchmarks"] if b.get("aggregate_name") == "median"]
+        if med:
+            scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[med[0]["time_unit"]]
+            speeds[str(cpu)] = med[0]["real_time"] * scale
+    return speeds
+
+
+def cores_equal(cores, tolerance=1.10):
+    """Whether every check found the CPUs within `tolerance` of each other."""
+    checks = [c for c in (cores.get("before"), cores.get("after")) if c]
+    return bool(checks) and all(max(c.values()) <= tolerance * min(c.values()) for c in checks)
+
+
+def cores_table(cores):
+    print("| check | " + " | ".join(f"CPU {c} (us a step)" for c in sorted(cores.get("before", {}))) + " |")
+    print("|---|" + "---|" * len(cores.get("before", {})))
+    for when in ("before", "after"):
+        c = cores.get(when)
+        if c:
+            print(f"| {when} | " + " | ".join(f"{c[k]:.1f}" for k in sorted(c)) + " |")
+    print("\nThe CPUs ran at the same speed (within 10 %)." if cores_equal(cores) else
+          "\n**The CPUs did not run at the same speed**: the 2-thread figures below do not measure the code, "
+          "and each 1-thread figure depends on the CPU it ran on. Run again later, or pin (`taskset -c`).")
 
 
 def key_of(run_name):
@@ -153,7 +195,7 @@ def simple(data, title):
         print(f"| {key} | {fmt(b.get('items_per_second', 0))} | {fmt(b['real_time'])} {b['time_unit']} |")
 
 
-def targets(data, build, campaigns):
+def targets(data, build, campaigns, cores_ok=True):
     """The performance targets: measured, target, ratio, met or missed. Box2D
     comes from bench/peers/run_peers.sh's output in BUILD/peers (same machine;
     run it in the same session), the campaigns' wall times from
@@ -163,13 +205,18 @@ def targets(data, build, campaigns):
     scal = medians(data["bench_scaling"]) if data.get("bench_scaling") else {}
     rows = []
 
-    def add(name, measured, target, higher=True, unit=""):
+    def add(name, measured, target, higher=True, unit="", needs_equal_cores=False):
         if measured is None:
             rows.append((name, "not measured", f"{fmt(target)}{unit}", "", "missing"))
             return
         ratio = measured / target if higher else target / measured
+        status = "met" if ratio >= 1.0 else "missed"
+        if needs_equal_cores and cores_ok is None:
+            status += " (the CPUs' speeds not checked)"
+        elif needs_equal_cores and not cores_ok:
+            status += " (CPUs of unequal speed: not a measure of the code)"
         rows.append((name, f"{fmt(measured)}{unit}", f"{'>=' if higher else '<='} {fmt(target)}{unit}",
-                     f"{ratio:.2f}", "met" if ratio >= 1.0 else "missed"))
+                     f"{ratio:.2f}", status))
 
     def get(rows_, key, field):
         b = rows_.get(key)
@@ -199,10 +246,10 @@ def targets(data, build, campaigns):
     add("calibrated campaign, 2 cores (s)", cal, 300.0, higher=False)
     t1 = get(scal, "BM_step_threads/100000/1", "real_time")
     t2 = get(scal, "BM_step_threads/100000/2", "real_time")
-    add("2 threads on 1e5 bodies (speed-up)", t1 / t2 if t1 and t2 else None, 1.8)
+    add("2 threads on 1e5 bodies (speed-up)", t1 / t2 if t1 and t2 else None, 1.8, needs_equal_cores=True)
     p1 = get(step, "BM_step_pile1500/1/0", "real_time")
     p2 = get(step, "BM_step_pile1500/2/0", "real_time")
-    add("2 threads on the 1500-body pile (speed-up)", p1 / p2 if p1 and p2 else None, 1.5)
+    add("2 threads on the 1500-body pile (speed-up)", p1 / p2 if p1 and p2 else None, 1.5, needs_equal_cores=True)
     pts = sorted((b["N"], b["ns_per_body_step"]) for k, b in scal.items() if k.startswith("BM_step_N/"))
     if len(pts) >= 2:
         xs = [math.log10(n) for n, _ in pts]
@@ -229,7 +276,22 @@ def main():
     args = ap.parse_args()
     out = args.out or os.path.join(args.build, "bench-report")
     os.makedirs(out, exist_ok=True)
+    # (With --reuse, the check recorded with the figures, if any: one taken
+    # now would say nothing of them.)
+    cores_path = os.path.join(out, "cores.json")
+    fresh = not args.reuse
+    cores = {"before": core_speeds(args.build)} if fresh else \
+        (json.load(open(cores_path)) if os.path.exists(cores_path) else {})
     data = {p: run(args.build, out, p, args.reuse) for p in PROGRAMS}
+    if fresh:
+        cores["after"] = core_speeds(args.build)
+        with open(cores_path, "w") as f:
+            json.dump(cores, f, indent=1)
+    print("\n### The cores\n")
+    if cores:
+        cores_table(cores)
+    else:
+        print("Not checked: these figures were reused from a run that did not record the CPUs' speeds.")
     if data["bench_narrow"]:
         print("\n### Narrow phase\n")
         narrow_table(data["bench_narrow"])
@@ -246,7 +308,7 @@ def main():
         print("\n### Determinism cost\n")
         simple(data["bench_determinism"], "benchmark")
     print("\n### Targets\n")
-    targets(data, args.build, args.campaign_seconds)
+    targets(data, args.build, args.campaign_seconds, cores_equal(cores) if cores else None)
 
 
 if __name__ == "__main__":
