@@ -221,7 +221,9 @@ def interrupt(a, sig, out):
     cmd = [a.breccia, "run", small(a), "--out", out, "--checkpoint-every", "1000"] + SIGMA3
     print("$ " + " ".join(cmd) + f"  (then {sig.name})")
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    first = os.path.join(out, "B_1MPa", "checkpoint.json")
+    # (Tests of equal size run from the highest confining pressure down: the
+    # signal comes once the first of them has written its first checkpoint.)
+    first = os.path.join(out, TESTS[-1], "checkpoint.json")
     t0 = time.time()
     while time.time() - t0 < 60 and p.poll() is None:
         if os.path.isfile(first):

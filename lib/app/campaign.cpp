@@ -411,16 +411,21 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   };
   log_line("breccia " BRECCIA_VERSION_STRING ": campaign " + sc.name + ", " + std::to_string(jobs.size()) +
            " tests into " + opt.out_dir);
-  // Longest first (bodies / dt), so that no worker is left alone with a long test at the
-  // end. Results keep the campaign's order.
+  // Longest first (bodies / dt, then the higher confining pressure: more and
+  // deeper contacts make each step dearer, 2.2x from 0.5 to 4 MPa in the
+  // literal series B), so that no worker is left alone with a long test at
+  // the end. Results keep the campaign's order.
   std::vector<std::size_t> order(jobs.size());
-  std::vector<double> cost(jobs.size());
+  std::vector<double> cost(jobs.size()), sigma3(jobs.size());
   for (std::size_t k = 0; k < jobs.size(); ++k) {
     const BiaxialSpec& sp = plan.tests[k].spec;
     cost[k] = sp.generation.count * expected_bodies_per_grain(sp) / sp.step.dt;
+    sigma3[k] = sp.compaction.sigma3;
     order[k] = k;
   }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return cost[a] != cost[b] ? cost[a] > cost[b] : sigma3[a] > sigma3[b];
+  });
   std::atomic<std::size_t> next{0};
   std::atomic<int> workers_left{0};
   TestControl dump_control;
