@@ -38,4 +38,9 @@ struct Wall {
   double stress = 0.0;         ///< force_n / length, Pa (compression +)
 };
 
+/// Distance (m) of the point (x, y) from wall wl's face, positive into the
+/// domain: a bounding circle of radius r there touches the wall when
+/// !(wall_gap >= r).
+inline double wall_gap(const Wall& wl, double x, double y) { return dot(wl.normal, Vec2{x, y}) - wl.offset; }
+
 }  // namespace breccia

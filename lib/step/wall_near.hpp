@@ -13,10 +13,6 @@ namespace breccia {
 
 struct Bodies;
 
-/// How far the point (x, y) lies inside wall wl (m): its bounding circle of
-/// radius r touches the wall when !(wall_gap >= r).
-inline double wall_gap(const Wall& wl, double x, double y) { return dot(wl.normal, Vec2{x, y}) - wl.offset; }
-
 /// The slots q n + i (wall q, body i) whose bounding circle came within
 /// `reach` of the wall when the list was built, ascending. It holds every slot
 /// that can touch while the bodies have moved, since the build, less than
