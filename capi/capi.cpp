@@ -363,7 +363,15 @@ brc_status brc_world_destroy(brc_world* world) {
     brc_world* h = live(world);
     registry_remove(world);
     h->magic = 0;
-    delete h;  // closes the run record, if one is open
+    if (h->recorder) {
+      // Closed as brc_record_stop does; a write error leaves it not closed
+      // (its reader says so), and the world is destroyed all the same.
+      try {
+        close_record(*h->recorder, h->world());
+      } catch (const std::exception&) {
+      }
+    }
+    delete h;
   });
 }
 

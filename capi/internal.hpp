@@ -124,8 +124,9 @@ std::string protocol_blob(const brc_world* h);
 /// Makes h hold `w`, as a protocol world when `blob` is not empty.
 void install_world(brc_world* h, breccia::World&& w, const std::string& blob);
 
-/// Closes a record, reporting a write error as FileError.
-void close_record(Recorder& r);
+/// Closes a record with the hash of `w`, its final state, reporting a write
+/// error as FileError.
+void close_record(Recorder& r, const breccia::World& w);
 
 /// Re-executes a journalled call on `w` (brc_replay's apply callback).
 void apply_journalled_call(breccia::World& w, const breccia::CallChunk& call);

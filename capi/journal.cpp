@@ -23,7 +23,8 @@ struct Recorder {
       : writer(path, w, h, c, blob) {}
 };
 
-void RecorderDeleter::operator()(Recorder* r) const { delete r; }  // ~RecordWriter closes, never throws
+// Without close_record, ~RecordWriter leaves the record not closed: it has no final state to hash.
+void RecorderDeleter::operator()(Recorder* r) const { delete r; }
 
 namespace {
 
@@ -115,7 +116,7 @@ void start_record(brc_world* h, const std::string& path, std::int64_t hash_every
   h->record_checkpoint_every = checkpoint_every;
 }
 
-void close_record(Recorder& r) { r.writer.close(); }
+void close_record(Recorder& r, const World& w) { r.writer.close(w); }
 
 namespace {
 

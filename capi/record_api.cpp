@@ -55,7 +55,7 @@ brc_status brc_record_stop(brc_world* world) {
     brc_world* h = live(world);
     if (!h->recorder) fail(BRC_STATE_ERROR, "the world is not recording");
     RecorderPtr r = std::move(h->recorder);
-    close_record(*r);
+    close_record(*r, h->world());
   });
 }
 

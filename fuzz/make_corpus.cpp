@@ -41,11 +41,13 @@ int main(int argc, char** argv) {
       rec.after_step(w);
     }
     rec.record_call(kCallStep, encode_step_args(0));
+    rec.close(w);
   }
   {
     World w;
     RecordWriter rec(dir + "/record/empty_world.brr", w, 1, 0);
     rec.record_call("custom.call", "args");
+    rec.close(w);
   }
   auto bytes = read_file(dir + "/record/short.brr");
   bytes.resize(bytes.size() - 20);

@@ -89,12 +89,14 @@ ok "run /dev/zero: refused at once"
 
 # 6. Replay: an unclosed record is its own outcome (exit 3), not "identical".
 "$B" replay base.brr >out.txt 2>&1 || fail "replay of the whole record: $(cat out.txt)"
-size=$(stat -c %s base.brr)
-head -c $((size - 32)) base.brr >unclosed.brr   # the end chunk is a bare 32-byte header
+# (cut at the end chunk, which carries the final hash: what a killed writer leaves)
+end=$("$B" inspect --json base.brr | /usr/bin/python3 -c 'import json, sys; print(json.load(sys.stdin)["chunks"][-1]["offset"])')
+head -c "$end" base.brr >unclosed.brr
 "$B" replay unclosed.brr >out.txt 2>&1
 rc=$?
 [ $rc -eq 3 ] || fail "replay of an unclosed record: exit $rc: $(cat out.txt)"
 grep -q "record not closed" out.txt || fail "replay of an unclosed record: $(cat out.txt)"
+grep -q "bad tail" out.txt && fail "the cut at the end chunk left a bad tail: $(cat out.txt)"
 ok "replay of an unclosed record: exit 3, $(grep -o 'replayed steps [0-9]* to [0-9]*' out.txt)"
 
 # 8. inspect: a header-only record is not a valid record.

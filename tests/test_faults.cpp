@@ -1,7 +1,8 @@
 // Hostile and faulty input that must change nothing and be named: the
 // protocol state is covered by the protocol hash, non-finite states are
 // never written or read as valid, replay refuses steps no chunk vouches for
-// and checks every hash a chunk carries, an unclosed record is not
+// and checks every hash a chunk carries (the end chunk's final hash too), an
+// unclosed record or an old one closed past its last hash is not
 // "identical", and the energy-conserving law reports overlap depths, not
 // chord lengths.
 #include <doctest/doctest.h>
@@ -129,14 +130,14 @@ std::vector<std::uint8_t> forge(const std::vector<std::uint8_t>& file, const Edi
   return out;
 }
 
-std::vector<std::uint8_t> small_record(const std::string& path, std::int64_t hash_every) {
+std::vector<std::uint8_t> small_record(const std::string& path, std::int64_t hash_every, int steps = 40) {
   World w = make_sample_world({.polygons = 3});
   RecordWriter rec(path, w, hash_every, 0);
-  for (int k = 0; k < 40; ++k) {
+  for (int k = 0; k < steps; ++k) {
     step_world(w);
     rec.after_step(w);
   }
-  rec.close();
+  rec.close(w);
   return read_file(path);
 }
 
@@ -153,9 +154,10 @@ TEST_CASE("replay refuses steps that no chunk vouches for, instead of running th
   REQUIRE(r.chunks()[end].step == 40);
   // End chunk at INT64_MAX, or with one bit of its step flipped: both used to
   // make replay step 1e11+ times. Now refused at once, naming the bound.
+  const auto final_hash = r.payload(r.chunks()[end]);
   for (const std::int64_t bad : {std::numeric_limits<std::int64_t>::max(), std::int64_t{40} | (std::int64_t{1} << 40)}) {
     CAPTURE(bad);
-    const ReplayResult x = replay_record(RecordReader(forge(file, {end, bad, {}})));
+    const ReplayResult x = replay_record(RecordReader(forge(file, {end, bad, {final_hash.begin(), final_hash.end()}})));
     CHECK_FALSE(x.identical);
     CHECK_FALSE(x.incomplete);
     CHECK(x.error.find("lies past step 50") != std::string::npos);
@@ -165,8 +167,13 @@ TEST_CASE("replay refuses steps that no chunk vouches for, instead of running th
   const std::size_t h1 = 1;
   REQUIRE(r.chunks()[h1].type == ChunkType::hash);
   const auto p = r.payload(r.chunks()[h1]);
-  const ReplayResult y = replay_record(RecordReader(forge(file, {h1, 1000000000, {p.begin(), p.end()}})));
+  // (the chunks after it cut off: with them, the step going back is refused first)
+  auto far = forge(file, {h1, 1000000000, {p.begin(), p.end()}});
+  far.resize(r.chunks()[h1 + 1].offset);
+  const ReplayResult y = replay_record(RecordReader(far));
   CHECK(y.error.find("lies past step 10") != std::string::npos);
+  CHECK(replay_record(RecordReader(forge(file, {h1, 1000000000, {p.begin(), p.end()}}))).error.find("goes backwards") !=
+        std::string::npos);
 }
 
 TEST_CASE("replay checks every hash a hash chunk carries") {
@@ -192,7 +199,8 @@ TEST_CASE("a record that was not closed replays as incomplete, not identical") {
   const std::string dir = test_dir("unclosed");
   const auto file = small_record(dir + "/r.brr", 10);
   // Without its end chunk: what a killed writer leaves.
-  const std::vector<std::uint8_t> cut(file.begin(), file.end() - static_cast<std::ptrdiff_t>(kChunkHeaderSize));
+  const std::vector<std::uint8_t> cut(file.begin(),
+                                      file.begin() + static_cast<std::ptrdiff_t>(RecordReader(file).chunks().back().offset));
   const RecordReader r(cut);
   REQUIRE_FALSE(r.complete());
   REQUIRE(r.tail_error().empty());  // every byte is a whole chunk: nothing looks wrong
@@ -248,13 +256,13 @@ TEST_CASE("two unit squares overlapping by 0.1: depth 0.1 under both contact law
   }
 }
 
-TEST_CASE("forged records (one bit flipped, every checksum recomputed): never run away, never pass unnoticed") {
+TEST_CASE("forged records (one bit flipped, every checksum recomputed): each refused or diverged") {
   const std::string dir = test_dir("forgeries");
   const auto file = small_record(dir + "/r.brr", 10);
   const RecordReader r(file);
   const std::size_t end = r.chunks().size() - 1;
   Rng rng{2024, 0};
-  int identical = 0, diverged = 0, refused = 0, incomplete = 0;
+  int diverged = 0, refused = 0;
   for (int t = 0; t < 300; ++t) {
     const std::size_t k = 1 + rng.below(static_cast<std::uint32_t>(r.chunks().size() - 1));
     const ChunkRef& c = r.chunks()[k];
@@ -268,22 +276,117 @@ TEST_CASE("forged records (one bit flipped, every checksum recomputed): never ru
     CAPTURE(k);
     CAPTURE(step_field);
     const ReplayResult x = replay_record(RecordReader(forge(file, e)));
+    INFO(x.summary());
     CHECK(x.end_step <= 50);  // never past the record's next hash multiple
-    if (x.identical) {
-      // Only the end chunk's step is vouched for by no hash: 40 -> 41..50.
-      CHECK(k == end);
-      CHECK(step_field);
-      CHECK(e.step <= 50);
-      ++identical;
-    } else if (x.diverged) {
+    // Every forgery is caught: the end chunk's final hash covers its step too.
+    CHECK_FALSE(x.identical);
+    CHECK_FALSE(x.incomplete);
+    CHECK_FALSE(x.unverified_end);
+    if (x.diverged) {
       ++diverged;
-    } else if (x.incomplete) {
-      ++incomplete;
     } else {
       CHECK_FALSE(x.error.empty());
       ++refused;
     }
+    if (k == end && step_field && e.step > 40 && e.step <= 50) CHECK(x.diverged);
   }
-  MESSAGE("300 forgeries: " << diverged << " diverged, " << refused << " refused, " << incomplete
-                            << " incomplete, " << identical << " identical (end step moved within the last interval)");
+  CHECK(diverged + refused == 300);
+  MESSAGE("300 forgeries: " << diverged << " diverged, " << refused << " refused");
+}
+
+namespace {
+
+/// The record as a version 2 writer left it: the same chunks, the end chunk
+/// empty (no final hash), the header saying version 2.
+std::vector<std::uint8_t> as_version2(const std::vector<std::uint8_t>& file) {
+  const RecordReader r(file);
+  const std::size_t end = r.chunks().size() - 1;
+  std::vector<std::uint8_t> out = forge(file, {end, r.chunks()[end].step, {}});
+  out[16] = 2;  // format version (u32 at byte 16), then the header hash again
+  const std::uint64_t h = XXH3_64bits(out.data(), kRecordHeaderSize - 8);
+  for (int k = 0; k < 8; ++k) out[kRecordHeaderSize - 8 + k] = static_cast<std::uint8_t>(h >> (8 * k));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a record closes with its final state's hash: the steps after the last hash chunk are vouched for") {
+  const std::string dir = test_dir("final_hash");
+  // 47 steps, a hash every 10: the last hash chunk is at step 40.
+  const auto file = small_record(dir + "/r.brr", 10, 47);
+  const RecordReader r(file);
+  REQUIRE(r.header().format_version == kRecordFormatVersion);
+  REQUIRE(r.has_final_hash());
+  const std::size_t end = r.chunks().size() - 1;
+  REQUIRE(r.chunks()[end].step == 47);
+  REQUIRE(r.chunks()[end - 1].type == ChunkType::hash);
+  REQUIRE(r.chunks()[end - 1].step == 40);
+  const ReplayResult ok = replay_record(r);
+  INFO(ok.summary());
+  CHECK(ok.identical);
+  CHECK(ok.hashes_checked == 5);  // 4 hash chunks and the final hash
+  CHECK(ok.verified_step == 47);
+  // The end moved to any other step within the last interval: the final hash
+  // differs (it used to pass as bit-identical).
+  for (const std::int64_t moved : {41, 46, 48, 50}) {
+    CAPTURE(moved);
+    const auto p = r.payload(r.chunks()[end]);
+    const ReplayResult x = replay_record(RecordReader(forge(file, {end, moved, {p.begin(), p.end()}})));
+    CHECK(x.diverged);
+    CHECK(x.divergent_step == moved);
+  }
+  // A version 3 end chunk without its hash is refused as corrupt.
+  const RecordReader bare(forge(file, {end, 47, {}}));
+  CHECK(bare.tail_corrupt());
+  CHECK_FALSE(bare.complete());
+  const ReplayResult b = replay_record(bare);
+  CHECK_FALSE(b.identical);
+  CHECK_FALSE(b.incomplete);
+  CHECK(b.error.find("the end chunk carries no final state hash") != std::string::npos);
+  // A writer destroyed without close() had no final state to hash: not closed.
+  {
+    World w = make_sample_world({.polygons = 3});
+    RecordWriter rec(dir + "/dropped.brr", w, 10, 0);
+    step_world(w, 10);
+    rec.after_step(w);
+  }
+  const RecordReader dropped(dir + "/dropped.brr");
+  CHECK_FALSE(dropped.complete());
+  CHECK(dropped.tail_error().empty());
+  CHECK(replay_record(dropped).incomplete);
+  // A step going back in a checksum-valid chunk is no cut-off write: refused.
+  const auto p2 = r.payload(r.chunks()[2]);
+  const ReplayResult back = replay_record(RecordReader(forge(file, {2, 8, {p2.begin(), p2.end()}})));
+  CHECK_FALSE(back.incomplete);
+  CHECK(back.error.find("the record is corrupt: chunk step 8 goes backwards") != std::string::npos);
+}
+
+TEST_CASE("a version 2 record is read honestly: its steps after the last hash are said not to be vouched for") {
+  const std::string dir = test_dir("version2");
+  const auto old = as_version2(small_record(dir + "/r.brr", 10, 47));
+  const RecordReader r(old);
+  REQUIRE(r.header().format_version == 2);
+  REQUIRE(r.complete());
+  CHECK_FALSE(r.has_final_hash());
+  const ReplayResult x = replay_record(r);
+  INFO(x.summary());
+  CHECK_FALSE(x.identical);
+  CHECK_FALSE(x.diverged);
+  CHECK(x.error.empty());
+  CHECK(x.unverified_end);
+  CHECK(x.unverified_steps == 7);
+  CHECK(x.summary() ==
+        "replay: closed without a final hash (a version 2 record): its last 7 steps (40 to 47) are not vouched for "
+        "by any hash; the 4 hashes before them all matched");
+  // One whose end lies on a matched hash, with nothing after it, is still
+  // bit-identical: every step of it is vouched for.
+  const RecordReader even(as_version2(small_record(dir + "/even.brr", 10, 40)));
+  const ReplayResult y = replay_record(even);
+  INFO(y.summary());
+  CHECK(y.identical);
+  CHECK_FALSE(y.unverified_end);
+  // A version 2 end chunk that is not empty breaks that version's rules.
+  const RecordReader v3(small_record(dir + "/v3.brr", 10, 47));
+  const auto tail = v3.payload(v3.chunks().back());
+  CHECK(RecordReader(forge(old, {r.chunks().size() - 1, 47, {tail.begin(), tail.end()}})).tail_corrupt());
 }

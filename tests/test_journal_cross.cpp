@@ -95,6 +95,39 @@ TEST_CASE("a flexible test recorded by `breccia run --record` replays bit-identi
   CHECK(rep.out.find("bit-identical") != std::string::npos);
 }
 
+TEST_CASE("a world destroyed while recording closes its record with the final state's hash") {
+  const std::string path = dir_for("destroyed") + "/r.brr";
+  brc_record_def rd;
+  REQUIRE(brc_record_def_default(&rd) == BRC_OK);
+  rd.hash_every = 50;
+  brc_world_def def;
+  REQUIRE(brc_world_def_default(&def) == BRC_OK);
+  def.config.dt = 1e-5;
+  brc_world* w = nullptr;
+  REQUIRE(brc_world_create(&def, &w) == BRC_OK);
+  REQUIRE(brc_record_start(w, path.c_str(), &rd) == BRC_OK);
+  brc_material_def m;
+  brc_material_def_default(&m);
+  int32_t mat = -1, id = -1;
+  REQUIRE(brc_world_add_material(w, &m, &mat) == BRC_OK);
+  REQUIRE(brc_world_add_box_walls(w, 0.0, 0.0, 1.0, 1.0, mat, &id) == BRC_OK);
+  const double sq[8] = {0.4, 0.1, 0.5, 0.1, 0.5, 0.2, 0.4, 0.2};
+  REQUIRE(brc_world_add_polygon(w, sq, 4, mat, &id) == BRC_OK);
+  REQUIRE(brc_world_step(w, 100) == BRC_OK);
+  const double vx[1] = {0.5};
+  REQUIRE(brc_world_set_velocities(w, 0, 1, vx, nullptr, nullptr) == BRC_OK);  // after the last hash (step 100)
+  REQUIRE(brc_world_step(w, 20) == BRC_OK);
+  REQUIRE(brc_world_destroy(w) == BRC_OK);  // no brc_record_stop
+  const breccia::RecordReader rec(path);
+  CHECK(rec.complete());
+  CHECK(rec.has_final_hash());
+  CHECK(rec.chunks().back().step == 120);
+  const Cli rep = cli("replay " + path);
+  INFO(rep.out);
+  CHECK(rep.status == 0);
+  CHECK(rep.out.find("bit-identical (3 hashes checked)") != std::string::npos);
+}
+
 TEST_CASE("records written through the C API replay bit-identically through `breccia replay`") {
   const std::string dir = dir_for("capi");
   brc_record_def rd;

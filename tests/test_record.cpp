@@ -64,7 +64,7 @@ World driven_run(const std::string& path, const Run& run) {
     }
     rec.after_step(w);
   }
-  rec.close();
+  rec.close(w);
   return w;
 }
 
@@ -125,17 +125,17 @@ TEST_CASE("a record replays bit-identically, from the start and from an embedded
   INFO(r.summary());
   CHECK(r.identical);
   CHECK(blob_seen == "initial-blob");
-  CHECK(r.hashes_checked == 260 + 5);
+  CHECK(r.hashes_checked == 260 + 5 + 1);  // hash chunks, checkpoints, the final hash
   CHECK(r.checkpoints_checked == 5);
   CHECK(r.calls_applied == 2);
   CHECK(r.end_step == 2600);
-  CHECK(r.summary() == "replay: bit-identical (265 hashes checked)");
+  CHECK(r.summary() == "replay: bit-identical (266 hashes checked)");
 
   const ReplayResult k3 = replay_record(path, 3);
   INFO(k3.summary());
   CHECK(k3.identical);
   CHECK(k3.start_step == 1500);
-  CHECK(k3.hashes_checked == 110 + 2);
+  CHECK(k3.hashes_checked == 110 + 2 + 1);
 
   CHECK_FALSE(replay_record(rec, 6).identical);  // no such checkpoint
   CHECK(replay_record(rec, 6).error.find("no embedded checkpoint 6") != std::string::npos);
@@ -206,6 +206,7 @@ TEST_CASE("calls that replay does not know are reported, not ignored") {
     CHECK_THROWS_AS(rec.record_call("bad name", ""), std::invalid_argument);
     step_world(w, 5);
     rec.after_step(w);
+    rec.close(w);
   }
   const ReplayResult r = replay_record(path);
   CHECK_FALSE(r.identical);
@@ -223,7 +224,7 @@ TEST_CASE("calls that replay does not know are reported, not ignored") {
   });
   CHECK(ok.identical);
   CHECK(seen == 1);
-  CHECK(ok.hashes_checked == 2);
+  CHECK(ok.hashes_checked == 3);
 }
 
 TEST_CASE("a truncated record gives back every complete chunk before the cut") {

@@ -78,7 +78,7 @@ std::vector<std::pair<const char*, Writer>> writers() {
   static const World w = small_world();
   return {
       {"checkpoint", [](const std::string& p) { save_checkpoint(p, w); }},
-      {"record", [](const std::string& p) { RecordWriter r(p, w, 10, 0); r.close(); }},
+      {"record", [](const std::string& p) { RecordWriter r(p, w, 10, 0); r.close(w); }},
       {"text (JSON, Markdown)", [](const std::string& p) { write_text_atomic(p, "{\"a\": 1}\n"); }},
   };
 }
@@ -126,7 +126,7 @@ TEST_CASE("a symlink to a regular file is written through, and stays a symlink")
   CHECK(slurp(d / "made.csv") == "a,b\n");
   // The record streams through the link as well.
   fs::create_symlink("real/rec.brr", d / "rec.brr");
-  { RecordWriter r(d / "rec.brr", w, 10, 0); }
+  { RecordWriter r(d / "rec.brr", w, 10, 0); r.close(w); }
   CHECK(kind(d / "rec.brr") == S_IFLNK);
   CHECK(RecordReader(d / "real/rec.brr").complete());
 }
@@ -188,7 +188,7 @@ TEST_CASE("a write that fails (full disk) throws, keeps the old file and leaves 
   CHECK(with_file_size_limit(1024, [&] { export_csv(w, d / "csv"); }) == 0);  // bodies.csv: 3 KB
   // The record is a journal (readable up to its last complete chunk): its
   // failure is reported, and what it holds is never a complete record.
-  CHECK(with_file_size_limit(4096, [&] { RecordWriter r(d / "rec.brr", w, 1, 0); r.close(); }) == 0);
+  CHECK(with_file_size_limit(4096, [&] { RecordWriter r(d / "rec.brr", w, 1, 0); r.close(w); }) == 0);
   if (fs::exists(d / "rec.brr")) CHECK_FALSE(RecordReader(d / "rec.brr").complete());
   // Only the files we made, and none of the temporaries.
   for (const auto& e : fs::recursive_directory_iterator(d.p))

@@ -149,6 +149,7 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
     j["hash_every"] = r.header().hash_every;
     j["checkpoint_every"] = r.header().checkpoint_every;
     j["complete"] = r.complete();
+    j["final_hash"] = r.has_final_hash();
     j["tail_error"] = r.tail_error().empty() ? Json(nullptr) : Json(r.tail_error());
     j["valid_end"] = r.valid_end();
     j["file_size"] = r.file_size();
@@ -184,8 +185,12 @@ int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, boo
   std::printf("chunks:          %zu (%zu checkpoint, %zu call, %zu hash, %zu end), steps %" PRId64 " to %" PRId64 "\n",
               chunks.size(), by_type[1], by_type[2], by_type[3], by_type[4], chunks.empty() ? 0 : chunks.front().step,
               last_step);
-  if (r.complete())
-    std::printf("status:          complete\n");
+  if (r.has_final_hash())
+    std::printf("status:          complete, closed with the final state's hash\n");
+  else if (r.complete())
+    std::printf("status:          complete, closed without a final state hash (a version %u record: the steps after "
+                "its last hash are vouched for by none)\n",
+                r.header().format_version);
   else if (chunks.empty())
     std::printf("status:          header only: no chunk, not even the initial checkpoint\n");
   else if (r.tail_error().empty())

@@ -1,8 +1,9 @@
 // breccia replay RECORD [--from-checkpoint K]: re-executes a run record and
 // verifies every recorded hash. Exit status 0 only when bit-identical, 1 on a
-// divergence, 2 when the replay could not be carried out, 3 when everything
-// in the record reproduced but the record was not closed (cut off, or its
-// writer died).
+// divergence, 2 when the replay could not be carried out (a corrupt or forged
+// record), 3 when everything in the record reproduced but the record was not
+// closed (cut off, or its writer died), or an old record (version 1, 2) was
+// closed after steps that no hash covers.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -39,7 +40,7 @@ void add_replay(CLI::App& app, int& exit_code) {
     } else if (r.diverged && !r.error.empty()) {
       std::fprintf(stderr, "breccia: replay also stopped: %s\n", r.error.c_str());
     }
-    exit_code = r.identical ? 0 : r.diverged ? 1 : r.incomplete ? 3 : 2;
+    exit_code = r.identical ? 0 : r.diverged ? 1 : (r.incomplete || r.unverified_end) ? 3 : 2;
   });
 }
 

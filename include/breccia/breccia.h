@@ -290,8 +290,9 @@ typedef struct brc_record_def {
 /** What brc_replay found. */
 typedef struct brc_replay_result {
   int32_t identical;            /**< 1: every recorded hash and checkpoint of a closed record
-                                     reproduced (0 with diverged = 0 and BRC_OK: the record was
-                                     not closed; what it holds reproduced, see summary) */
+                                     reproduced, its final hash too (0 with diverged = 0 and
+                                     BRC_OK: the record was not closed, or an old one was closed
+                                     without a final hash; what it holds reproduced, see summary) */
   int32_t diverged;             /**< 1: a state differed (see divergent_step, array) */
   int32_t from_checkpoint;      /**< the embedded checkpoint replay started from */
   int32_t reserved;
@@ -695,8 +696,8 @@ BRC_API brc_status brc_record_def_default(brc_record_def* def);
 /// flexible boundary), so its record replays like the CLI's `--record`.
 BRC_API brc_status brc_record_start(brc_world* world, const char* path, const brc_record_def* def);
 
-/// Ends the world's run record: writes the end chunk, syncs and closes the
-/// file. BRC_OK; BRC_INVALID_HANDLE; BRC_STATE_ERROR (not recording);
+/// Ends the world's run record: writes the end chunk, which carries the hash
+/// of the final state, syncs and closes the file. BRC_OK; BRC_INVALID_HANDLE; BRC_STATE_ERROR (not recording);
 /// BRC_FILE_ERROR (the record is closed anyway).
 BRC_API brc_status brc_record_stop(brc_world* world);
 

@@ -301,6 +301,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     if (stop_signal() != 0 || (ctl.stop_at_step >= 0 && w.step >= ctl.stop_at_step)) {
       const std::string ck = dir + "/checkpoint.brc";
       save_point(ck);
+      if (rec) rec->close(w);  // the record ends at the stop, with its final hash
       curves.close();
       write_breaks_csv(w, dir + "/breaks.csv");
       r.steps = w.step;
@@ -358,7 +359,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     // The record ends with its final state in full, so that export and
     // snapshot of the record reach the test's last step.
     if (w.step % record_checkpoint_every != 0) rec->write_checkpoint(w, blob());
-    rec->close();
+    rec->close(w);
   }
   write_breaks_csv(w, dir + "/breaks.csv");
   save_checkpoint(dir + "/final.brc", w, blob());

@@ -29,6 +29,17 @@ std::uint64_t chunk_hash(std::span<const std::uint8_t> head24, std::span<const s
 
 bool known_type(std::uint32_t t) { return t >= 1 && t <= 4; }
 
+/// A hash chunk's payload for `w` (also the final hash of an end chunk).
+std::vector<std::uint8_t> hash_payload_of(const World& w) {
+  const auto arrays = array_hashes(w);
+  std::vector<std::uint64_t> v;
+  v.reserve(arrays.size());
+  for (const auto& a : arrays) v.push_back(a.hash);
+  // Same combination as state_hash(), without hashing the state twice.
+  const std::uint64_t h = XXH3_64bits(v.data(), v.size() * sizeof(std::uint64_t));
+  return encode_hash_payload(h, arrays);
+}
+
 }  // namespace
 
 const char* chunk_type_name(ChunkType t) {
@@ -111,11 +122,9 @@ RecordWriter::RecordWriter(const std::string& path, const World& w, std::int64_t
 }
 
 RecordWriter::~RecordWriter() {
-  try {
-    close();
-  } catch (...) {
-    // A destructor must not throw; close() reports errors to callers that ask.
-  }
+  // No end chunk: without the final state there is no hash to close with, and
+  // an end chunk without one would vouch for steps that no hash covers.
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void RecordWriter::write_chunk(ChunkType type, std::int64_t step, std::span<const std::uint8_t> payload, bool sync) {
@@ -150,13 +159,7 @@ void RecordWriter::record_call(std::int64_t step, std::string_view name, std::st
 }
 
 void RecordWriter::write_hash(const World& w) {
-  const auto arrays = array_hashes(w);
-  std::vector<std::uint64_t> v;
-  v.reserve(arrays.size());
-  for (const auto& a : arrays) v.push_back(a.hash);
-  // Same combination as state_hash(), without hashing the state twice.
-  const std::uint64_t h = XXH3_64bits(v.data(), v.size() * sizeof(std::uint64_t));
-  write_chunk(ChunkType::hash, w.step, encode_hash_payload(h, arrays), false);
+  write_chunk(ChunkType::hash, w.step, hash_payload_of(w), false);
   last_hash_ = w.step;
   step_ = w.step;
 }
@@ -175,11 +178,12 @@ void RecordWriter::after_step(const World& w, std::string_view protocol_blob) {
     write_checkpoint(w, protocol_blob);
 }
 
-void RecordWriter::close() {
+void RecordWriter::close(const World& w) {
   if (fd_ < 0) return;
   const int fd = fd_;
   try {
-    write_chunk(ChunkType::end, step_, {}, true);
+    // The final hash: the steps and calls since the last hash chunk are covered.
+    write_chunk(ChunkType::end, w.step, hash_payload_of(w), true);
   } catch (...) {
     fd_ = -1;
     ::close(fd);
@@ -232,6 +236,13 @@ void RecordReader::scan() {
   auto bad = [&](const std::string& why) {
     tail_error_ = why + " (at byte " + std::to_string(off) + ")";
   };
+  // A whole chunk whose checksum matches but that breaks a rule: no crash
+  // writes one, so the record is corrupt (or forged), not merely cut off.
+  auto corrupt = [&](const std::string& why) {
+    bad(why);
+    tail_corrupt_ = true;
+  };
+  const bool final_hash = header_.format_version >= kRecordFinalHashVersion;
   while (off < all.size()) {
     if (complete_) {
       bad(std::to_string(all.size() - off) + " bytes after the end chunk");
@@ -261,15 +272,22 @@ void RecordReader::scan() {
       return;
     }
     if (!known_type(type) || reserved != 0) {
-      bad("unknown chunk type " + std::to_string(type));
+      corrupt("unknown chunk type " + std::to_string(type));
       return;
     }
     if (step < 0 || step < last_step) {
-      bad("chunk step " + std::to_string(step) + " goes backwards");
+      corrupt("chunk step " + std::to_string(step) + " goes backwards");
       return;
     }
     if (chunks_.empty() && static_cast<ChunkType>(type) != ChunkType::checkpoint) {
-      bad("the first chunk is not the initial checkpoint");
+      corrupt("the first chunk is not the initial checkpoint");
+      return;
+    }
+    if (static_cast<ChunkType>(type) == ChunkType::end && (len > 0) != final_hash) {
+      corrupt(final_hash ? "the end chunk carries no final state hash (a version " +
+                               std::to_string(header_.format_version) + " record's must)"
+                         : "the end chunk of a version " + std::to_string(header_.format_version) +
+                               " record is not empty");
       return;
     }
     chunks_.push_back({static_cast<ChunkType>(type), step, off, off + kChunkHeaderSize, len});
@@ -311,7 +329,8 @@ CallChunk RecordReader::call(const ChunkRef& c) const {
 }
 
 HashChunk RecordReader::hash(const ChunkRef& c) const {
-  if (c.type != ChunkType::hash) throw std::invalid_argument("not a hash chunk");
+  if (c.type != ChunkType::hash && !(c.type == ChunkType::end && c.length > 0))
+    throw std::invalid_argument("not a hash chunk");
   ByteReader r(payload(c), c.payload_offset);
   HashChunk out;
   out.step = c.step;

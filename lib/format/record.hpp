@@ -1,9 +1,10 @@
 // Run records (.brr): a header, the initial checkpoint, then appended chunks,
 // each with its own checksum: journalled state-changing calls, state hashes
 // every H steps (with the per-array hashes, so a replay can name the array
-// that diverged) and full checkpoints every C steps. Each chunk is flushed as
-// it is written, so a crash loses at most the chunk being written, and the
-// reader recovers every complete chunk before it (docs/file-formats.md).
+// that diverged), full checkpoints every C steps, and an end chunk carrying
+// the hash of the final state. Each chunk is flushed as it is written, so a
+// crash loses at most the chunk being written, and the reader recovers every
+// complete chunk before it (docs/file-formats.md).
 #pragma once
 #include <cstdint>
 #include <cstdio>
@@ -19,9 +20,12 @@
 
 namespace breccia {
 
-/// Version 2: every call's arguments in format/call_args.hpp's codec (version 1
-/// records are still read: only "protocol_state" was encoded differently).
-inline constexpr std::uint32_t kRecordFormatVersion = 2;
+/// Version 3: the end chunk carries the hash of the final state (in versions 1
+/// and 2 it is empty, so the steps after the last hash chunk are vouched for by
+/// no hash). Version 2: every call's arguments in format/call_args.hpp's codec
+/// (version 1 encoded "protocol_state" differently). All three are read.
+inline constexpr std::uint32_t kRecordFormatVersion = 3;
+inline constexpr std::uint32_t kRecordFinalHashVersion = 3;  ///< the first whose end chunk holds a hash
 inline constexpr std::size_t kRecordHeaderSize = 80;
 inline constexpr std::size_t kChunkHeaderSize = 32;
 inline constexpr std::size_t kMaxCallNameBytes = 255;
@@ -76,7 +80,8 @@ class RecordWriter {
                std::string_view protocol_blob = {});
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
-  /// Closes (writing the end chunk); errors are swallowed here, call close() to see them.
+  /// Closes the file without an end chunk if close() was not called: the
+  /// writer never saw the final state, so the record reads as not closed.
   ~RecordWriter();
 
   /// Journals a call at the current step (the step of the last after_step, or
@@ -92,8 +97,9 @@ class RecordWriter {
   void write_hash(const World& w);
   void write_checkpoint(const World& w, std::string_view protocol_blob = {});
 
-  /// Writes the end chunk (at the last step seen), syncs and closes. Idempotent.
-  void close();
+  /// Writes the end chunk at w.step with the hash of `w`, the final state
+  /// (after every journalled call), syncs and closes. Idempotent.
+  void close(const World& w);
   bool is_open() const { return fd_ >= 0; }
   std::int64_t step() const { return step_; }
   const std::string& path() const { return path_; }
@@ -129,6 +135,12 @@ class RecordReader {
   std::vector<std::size_t> checkpoint_chunks() const;
   /// Ended with an end chunk and nothing after it.
   bool complete() const { return complete_; }
+  /// Complete, and its end chunk carries the final state's hash (version 3 on).
+  bool has_final_hash() const { return complete_ && !chunks_.empty() && chunks_.back().length > 0; }
+  /// The scan stopped at a whole, checksum-valid chunk that breaks the
+  /// format's rules (a step going back, an unknown type, an end chunk without
+  /// its hash): not what a crash or a cut leaves, but a corrupt or forged record.
+  bool tail_corrupt() const { return tail_corrupt_; }
   /// Empty when every byte of the file was accounted for.
   const std::string& tail_error() const { return tail_error_; }
   /// Offset where the valid part ends (the start of a bad tail, or the file size).
@@ -137,6 +149,7 @@ class RecordReader {
 
   std::span<const std::uint8_t> payload(const ChunkRef& c) const;
   CallChunk call(const ChunkRef& c) const;
+  /// A hash chunk, or the final hash of a version 3 end chunk.
   HashChunk hash(const ChunkRef& c) const;
   CheckpointInfo checkpoint_info(const ChunkRef& c) const;
   LoadedCheckpoint checkpoint(const ChunkRef& c) const;
@@ -148,6 +161,7 @@ class RecordReader {
   RecordHeader header_;
   std::vector<ChunkRef> chunks_;
   bool complete_ = false;
+  bool tail_corrupt_ = false;
   std::string tail_error_;
   std::uint64_t valid_end_ = 0;
 };

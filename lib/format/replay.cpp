@@ -51,6 +51,32 @@ void locate(ReplayResult& r, const World& recorded, const World& replayed, std::
   r.replayed_value = a->first_b;
 }
 
+/// Compares a hash chunk (or a final hash) with the replayed world: true if it
+/// matches, false with the divergence filled in; throws if the chunk is corrupt.
+bool matches_hash(const RecordReader& rec, const ChunkRef& c, const World& w, ReplayResult& r) {
+  const HashChunk h = rec.hash(c);
+  const auto mine = array_hashes(w);
+  const std::uint64_t mh = combine(mine);
+  const std::string what = c.type == ChunkType::end ? "final hash" : "hash chunk";
+  // Every hash the chunk carries is checked: its layout (the list of
+  // arrays), and its array hashes against its own state hash.
+  if (h.layout != layout_hash() || h.arrays.size() != mine.size())
+    throw FileError(what + " at step " + std::to_string(c.step) + ": layout hash " + hex64(h.layout) + " with " +
+                    std::to_string(h.arrays.size()) + " arrays, this library's is " + hex64(layout_hash()) + " with " +
+                    std::to_string(mine.size()));
+  if (combine(h.arrays) != h.state_hash)
+    throw FileError(what + " at step " + std::to_string(c.step) +
+                    ": its array hashes do not combine to its state hash (the chunk is corrupt)");
+  ++r.hashes_checked;
+  if (mh == h.state_hash) return true;
+  r.diverged = true;
+  r.divergent_step = c.step;
+  r.recorded_hash = h.state_hash;
+  r.replayed_hash = mh;
+  r.array = first_differing_array(h.arrays, mine);
+  return false;
+}
+
 }  // namespace
 
 std::string ReplayResult::summary() const {
@@ -58,6 +84,16 @@ std::string ReplayResult::summary() const {
   if (identical) {
     std::snprintf(buf, sizeof buf, "replay: bit-identical (%" PRId64 " hashes checked)", hashes_checked);
     return buf;
+  }
+  if (unverified_end) {
+    const std::string what =
+        unverified_steps > 0
+            ? "its last " + std::to_string(unverified_steps) + " steps (" + std::to_string(verified_step) + " to " +
+                  std::to_string(end_step) + ") are"
+            : "the calls journalled after its last hash (step " + std::to_string(verified_step) + ") are";
+    return "replay: closed without a final hash (a version " + std::to_string(format_version) + " record): " +
+           what + " not vouched for by any hash; the " + std::to_string(hashes_checked) +
+           " hashes before them all matched";
   }
   if (incomplete) {
     std::snprintf(buf, sizeof buf,
@@ -92,6 +128,11 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
                            const ReplayStart& on_start) {
   ReplayResult r;
   r.from_checkpoint = from_checkpoint;
+  r.format_version = rec.header().format_version;
+  if (rec.tail_corrupt()) {
+    r.error = "the record is corrupt: " + rec.tail_error();
+    return r;
+  }
   if (!rec.tail_error().empty())
     r.record_warning = "record has a bad tail: " + rec.tail_error() + "; verified the " +
                        std::to_string(rec.chunks().size()) + " complete chunks before it";
@@ -137,7 +178,13 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
                      std::to_string(horizon()) + ", the furthest its hash and step chunks allow (hash_every " +
                      std::to_string(H) + ", checkpoint_every " + std::to_string(C) + "): the record is corrupt");
   };
-  auto verified = [&](std::int64_t step) { r.verified_step = std::max(r.verified_step, step); };
+  // Whether the world changed (a step or a call) since the start or the last
+  // hash that matched.
+  bool unverified = false;
+  auto verified = [&](std::int64_t step) {
+    r.verified_step = std::max(r.verified_step, step);
+    unverified = false;
+  };
 
   auto checkpoint_at = [&](std::int64_t step) -> const ChunkRef* {
     for (const auto& c : chunks)
@@ -158,7 +205,10 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
       if (beyond && c.type != ChunkType::call) throw past_horizon(c.step, chunk_type_name(c.type));
       if (c.type == ChunkType::hash) last_hash = c.step;
       if (c.type == ChunkType::checkpoint) last_ckpt = c.step;
-      if (!beyond) advance(w, c.step - w.step);
+      if (!beyond && c.step > w.step) {
+        advance(w, c.step - w.step);
+        unverified = true;
+      }
       if (c.type == ChunkType::call) {
         const CallChunk call = rec.call(c);
         if (call.name == kCallStep) {
@@ -171,30 +221,24 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
         } else {
           apply_call(w, call);
           ++r.calls_applied;
+          unverified = true;
           if (beyond && w.step != c.step) throw past_horizon(c.step, "call");
           // A call that moved the world (a loaded checkpoint) restarts the cadence.
           if (beyond) last_hash = last_ckpt = calls_end = w.step;
         }
+      } else if (c.type == ChunkType::end && !locating) {
+        // Version 3 on: the final state's hash. Before: nothing vouches for
+        // what changed since the last hash, which is said, not passed.
+        if (c.length > 0 && !matches_hash(rec, c, w, r)) {
+          if (const ChunkRef* ck = checkpoint_at(c.step)) locate(r, rec.checkpoint(*ck).world, w, c.step);
+        } else if (c.length > 0) {
+          verified(c.step);
+        } else if (unverified) {
+          r.unverified_end = true;
+          r.unverified_steps = c.step - std::max<std::int64_t>(r.verified_step, r.start_step);
+        }
       } else if (c.type == ChunkType::hash && !locating) {
-        const HashChunk h = rec.hash(c);
-        const auto mine = array_hashes(w);
-        const std::uint64_t mh = combine(mine);
-        // Every hash the chunk carries is checked: its layout (the list of
-        // arrays), and its array hashes against its own state hash.
-        if (h.layout != layout_hash() || h.arrays.size() != mine.size())
-          throw FileError("hash chunk at step " + std::to_string(c.step) + ": layout hash " + hex64(h.layout) +
-                          " with " + std::to_string(h.arrays.size()) + " arrays, this library's is " +
-                          hex64(layout_hash()) + " with " + std::to_string(mine.size()));
-        if (combine(h.arrays) != h.state_hash)
-          throw FileError("hash chunk at step " + std::to_string(c.step) +
-                          ": its array hashes do not combine to its state hash (the chunk is corrupt)");
-        ++r.hashes_checked;
-        if (mh != h.state_hash) {
-          r.diverged = true;
-          r.divergent_step = c.step;
-          r.recorded_hash = h.state_hash;
-          r.replayed_hash = mh;
-          r.array = first_differing_array(h.arrays, mine);
+        if (!matches_hash(rec, c, w, r)) {
           if (const ChunkRef* ck = checkpoint_at(c.step)) {
             locate(r, rec.checkpoint(*ck).world, w, c.step);
             break;
@@ -234,7 +278,8 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
   if (ok && r.hashes_checked == 0)
     r.error = "nothing to verify: the record holds no hash or checkpoint after its starting state";
   r.incomplete = ok && r.hashes_checked > 0 && !rec.complete();
-  r.identical = ok && r.hashes_checked > 0 && rec.complete();
+  r.identical = ok && r.hashes_checked > 0 && rec.complete() && !r.unverified_end;
+  if (!ok || r.hashes_checked == 0) r.unverified_end = false;
   return r;
 }
 

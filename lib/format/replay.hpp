@@ -1,6 +1,7 @@
 // Replay of a run record: re-executes from the initial (or K-th embedded)
 // checkpoint, applying the journalled calls at their steps and stepping with
-// advance (the recorded step: boundary stage + step_world) between chunks, and verifies every recorded hash and checkpoint.
+// advance (the recorded step: boundary stage + step_world) between chunks, and verifies every recorded hash and checkpoint,
+// the final state's hash of the end chunk among them (records of version 3 on).
 // On a mismatch it reports the first divergent step, the first array whose
 // hash differs and, from a recorded checkpoint, the first differing index.
 #pragma once
@@ -25,11 +26,17 @@ using ReplayStart = std::function<void(World&, std::string_view protocol_blob)>;
 
 struct ReplayResult {
   /// Every hash and checkpoint of a complete (closed) record reproduced, at
-  /// least one of them, and no error.
+  /// least one of them, the final state's hash among them, and no error.
   bool identical = false;
   /// Everything present reproduced, but the record was not closed (cut off,
   /// or its writer died): what came after its last chunk is unknown.
   bool incomplete = false;
+  /// Everything present reproduced, but a record of a version before the
+  /// final hash (1, 2) was closed after steps or calls that no hash covers:
+  /// those are not vouched for (unverified_steps of them, from verified_step).
+  bool unverified_end = false;
+  std::int64_t unverified_steps = 0;
+  std::uint32_t format_version = 0;  ///< of the record
   /// The step of the last hash or checkpoint that matched.
   std::int64_t verified_step = -1;
   std::int64_t hashes_checked = 0;   ///< hash chunks + checkpoint chunks compared
@@ -53,7 +60,7 @@ struct ReplayResult {
   std::string error;           ///< replay could not go on (a call failed, a bad chunk)
 
   /// One line: "replay: bit-identical (N hashes checked)", "replay: record not
-  /// closed: ...", or the divergence.
+  /// closed: ...", "replay: closed without a final hash ...", or the divergence.
   std::string summary() const;
 };
 
