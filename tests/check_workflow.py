@@ -16,6 +16,8 @@ fixture) is compared with:
   calibrate  `breccia calibrate --plan-only`, batch by batch, against a local
              calibration.
              Exit 77 (skipped) with the reason when the cluster cannot run.
+  config     a config key the workflow does not know (`quick=1`) or a bad
+             plot value is refused, naming the keys, and nothing is planned.
 """
 import argparse
 import json
@@ -232,6 +234,26 @@ def do_slurm(a):
         run([script, "stop", cluster], timeout=60)
 
 
+def do_config(a):
+    """`--config quick=1` used to run the full calibrated campaign silently."""
+    work = fresh(os.path.join(a.work, "config"))
+    out = os.path.join(work, "out")
+    base = ["snakemake", "-s", SNAKEFILE, "-n", "--directory", work, "--config", f"out={out}", f"breccia={a.breccia}"]
+    r = run(base + ["quick=1"])
+    s = r.stdout + r.stderr
+    check(r.returncode != 0, f"--config quick=1 is refused (exit {r.returncode})")
+    check("unknown config key 'quick'" in s and "the keys are out, plan_args, breccia, threads, mem_mb, runtime, plot"
+          in s and 'plan_args="--quick"' in s, "the refusal names the key, the known keys and plan_args")
+    r = run(base + ["qiuck=1", "out_dir=x"])
+    check(r.returncode != 0 and "unknown config keys 'out_dir', 'qiuck'" in r.stdout + r.stderr,
+          "two unknown keys are both named")
+    r = run(base + ["plot=maybe"])
+    check(r.returncode != 0 and "config plot='maybe'" in r.stdout + r.stderr, "plot=maybe is refused")
+    check(not os.path.exists(out), "nothing was planned or written")
+    r = run(base + ["plan_args=--quick", "threads=1", "mem_mb=500", "runtime=60", "plot=false"])
+    check(r.returncode == 0 and "plan" in r.stdout, f"every known key is accepted (dry run, exit {r.returncode})")
+
+
 def do_calibrate(a):
     """`breccia calibrate --plan-only`: each evaluation a batch of specs run
     by `breccia run --test` (as a Snakemake job or array task would), the
@@ -273,18 +295,18 @@ def do_calibrate(a):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("check", choices=["reference", "snakemake", "kill", "slurm", "calibrate"])
+    ap.add_argument("check", choices=["reference", "snakemake", "kill", "slurm", "calibrate", "config"])
     ap.add_argument("--breccia", required=True)
     ap.add_argument("--work", required=True)
     a = ap.parse_args()
     a.breccia = os.path.abspath(a.breccia)
     a.work = os.path.abspath(a.work)
     os.makedirs(a.work, exist_ok=True)
-    if a.check in ("snakemake", "kill") and not shutil.which("snakemake"):
+    if a.check in ("snakemake", "kill", "config") and not shutil.which("snakemake"):
         print("SKIPPED: snakemake is not installed (scripts/bootstrap installs Debian's snakemake)")
         sys.exit(SKIP)
     {"reference": do_reference, "snakemake": do_snakemake, "kill": do_kill, "slurm": do_slurm,
-     "calibrate": do_calibrate}[a.check](a)
+     "calibrate": do_calibrate, "config": do_config}[a.check](a)
     print(f"{a.check}: {len(failures)} failed" if failures else f"{a.check}: all checks passed")
     sys.exit(1 if failures else 0)
 

@@ -1,6 +1,7 @@
 # The campaign past one machine (docs/cluster.md), by tests/check_workflow.py:
 # one `breccia run --quick` (the fixture) compared with the Snakemake workflow,
-# a killed and re-run job, and a one-node SLURM cluster on localhost. Exit 77
+# a killed and re-run job, a one-node SLURM cluster on localhost, and the
+# workflow's refusal of config keys it does not know. Exit 77
 # is a skip (snakemake, slurm-wlm or munge missing, or a cluster that cannot
 # run here: the test prints why).
 if(NOT TARGET breccia_cli)
@@ -22,6 +23,9 @@ foreach(check snakemake kill slurm)
                        SKIP_RETURN_CODE 77 PROCESSORS 2 ENVIRONMENT "OMP_WAIT_POLICY=passive"
                        LABELS end_to_end)
 endforeach()
+# The workflow's config keys: a dry run, seconds, needs no reference.
+add_test(NAME workflow_config COMMAND ${BRECCIA_WF_PYTHON} ${_wf_drv} config ${_wf_args})
+set_tests_properties(workflow_config PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS end_to_end)
 # `breccia calibrate --plan-only`: batches of specs, needs no reference.
 add_test(NAME workflow_calibrate COMMAND ${BRECCIA_WF_PYTHON} ${_wf_drv} calibrate ${_wf_args})
 set_tests_properties(workflow_calibrate PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT "OMP_WAIT_POLICY=passive"
