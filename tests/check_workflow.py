@@ -18,6 +18,9 @@ fixture) is compared with:
              Exit 77 (skipped) with the reason when the cluster cannot run.
   config     a config key the workflow does not know (`quick=1`) or a bad
              plot value is refused, naming the keys, and nothing is planned.
+
+The cluster's folder lies deliberately deep (a path over 108 bytes, the
+limit of a Unix socket's), as in a deep checkout.
 """
 import argparse
 import json
@@ -26,6 +29,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 SKIP = 77
@@ -162,14 +166,33 @@ def do_kill(a):
         check(got[n] == want[n], f"{n}: state hash and file hashes are the reference's")
 
 
+def deep(base):
+    """A folder under base whose path is longer than a Unix socket's may be."""
+    d = base
+    while len(d) < 120:
+        d = os.path.join(d, "a-deep-checkout")
+    return d
+
+
 def do_slurm(a):
-    work = fresh(os.path.join(a.work, "slurm"))
-    cluster = os.path.join(work, "cluster")
     script = os.path.join(HERE, "slurm_cluster.sh")
+    cluster = os.path.join(deep(os.path.join(a.work, "slurm")), "cluster")
+    if os.path.isdir(cluster):
+        run([script, "stop", cluster], timeout=60)  # daemons of a run killed before its stop
+    work = fresh(os.path.join(a.work, "slurm"))
     r = run([script, "start", cluster], timeout=120)
     if r.returncode == SKIP:
+        why = (r.stdout + r.stderr).strip().splitlines()[-1]
+        # A cluster that starts from a short folder must start from this deep one too.
+        probe = tempfile.mkdtemp(prefix="brc-probe.", dir="/tmp")
+        short = run([script, "start", probe], timeout=120)
+        run([script, "stop", probe], timeout=60)
+        shutil.rmtree(probe, ignore_errors=True)
+        if short.returncode == 0:
+            check(False, f"the cluster starts from {probe} but not from a {len(cluster)}-byte path: {why}")
+            return
         print(r.stdout + r.stderr)
-        print("SKIPPED: " + (r.stdout + r.stderr).strip().splitlines()[-1])
+        print("SKIPPED: " + why)
         sys.exit(SKIP)
     try:
         check(r.returncode == 0, f"the test cluster starts ({r.stderr.strip()[-400:]})")

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # A one-node SLURM cluster on this machine, for tests: munged, slurmctld and
-# slurmd on localhost, everything (key, sockets, spool, logs, state) under one
-# private folder, so it touches no system service and several can coexist.
+# slurmd on localhost, everything private, so it touches no system service and
+# several can coexist: the configuration and logs under DIR; the key, sockets,
+# spool, state and pid files under a short temporary folder (mktemp -d
+# /tmp/brc.XXXXXX, named in DIR/short), because a Unix socket's path must fit
+# in 108 bytes and DIR may lie deep in a checkout.
 #
 #   tests/slurm_cluster.sh start DIR   start it; prints `export SLURM_CONF=...`
 #   tests/slurm_cluster.sh stop DIR    stop the daemons started by `start DIR`
@@ -28,9 +31,12 @@ skip() {
 }
 
 stop_daemons() {
-  # Only the daemons this script started, by the pid files it wrote.
+  # Only the daemons this script started, by the pid files it wrote, then
+  # their short folder (only one of ours: /tmp/brc.*).
+  local short
+  short=$(cat "$dir/short" 2>/dev/null) || return 0
   for p in slurmd slurmctld munged; do
-    f="$dir/run/$p.pid"
+    f="$short/run/$p.pid"
     [ -f "$f" ] || continue
     pid=$(cat "$f")
     if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then
@@ -40,6 +46,8 @@ stop_daemons() {
     fi
     rm -f "$f"
   done
+  case "$short" in /tmp/brc.*) rm -rf "$short" ;; esac
+  rm -f "$dir/short"
 }
 
 # Two free TCP ports on the loopback interface for slurmctld and slurmd.
@@ -61,16 +69,19 @@ start)
   dir=$(mkdir -p "$dir" && cd "$dir" && pwd)
   # Daemons left by a run that was killed before its stop (a ctest timeout).
   stop_daemons
-  rm -rf "$dir/run" "$dir/state" "$dir/spool" "$dir/log"
-  mkdir -p "$dir/run" "$dir/state" "$dir/spool" "$dir/log" "$dir/munge"
-  chmod 700 "$dir/munge"
+  rm -rf "$dir/log"
+  mkdir -p "$dir/log"
+  short=$(mktemp -d /tmp/brc.XXXXXX)
+  echo "$short" >"$dir/short"
+  mkdir -p "$short/run" "$short/state" "$short/spool" "$short/munge"
+  chmod 700 "$short/munge"
   # munge: a fresh key, its own socket.
-  dd if=/dev/urandom of="$dir/munge/munge.key" bs=1024 count=1 status=none
-  chmod 400 "$dir/munge/munge.key"
-  sock="$dir/munge/munge.socket"
-  munged --force --key-file="$dir/munge/munge.key" --socket="$sock" \
-         --pid-file="$dir/run/munged.pid" --log-file="$dir/log/munged.log" \
-         --seed-file="$dir/munge/munge.seed" >"$dir/log/munged.out" 2>&1 ||
+  dd if=/dev/urandom of="$short/munge/munge.key" bs=1024 count=1 status=none
+  chmod 400 "$short/munge/munge.key"
+  sock="$short/munge/munge.socket"
+  munged --force --key-file="$short/munge/munge.key" --socket="$sock" \
+         --pid-file="$short/run/munged.pid" --log-file="$dir/log/munged.log" \
+         --seed-file="$short/munge/munge.seed" >"$dir/log/munged.out" 2>&1 ||
     skip "munged did not start: $(tail -n 3 "$dir/log/munged.out" "$dir/log/munged.log" 2>/dev/null | tr '\n' ' ')"
   for _ in $(seq 50); do [ -S "$sock" ] && break; sleep 0.1; done
   [ -S "$sock" ] || skip "munged made no socket ($(tail -n 3 "$dir/log/munged.log" 2>/dev/null | tr '\n' ' '))"
@@ -88,10 +99,10 @@ SlurmdUser=root
 AuthType=auth/munge
 AuthInfo=socket=$sock
 CredType=cred/munge
-StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
-SlurmctldPidFile=$dir/run/slurmctld.pid
-SlurmdPidFile=$dir/run/slurmd.pid
+StateSaveLocation=$short/state
+SlurmdSpoolDir=$short/spool
+SlurmctldPidFile=$short/run/slurmctld.pid
+SlurmdPidFile=$short/run/slurmd.pid
 SlurmctldLogFile=$dir/log/slurmctld.log
 SlurmdLogFile=$dir/log/slurmd.log
 SlurmctldDebug=info
@@ -126,7 +137,7 @@ EOF
     st=$(sinfo -h -n localhost -o %T 2>/dev/null || true)
     case "$st" in idle*|mix*|alloc*) break ;; esac
     for p in slurmctld slurmd; do
-      f="$dir/run/$p.pid"
+      f="$short/run/$p.pid"
       if [ -f "$f" ] && ! kill -0 "$(cat "$f")" 2>/dev/null; then
         skip "$p exited: $(grep -iE 'error|fatal' "$dir/log/$p.log" 2>/dev/null | tail -n 3 | tr '\n' ' ')"
       fi
