@@ -697,8 +697,9 @@ BRC_API brc_status brc_record_def_default(brc_record_def* def);
 BRC_API brc_status brc_record_start(brc_world* world, const char* path, const brc_record_def* def);
 
 /// Ends the world's run record: writes the end chunk, which carries the hash
-/// of the final state, syncs and closes the file. BRC_OK; BRC_INVALID_HANDLE; BRC_STATE_ERROR (not recording);
-/// BRC_FILE_ERROR (the record is closed anyway).
+/// of the final state, syncs and closes the file. BRC_OK; BRC_INVALID_HANDLE;
+/// BRC_STATE_ERROR (not recording); BRC_FILE_ERROR (the file is closed
+/// anyway, and the record reads as not closed).
 BRC_API brc_status brc_record_stop(brc_world* world);
 
 /// *out_active = 1 while the world has an open run record, else 0.
