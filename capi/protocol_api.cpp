@@ -7,6 +7,7 @@
 #include "handles.hpp"
 #include "internal.hpp"
 #include "app/scenario.hpp"
+#include "measure/balance.hpp"
 #include "measure/sample.hpp"
 #include "step/critical_dt.hpp"
 
@@ -206,7 +207,7 @@ brc_status brc_world_get_protocol_status(const brc_world* world, brc_protocol_st
     r.sigma3 = t.spec().compaction.sigma3;
     r.progress = t.progress();
     r.axial_strain = t.axial_strain();
-    r.unbalanced = t.state().unbalanced;
+    r.unbalanced = unbalanced_ratio(t.world());
     if (!h->shear && t.state().stage == Stage::shear) {
       r.stage = BRC_STAGE_DONE;  // the scenario stops after compaction
       r.progress = 1.0;
@@ -282,7 +283,7 @@ brc_status brc_world_get_sample(const brc_world* world, brc_sample* out) {
     r.kinetic_energy = s.kinetic_energy;
     r.max_overlap_rel = s.max_overlap_rel;
     r.mean_overlap_rel = s.mean_overlap_rel;
-    r.unbalanced = g.unbalanced;
+    r.unbalanced = s.unbalanced;
     *out = r;
   });
 }

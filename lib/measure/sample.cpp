@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "geom/polygon.hpp"
+#include "measure/balance.hpp"
 #include "measure/breakage.hpp"
 #include "measure/coordination.hpp"
 
@@ -111,6 +112,7 @@ Sample measure_sample(const World& w, const SampleGeometry& g) {
   s.kinetic_energy = ke;
   s.max_overlap_rel = w.stats.max_depth_rel;
   s.mean_overlap_rel = w.stats.mean_depth_rel;
+  s.unbalanced = unbalanced_ratio(w);
   return s;
 }
 
@@ -135,7 +137,7 @@ std::string sample_csv_row(const Sample& s) {
                 0.5 * (s.stress.xy + s.stress.yx), s.s1, s.s3, s.sin_phi, s.stress_angle, s.z, s.z_no_rattlers,
                 s.contacts, s.rattlers, s.fragments, s.aniso.a, s.aniso.theta_a, s.aniso.a_n, s.aniso.a_t, s.eq7,
                 s.bonds_broken_pct, s.particles_broken_pct, s.breaks_tension, s.breaks_compression,
-                s.breaks_shear, s.kinetic_energy, s.max_overlap_rel, s.mean_overlap_rel, g.unbalanced);
+                s.breaks_shear, s.kinetic_energy, s.max_overlap_rel, s.mean_overlap_rel, s.unbalanced);
   return buf;
 }
 

@@ -23,7 +23,6 @@ struct SampleGeometry {
   double volumetric_strain = 0.0;  ///< compression +, dilation -
   double sxx_boundary = 0.0, syy_boundary = 0.0;  ///< Pa, compression +
   int stage = 0;
-  double unbalanced = 0.0;         ///< mean |net force| / mean contact force
 };
 
 struct Sample {
@@ -41,6 +40,7 @@ struct Sample {
   int breaks_tension = 0, breaks_compression = 0, breaks_shear = 0;
   double kinetic_energy = 0.0;     ///< J per m
   double max_overlap_rel = 0.0, mean_overlap_rel = 0.0;
+  double unbalanced = 0.0;         ///< unbalanced_ratio (measure/balance.hpp) now
 };
 
 /// Fragments under the intact bonds.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "boundary/advance.hpp"
+#include "measure/balance.hpp"
 #include "protocol/assembly.hpp"
 #include "step/critical_dt.hpp"
 #include "step/walls.hpp"
@@ -14,27 +15,6 @@ namespace breccia {
 namespace {
 
 enum WallId { kBottom = 0, kRight = 1, kTop = 2, kLeft = 3 };
-
-// Mean |net force| over free bodies divided by the mean contact normal force:
-// the usual quasi-static criterion.
-double unbalanced_ratio(const World& w) {
-  const Bodies& b = w.bodies;
-  double sf = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) sf += std::sqrt(b.fx[i] * b.fx[i] + b.fy[i] * b.fy[i]);
-  double sc = 0.0;
-  std::size_t nc = 0;
-  for (std::size_t k = 0; k < w.contacts.size(); ++k)
-    if (w.contacts.fn[k] > 0.0) {
-      sc += w.contacts.fn[k];
-      ++nc;
-    }
-  for (std::size_t k = 0; k < w.wall_contacts.size(); ++k) {
-    sc += w.wall_contacts.fn[k];
-    ++nc;
-  }
-  if (nc == 0 || b.size() == 0) return 1.0;
-  return (sf / static_cast<double>(b.size())) / (sc / static_cast<double>(nc));
-}
 
 }  // namespace
 
@@ -194,7 +174,6 @@ double BiaxialTest::axial_strain() const {
 SampleGeometry BiaxialTest::geometry() const {
   SampleGeometry g;
   g.stage = static_cast<int>(state_.stage);
-  g.unbalanced = state_.unbalanced;
   if (spec_.boundary.kind == BoundaryKind::walls) {
     const auto& wl = world_.walls;
     const double x0 = wl[kLeft].offset, x1 = -wl[kRight].offset;

@@ -27,7 +27,9 @@ struct BiaxialState {
   // of the world's (World::boundary.flex, which the recorded step updates),
   // kept in step by BiaxialTest for the protocol blob.
   FlexibleBoundary flex;
-  double unbalanced = 1.0;              ///< last mean |F| / mean contact force
+  /// The compaction criterion's last value (checked every 100 steps after
+  /// min_steps; measure/balance.hpp). Rows of curves.csv measure it afresh.
+  double unbalanced = 1.0;
   bool compaction_converged = false;    ///< false if compaction stopped at max_steps
 };
 
