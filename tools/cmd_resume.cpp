@@ -59,9 +59,10 @@ int resume_campaign_test(const ResumeOptions& o, const LoadedCheckpoint& c, cons
     std::printf("state_hash=%s\n", r.state_hash.c_str());
     return stop_exit_code();
   }
-  std::printf("%s: finished (resumed at step %lld): phi_peak=%.2f deg at strain %.4f, %lld steps, summary %s/summary.json\n",
-              r.name.c_str(), static_cast<long long>(c.world.step), r.phi_peak_deg, r.axial_strain_at_peak,
-              static_cast<long long>(r.steps), r.dir.c_str());
+  if (!r.warning.empty()) std::fprintf(stderr, "breccia: warning: %s\n", r.warning.c_str());
+  std::printf("%s: finished (resumed at step %lld): %s, %lld steps, summary %s/summary.json\n", r.name.c_str(),
+              static_cast<long long>(c.world.step), peak_text(r).c_str(), static_cast<long long>(r.steps),
+              r.dir.c_str());
   std::printf("state_hash=%s\n", r.state_hash.c_str());
   // The last test of a stopped campaign to finish completes its Table 3.
   const std::string campaign = fs::path(r.dir).parent_path().string();

@@ -114,11 +114,10 @@ void add_run(CLI::App& app, int& exit_code) {
       const double paper = paper_phi_deg(r.series, r.sigma3_mpa);
       char pp[32] = "no paper value";
       if (std::isfinite(paper)) std::snprintf(pp, sizeof pp, "paper %.1f", paper);
-      std::printf("%s: phi_peak=%.2f deg (%s) at strain %.4f, bonds broken %.2f %%, %lld steps, %.1f s, "
+      std::printf("%s: phi_peak=%.2f deg (%s) at strain %.4f%s, bonds broken %.2f %%, %lld steps, %.1f s, "
                   "state_hash=%s\n",
-                  r.name.c_str(), r.phi_peak_deg, pp,
-                  r.axial_strain_at_peak, r.bonds_broken_pct, static_cast<long long>(r.steps), r.wall_seconds,
-                  r.state_hash.c_str());
+                  r.name.c_str(), r.phi_peak_deg, pp, r.axial_strain_at_peak, peak_remark(r), r.bonds_broken_pct,
+                  static_cast<long long>(r.steps), r.wall_seconds, r.state_hash.c_str());
     }
     if (sc.shear) std::printf("results: %s/table3.md, %s/table3.csv\n", o->out.c_str(), o->out.c_str());
     else std::printf("results: %s/<test>/curves.csv, final.brc (compaction only: no table3)\n", o->out.c_str());

@@ -62,6 +62,18 @@ nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 
 }  // namespace
 
+const char* peak_remark(const TestResult& r) {
+  return r.peak_reached && !*r.peak_reached ? ", still rising at the end of shearing: a lower bound" : "";
+}
+
+std::string peak_text(const TestResult& r) {
+  if (!std::isfinite(r.phi_peak_deg)) return "no friction angle (compaction only)";
+  char b[160];
+  std::snprintf(b, sizeof b, "phi_peak=%.2f deg at strain %.4f%s", r.phi_peak_deg, r.axial_strain_at_peak,
+                peak_remark(r));
+  return b;
+}
+
 void write_summary(const TestResult& r, const std::string& path) {
   nlohmann::json j;
   j["name"] = r.name;
@@ -71,6 +83,7 @@ void write_summary(const TestResult& r, const std::string& path) {
   j["seed"] = r.seed;
   j["phi_peak_deg"] = num(r.phi_peak_deg);
   j["axial_strain_at_peak"] = num(r.axial_strain_at_peak);
+  j["peak_reached"] = r.peak_reached ? nlohmann::json(*r.peak_reached) : nlohmann::json(nullptr);
   j["phi_residual_deg"] = num(r.phi_residual_deg);
   j["paper_phi_deg"] = num(paper_phi_deg(r.series, r.sigma3_mpa));
   j["bonds_broken_pct"] = num(r.bonds_broken_pct);
@@ -160,6 +173,26 @@ void dump_vtk(const World& w, const std::string& dir, const std::string& name, d
   write_pvd(vdir + "/series.pvd", pvd);
 }
 
+// The summary's values from what was tracked. A compaction-only run has no
+// friction angle, strain or servo error of shearing: NaN (null in JSON).
+void summarise_tracker(const TestTracker& tk, bool shear, bool end_is_peak, TestResult& r) {
+  const double none = std::nan("");
+  const bool peak = shear && tk.best_sin_phi >= 0.0;
+  r.phi_peak_deg = peak ? deg(tk.best_sin_phi) : none;
+  r.axial_strain_at_peak = peak ? tk.axial_strain_at_peak : none;
+  r.lateral_error_at_peak = peak ? tk.lateral_error_at_peak : none;
+  if (peak) r.peak_reached = !end_is_peak;
+  r.phi_residual_deg = !shear ? none : tk.n_residual ? deg(tk.sum_residual / tk.n_residual) : r.phi_peak_deg;
+  r.volumetric_strain_final = shear ? tk.last_volumetric : none;
+  r.max_dilation = shear ? tk.max_dilation : none;
+  r.lateral_error_max = shear ? tk.lateral_error_max : none;
+  r.lateral_error_mean = !shear ? none : tk.lateral_n ? tk.lateral_sum / tk.lateral_n : 0.0;
+  r.bonds_broken_pct_third = shear ? tk.bonds_broken_pct_third : none;
+  r.damping_stress_ratio = tk.damping_stress_ratio;
+  r.z_initial = tk.z_initial;
+  r.z_final = tk.z_final;
+}
+
 }  // namespace
 
 TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir, int threads,
@@ -247,6 +280,12 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     save_tracker(tracker_path(path), tk);
     save_checkpoint(path, w, blob());
   };
+  const ShearRowSpec row_spec{s3, s.shear.final_strain, s.material.density, s.step.damp_t, s.shear.strain_rate};
+  auto note_peak = [&] {
+    peak_world = std::make_unique<World>(w);
+    peak_blob = blob();
+    peak_saved = false;
+  };
   std::unique_ptr<RecordWriter> rec;
   if (!record_path.empty()) {
     rec = std::make_unique<RecordWriter>(record_path, w, kRecordHashEvery, record_checkpoint_every, blob());
@@ -259,42 +298,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     if (test.state().stage_steps % every == 0) {
       const Sample smp = test.sample();
       curves << sample_csv_row(smp) << "\n";
-      if (st == Stage::shear) {
-        if (tk.first_shear) {
-          tk.z_initial = smp.z;
-          tk.first_shear = false;
-        }
-        const double e = smp.geom.axial_strain;
-        const double lat = std::fabs(smp.geom.sxx_boundary - s3) / s3;
-        if (tk.first_row_done) {
-          tk.lateral_error_max = std::max(tk.lateral_error_max, lat);
-          tk.lateral_sum += lat;
-          ++tk.lateral_n;
-        } else {
-          // Height at the start of shearing, for the damping-stress estimate.
-          tk.damping_stress_ratio =
-              s.material.density * s.step.damp_t * s.shear.strain_rate * smp.geom.height * smp.geom.height / 8.0 / s3;
-          tk.first_row_done = true;
-        }
-        if (e <= s.shear.final_strain / 3.0) tk.bonds_broken_pct_third = smp.bonds_broken_pct;
-        // Compression peaks only: with stiff contacts the first samples of
-        // shearing can have the lateral stress above the axial one.
-        if (smp.geom.syy_boundary > smp.geom.sxx_boundary && smp.sin_phi_boundary > tk.best_sin_phi) {
-          tk.best_sin_phi = smp.sin_phi_boundary;
-          tk.lateral_error_at_peak = lat;
-          tk.axial_strain_at_peak = e;
-          peak_world = std::make_unique<World>(w);
-          peak_blob = blob();
-          peak_saved = false;
-        }
-        if (e >= 0.9 * s.shear.final_strain) {
-          tk.sum_residual += smp.sin_phi_boundary;
-          ++tk.n_residual;
-        }
-        tk.max_dilation = std::min(tk.max_dilation, smp.geom.volumetric_strain);
-        tk.last_volumetric = smp.geom.volumetric_strain;
-        tk.z_final = smp.z;
-      }
+      tk.max_overlap_rel = std::max(tk.max_overlap_rel, smp.max_overlap_rel);
+      if (st == Stage::shear && track_shear_row(tk, smp, row_spec)) note_peak();
       if (on_progress) on_progress(st, test.progress());
     }
     // A stop request (a signal) or the step asked for: a checkpoint to resume from.
@@ -318,9 +323,23 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       tk.compaction_converged = test.state().compaction_converged;
     }
   }
+  // The end row: the end state, of a compaction-only run too (stage 2). It
+  // is a row of shearing like the others, so the end-of-test values are its
+  // own and the peak may be the end row.
+  bool end_is_peak = false;
   {
-    const Sample smp = test.sample();
+    Sample smp = test.sample();
+    smp.geom.stage = static_cast<int>(Stage::done);
     curves << sample_csv_row(smp) << "\n";
+    tk.max_overlap_rel = std::max(tk.max_overlap_rel, smp.max_overlap_rel);
+    if (shear) {
+      end_is_peak = track_shear_row(tk, smp, row_spec);
+      if (end_is_peak) note_peak();
+    } else {
+      // Compaction only: its end is where shearing would start.
+      tk.z_initial = tk.z_final = smp.z;
+      tk.damping_stress_ratio = row_spec.damping_stress_ratio(smp.geom.height);
+    }
     r.bonds_broken_pct = smp.bonds_broken_pct;
     r.particles_broken_pct = smp.particles_broken_pct;
     r.max_overlap_rel = smp.max_overlap_rel;
@@ -332,20 +351,17 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   const GradingCurve after = fragment_grading(w, sieves);
   r.marsal_bg = marsal_bg(tk.before, after);
   r.hardin_br = hardin_br(tk.before, after, sieves.front() * 1.0001);
-  r.phi_peak_deg = tk.best_sin_phi >= 0.0 ? deg(tk.best_sin_phi) : 0.0;
-  r.phi_residual_deg = tk.n_residual ? deg(tk.sum_residual / tk.n_residual) : r.phi_peak_deg;
-  r.axial_strain_at_peak = tk.axial_strain_at_peak;
-  r.volumetric_strain_final = tk.last_volumetric;
-  r.lateral_error_max = tk.lateral_error_max;
-  r.lateral_error_mean = tk.lateral_n ? tk.lateral_sum / tk.lateral_n : 0.0;
-  r.lateral_error_at_peak = tk.lateral_error_at_peak;
-  r.damping_stress_ratio = tk.damping_stress_ratio;
-  r.bonds_broken_pct_third = tk.bonds_broken_pct_third;
-  r.z_initial = tk.z_initial;
-  r.z_final = tk.z_final;
+  summarise_tracker(tk, shear, end_is_peak, r);
+  if (tk.max_overlap_rel > kOverlapWarnRel) {
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "%s: contacts overlapped by up to %.3g of the smaller grain's size (max_overlap_rel), above %g: "
+                  "the contacts are too soft for this stress (raise material.contact_stiffness_scale)",
+                  spec.name.c_str(), tk.max_overlap_rel, kOverlapWarnRel);
+    r.warning += (r.warning.empty() ? "" : "; ") + std::string(b);
+  }
   r.compaction_steps = tk.compaction_steps;
   r.compaction_converged = tk.compaction_converged;
-  r.max_dilation = tk.max_dilation;
   r.breaks = static_cast<int>(w.breaks.size());
   for (const auto& e : w.breaks) {
     if (e.mode == BreakMode::tension) ++r.breaks_tension;

@@ -3,6 +3,7 @@
 // for the campaign table3.csv and table3.md beside the paper's values.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,13 @@ struct TestResult {
   /// Bonds broken by a third of the final strain, % of all bonds.
   double bonds_broken_pct_third = 0.0;
   int breaks_tension = 0, breaks_compression = 0, breaks_shear = 0;
+  /// From the rows of shearing, the end row included; NaN (null) when the
+  /// test has none (a compaction-only run) or no compression peak.
   double phi_peak_deg = 0.0, axial_strain_at_peak = 0.0, phi_residual_deg = 0.0;
+  /// False when the largest sin_phi_boundary is the end row's: still rising
+  /// when shearing stopped, so phi_peak_deg is a lower bound of the peak.
+  /// Empty when there is no peak (no shearing).
+  std::optional<bool> peak_reached;
   double bonds_broken_pct = 0.0, particles_broken_pct = 0.0;
   double volumetric_strain_final = 0.0, max_dilation = 0.0;
   double z_initial = 0.0, z_final = 0.0;
@@ -60,6 +67,11 @@ struct TestResult {
   std::string paused_at;
   std::string warning;  ///< e.g. a time step above the safe fraction
 };
+
+/// A run warns when a row's max_overlap_rel (contact depth over the smaller
+/// body's size) exceeds this: the contacts are too soft for the stress, and
+/// grains visibly sink into each other and into the walls.
+inline constexpr double kOverlapWarnRel = 0.1;
 
 /// The paper's friction angle (Table 3), deg, or NaN when it has none (B-inf
 /// has none: it is our control).
@@ -92,6 +104,13 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
                     const TestControl& control = {});
 
 
+
+/// ", still rising at the end of shearing: a lower bound" when the test's
+/// peak was not reached, else "": for the lines that print phi_peak.
+const char* peak_remark(const TestResult& r);
+/// "phi_peak=P deg at strain E" with peak_remark, or "no friction angle
+/// (compaction only)" for a test without a peak.
+std::string peak_text(const TestResult& r);
 
 /// Writes a test's summary.json (atomically: it marks the folder complete).
 void write_summary(const TestResult& r, const std::string& path);

@@ -43,6 +43,7 @@ TestResult read_summary(const std::string& path) {
     r.phi_peak_deg = num(j, "phi_peak_deg");
     r.axial_strain_at_peak = num(j, "axial_strain_at_peak");
     r.phi_residual_deg = num(j, "phi_residual_deg");
+    if (const auto p = j.find("peak_reached"); p != j.end() && !p->is_null()) r.peak_reached = p->get<bool>();
     r.bonds_broken_pct = num(j, "bonds_broken_pct");
     r.bonds_broken_pct_third = num(j, "bonds_broken_pct_at_third_of_strain");
     r.particles_broken_pct = num(j, "particles_broken_pct");

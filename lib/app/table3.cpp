@@ -12,6 +12,23 @@
 #include "format/safe_write.hpp"
 
 namespace breccia {
+namespace {
+
+// The footnote of a mark ">=" in a Markdown table.
+constexpr const char* kStillRisingNote =
+    ">= : a lower bound, not a peak. In the samples counted as still rising the largest sin(phi_mob) was the end "
+    "row's: shearing stopped before a peak (table3.csv: peak_reached = 0), so their phi is a lower bound of the "
+    "peak, and so is a mean over them.";
+
+// A number for a CSV cell; empty when there is none (NaN: docs/outputs.md).
+std::string cell(double v, const char* f) {
+  if (!std::isfinite(v)) return {};
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
 
 std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results) {
   std::vector<SeedStats> out;
@@ -25,6 +42,7 @@ std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results) {
       it = out.end() - 1;
     }
     ++it->n;
+    if (r.peak_reached && !*r.peak_reached) ++it->still_rising;
     it->phi_mean += r.phi_peak_deg;
     it->strain_mean += r.axial_strain_at_peak;
     it->broken_mean += r.bonds_broken_pct;
@@ -51,7 +69,8 @@ void write_table3(const std::vector<TestResult>& results, const std::string& out
   // Built in memory, written whole (format/safe_write.hpp): a full disk leaves no
   // half-written table.
   std::ostringstream csv, md;
-  csv << "series,sigma3_mpa,seed_index,seed,phi_peak_deg,axial_strain_at_peak,phi_residual_deg,paper_phi_deg,"
+  csv << "series,sigma3_mpa,seed_index,seed,phi_peak_deg,axial_strain_at_peak,peak_reached,phi_residual_deg,"
+         "paper_phi_deg,"
          "bonds_broken_pct,particles_broken_pct,volumetric_strain_final,max_overlap_rel,contact_stiffness_scale,"
          "strength_scale,lateral_stress_error_mean,lateral_stress_error_at_peak,state_hash\n";
   md << "# Table 3: internal friction angle, breccia beside the paper\n\n"
@@ -78,6 +97,7 @@ void write_table3(const std::vector<TestResult>& results, const std::string& out
     }
     return t;
   };
+  int rising_tests = 0;
   for (const auto& s : stats) {
     const double p = paper_phi_deg(s.series, s.sigma3_mpa);
     char pp[32] = "-", dd[32] = "-";
@@ -85,22 +105,30 @@ void write_table3(const std::vector<TestResult>& results, const std::string& out
       std::snprintf(pp, sizeof pp, "%.1f", p);
       std::snprintf(dd, sizeof dd, "%+.1f", s.phi_mean - p);
     }
-    std::snprintf(buf, sizeof buf, "| %s | %g | %s | %s | %s | %.3f | %s | %d |\n", series_name(s.series),
-                  s.sigma3_mpa, fmt_pm(s.phi_mean, s.phi_sd, s.n, "%.1f").c_str(), pp, dd, s.strain_mean,
-                  s.series == 'A' ? "-" : fmt_pm(s.broken_mean, s.broken_sd, s.n, "%.2f").c_str(), s.n);
+    // A mean over samples some of which had not peaked is a lower bound too.
+    const std::string phi = (s.still_rising ? ">= " : "") + fmt_pm(s.phi_mean, s.phi_sd, s.n, "%.1f");
+    const std::string n = std::to_string(s.n) +
+                          (s.still_rising ? " (" + std::to_string(s.still_rising) + " still rising)" : "");
+    rising_tests += s.still_rising ? 1 : 0;
+    std::snprintf(buf, sizeof buf, "| %s | %g | %s | %s | %s | %.3f | %s | %s |\n", series_name(s.series),
+                  s.sigma3_mpa, phi.c_str(), pp, dd, s.strain_mean,
+                  s.series == 'A' ? "-" : fmt_pm(s.broken_mean, s.broken_sd, s.n, "%.2f").c_str(), n.c_str());
     md << buf;
   }
   if (seeds) md << "\nMean +- sample standard deviation over the samples (independently generated assemblies).\n";
+  if (rising_tests) md << "\n" << kStillRisingNote << "\n";
   for (const auto& r : results) {
     const double p = paper_phi_deg(r.series, r.sigma3_mpa);
     char pcol[32] = "";
     if (std::isfinite(p)) std::snprintf(pcol, sizeof pcol, "%.1f", p);
-    std::snprintf(buf, sizeof buf, "%s,%g,%d,%llu,%.3f,%.5f,%.3f,%s,%.3f,%.3f,%.6f,%.4f,%g,%g,%.5f,%.5f,%s\n",
+    const char* reached = !r.peak_reached ? "" : *r.peak_reached ? "1" : "0";
+    std::snprintf(buf, sizeof buf, "%s,%g,%d,%llu,%s,%s,%s,%s,%s,%.3f,%.3f,%s,%.4f,%g,%g,%s,%s,%s\n",
                   series_name(r.series), r.sigma3_mpa, r.seed_index, static_cast<unsigned long long>(r.seed),
-                  r.phi_peak_deg, r.axial_strain_at_peak, r.phi_residual_deg,
-                  pcol, r.bonds_broken_pct,
-                  r.particles_broken_pct, r.volumetric_strain_final, r.max_overlap_rel, r.stiffness_scale,
-                  r.strength_scale, r.lateral_error_mean, r.lateral_error_at_peak, r.state_hash.c_str());
+                  cell(r.phi_peak_deg, "%.3f").c_str(), cell(r.axial_strain_at_peak, "%.5f").c_str(), reached,
+                  cell(r.phi_residual_deg, "%.3f").c_str(), pcol, r.bonds_broken_pct, r.particles_broken_pct,
+                  cell(r.volumetric_strain_final, "%.6f").c_str(), r.max_overlap_rel, r.stiffness_scale,
+                  r.strength_scale, cell(r.lateral_error_mean, "%.5f").c_str(),
+                  cell(r.lateral_error_at_peak, "%.5f").c_str(), r.state_hash.c_str());
     if (r.error.empty()) csv << buf;
     else md << "\n> test " << r.name << " failed: " << r.error << "\n";
   }
@@ -129,6 +157,7 @@ std::vector<std::string> split_csv(const std::string& line) {
 struct Cell {
   int n = 0;
   double mean = 0.0, sd = 0.0, broken = 0.0, strain = 0.0, vol = 0.0;
+  int still_rising = 0;  ///< rows with peak_reached 0
 };
 
 std::map<std::pair<std::string, double>, Cell> cells(const std::vector<Table3Row>& rows) {
@@ -139,6 +168,7 @@ std::map<std::pair<std::string, double>, Cell> cells(const std::vector<Table3Row
     Cell c;
     c.n = static_cast<int>(v.size());
     for (const auto* r : v) {
+      c.still_rising += r->peak_reached == 0 ? 1 : 0;
       c.mean += r->phi_peak_deg / c.n;
       c.broken += r->bonds_broken_pct / c.n;
       c.strain += r->axial_strain_at_peak / c.n;
@@ -161,11 +191,17 @@ std::vector<Table3Row> read_table3(const std::string& dir) {
   std::string line;
   std::getline(f, line);
   const auto head = split_csv(line);
-  auto col = [&](const char* name) {
+  auto find = [&](const char* name) {
     for (std::size_t k = 0; k < head.size(); ++k)
       if (head[k] == name) return k;
-    throw std::runtime_error(path + ": no column '" + std::string(name) + "'");
+    return head.size();
   };
+  auto col = [&](const char* name) {
+    const std::size_t k = find(name);
+    if (k == head.size()) throw std::runtime_error(path + ": no column '" + std::string(name) + "'");
+    return k;
+  };
+  const std::size_t cr = find("peak_reached");  // (not in the tables of earlier builds)
   const std::size_t cs = col("series"), c3 = col("sigma3_mpa"), cp = col("phi_peak_deg"),
                     ce = col("axial_strain_at_peak"), cb = col("bonds_broken_pct"),
                     cv = col("volumetric_strain_final"), ch = col("state_hash");
@@ -187,6 +223,7 @@ std::vector<Table3Row> read_table3(const std::string& dir) {
     } catch (const std::exception&) {
       throw std::runtime_error(path + ":" + std::to_string(ln) + ": a number does not parse");
     }
+    if (cr < v.size() && (v[cr] == "0" || v[cr] == "1")) r.peak_reached = v[cr] == "1" ? 1 : 0;
     r.state_hash = v[ch];
     rows.push_back(r);
   }
@@ -218,28 +255,35 @@ void write_table3_comparison(const std::string& literal_dir, const std::vector<s
         "| series | sigma_3 (MPa) | literal | calibrated | n | paper | calibrated - paper | bonds broken (%) | "
         "role |\n|---|---|---|---|---|---|---|---|---|\n";
   csv << "series,sigma3_mpa,phi_literal_deg,phi_calibrated_deg,phi_calibrated_sd_deg,samples,paper_phi_deg,"
-         "bonds_broken_pct_calibrated,role\n";
-  char buf[512];
+         "bonds_broken_pct_calibrated,role,samples_still_rising\n";
+  char buf[640];
+  bool any_rising = false;
   for (const auto& [k, c] : cal) {
     const auto it = lit.find(k);
     const char code = series_code(k.first);
     const double p = code ? paper_phi_deg(code, k.second) : std::nan("");
     char l[32] = "-", pp[32] = "-", d[32] = "-";
     if (it != lit.end()) std::snprintf(l, sizeof l, "%.1f", it->second.mean);
+    const bool lit_rising = it != lit.end() && it->second.still_rising > 0;
+    any_rising = any_rising || lit_rising || c.still_rising > 0;
     if (std::isfinite(p)) {
       std::snprintf(pp, sizeof pp, "%.1f", p);
       std::snprintf(d, sizeof d, "%+.1f", c.mean - p);
     }
     char bb[32] = "-";
     if (k.first != "A") std::snprintf(bb, sizeof bb, "%.2f", c.broken);
-    std::snprintf(buf, sizeof buf, "| %s | %g | %s | %.1f +- %.1f | %d | %s | %s | %s | %s |\n", k.first.c_str(),
-                  k.second, l, c.mean, c.sd, c.n, pp, d, bb, role(k.first, k.second).c_str());
+    std::snprintf(buf, sizeof buf, "| %s | %g | %s%s | %s%.1f +- %.1f | %s | %s | %s | %s | %s |\n", k.first.c_str(),
+                  k.second, lit_rising ? ">= " : "", l, c.still_rising ? ">= " : "", c.mean, c.sd,
+                  (std::to_string(c.n) + (c.still_rising ? " (" + std::to_string(c.still_rising) + " still rising)"
+                                                         : "")).c_str(),
+                  pp, d, bb, role(k.first, k.second).c_str());
     md << buf;
-    std::snprintf(buf, sizeof buf, "%s,%g,%s,%.3f,%.3f,%d,%s,%.3f,%s\n", k.first.c_str(), k.second,
+    std::snprintf(buf, sizeof buf, "%s,%g,%s,%.3f,%.3f,%d,%s,%.3f,%s,%d\n", k.first.c_str(), k.second,
                   it != lit.end() ? l : "", c.mean, c.sd, c.n, std::isfinite(p) ? pp : "", c.broken,
-                  role(k.first, k.second).c_str());
+                  role(k.first, k.second).c_str(), c.still_rising);
     csv << buf;
   }
+  if (any_rising) md << "\n" << kStillRisingNote << "\n";
   // The paper's findings, checked on the calibrated means.
   auto phi = [&](const char* s, double s3) {
     const auto it = cal.find({s, s3});

@@ -15,6 +15,9 @@ struct SeedStats {
   double sigma3_mpa = 0.0;
   int n = 0;
   double phi_mean = 0.0, phi_sd = 0.0, strain_mean = 0.0, broken_mean = 0.0, broken_sd = 0.0;
+  /// Samples whose peak was not reached (TestResult::peak_reached false):
+  /// their phi, and so the mean, is a lower bound.
+  int still_rising = 0;
 };
 std::vector<SeedStats> seed_stats(const std::vector<TestResult>& results);
 
@@ -28,6 +31,9 @@ struct Table3Row {
   std::string series;
   double sigma3_mpa = 0.0, phi_peak_deg = 0.0, axial_strain_at_peak = 0.0, bonds_broken_pct = 0.0;
   double volumetric_strain_final = 0.0;
+  /// 1 reached, 0 still rising at the end (phi a lower bound), -1 unknown (no
+  /// such column or cell: a table of an earlier build).
+  int peak_reached = -1;
   std::string state_hash;
 };
 /// Reads DIR/table3.csv; throws std::runtime_error naming the file and line.

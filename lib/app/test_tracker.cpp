@@ -1,5 +1,7 @@
 #include "app/test_tracker.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -28,6 +30,43 @@ void each_number(TestTracker& t, F&& f) {
 }
 }  // namespace
 
+bool track_shear_row(TestTracker& t, const Sample& row, const ShearRowSpec& c) {
+  const SampleGeometry& g = row.geom;
+  if (t.first_shear) {
+    t.z_initial = row.z;
+    t.first_shear = false;
+  }
+  const double e = g.axial_strain;
+  const double lat = std::fabs(g.sxx_boundary - c.sigma3) / c.sigma3;
+  if (t.first_row_done) {
+    t.lateral_error_max = std::max(t.lateral_error_max, lat);
+    t.lateral_sum += lat;
+    ++t.lateral_n;
+  } else {
+    // Height at the start of shearing, for the damping-stress estimate.
+    t.damping_stress_ratio = c.damping_stress_ratio(g.height);
+    t.first_row_done = true;
+  }
+  if (e <= c.final_strain / 3.0) t.bonds_broken_pct_third = row.bonds_broken_pct;
+  // Compression peaks only: with stiff contacts the first samples of
+  // shearing can have the lateral stress above the axial one.
+  bool peak = false;
+  if (g.syy_boundary > g.sxx_boundary && row.sin_phi_boundary > t.best_sin_phi) {
+    t.best_sin_phi = row.sin_phi_boundary;
+    t.lateral_error_at_peak = lat;
+    t.axial_strain_at_peak = e;
+    peak = true;
+  }
+  if (e >= 0.9 * c.final_strain) {
+    t.sum_residual += row.sin_phi_boundary;
+    ++t.n_residual;
+  }
+  t.max_dilation = std::min(t.max_dilation, g.volumetric_strain);
+  t.last_volumetric = g.volumetric_strain;
+  t.z_final = row.z;
+  return peak;
+}
+
 std::string tracker_path(const std::string& checkpoint_path) {
   std::filesystem::path p(checkpoint_path);
   return p.replace_extension(".json").string();
@@ -46,6 +85,7 @@ void save_tracker(const std::string& path, const TestTracker& t0) {
   j["compaction_steps"] = t.compaction_steps;
   j["compaction_converged"] = t.compaction_converged;
   j["warning"] = t.warning;
+  j["max_overlap_rel"] = t.max_overlap_rel;
   j["grading_before"] = {{"sizes", t.before.sizes}, {"percent_passing", t.before.percent_passing}};
   const std::string s = j.dump(1) + "\n";
   write_file_atomic(path, {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
@@ -66,6 +106,8 @@ TestTracker load_tracker(const std::string& path) {
     t.compaction_steps = j.at("compaction_steps").get<std::int64_t>();
     t.compaction_converged = j.at("compaction_converged").get<bool>();
     t.warning = j.at("warning").get<std::string>();
+    // (absent from the trackers of earlier builds: from here on, then)
+    t.max_overlap_rel = j.value("max_overlap_rel", 0.0);
     t.before.sizes = j.at("grading_before").at("sizes").get<std::vector<double>>();
     t.before.percent_passing = j.at("grading_before").at("percent_passing").get<std::vector<double>>();
   } catch (const nlohmann::json::exception& e) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "measure/grading.hpp"
+#include "measure/sample.hpp"
 
 namespace breccia {
 
@@ -19,12 +20,33 @@ struct TestTracker {
   int lateral_n = 0;
   double lateral_error_max = 0.0, lateral_error_at_peak = 0.0, axial_strain_at_peak = 0.0;
   double damping_stress_ratio = 0.0, bonds_broken_pct_third = 0.0, z_initial = 0.0, z_final = 0.0;
+  double max_overlap_rel = 0.0;  ///< the largest over every row so far (compaction and shearing)
   std::int64_t compaction_steps = 0;
   bool compaction_converged = false;
   double wall_seconds = 0.0;  ///< spent on the test up to the checkpoint
   GradingCurve before;        ///< grading of the assembly as generated
   std::string warning;        ///< the test's warning when it was set up
 };
+
+/// What track_shear_row needs of the test's spec.
+struct ShearRowSpec {
+  double sigma3 = 0.0;        ///< Pa
+  double final_strain = 0.0;  ///< the axial strain shearing stops at
+  /// For the damping-stress estimate (TestResult::damping_stress_ratio):
+  /// kg/m^3, 1/s, 1/s.
+  double density = 0.0, damp_t = 0.0, strain_rate = 0.0;
+  /// Mass-proportional damping resists the affine shearing flow: the platen
+  /// stress it adds, rho c_t rate H^2 / 8 for a sample of height H, over sigma3.
+  double damping_stress_ratio(double height) const {
+    return density * damp_t * strain_rate * height * height / 8.0 / sigma3;
+  }
+};
+
+/// Folds one row of shearing into `t`: every row of the stage and the end
+/// row alike, so that the end-of-test values are the end state's and the peak
+/// can be the end row. Returns true when the row is a new peak (a compression
+/// peak: the axial stress above the lateral one).
+bool track_shear_row(TestTracker& t, const Sample& row, const ShearRowSpec& spec);
 
 /// The tracker beside a checkpoint: DIR/NAME.brc -> DIR/NAME.json.
 std::string tracker_path(const std::string& checkpoint_path);

@@ -85,13 +85,18 @@ def read_curves(path):
 def read_table3(path):
     out = {}
     # One row per test and sample: the first sample's row stands for the test,
-    # with phi_peak_deg replaced by the mean over the samples.
-    phis = {}
+    # with phi_peak_deg replaced by the mean over the samples, and
+    # "still_rising" the samples whose peak was not reached (peak_reached 0:
+    # their phi, and so the mean, is a lower bound; None: a table without the
+    # column).
+    phis, rising = {}, {}
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
             try:
                 key = (r["series"], float(r["sigma3_mpa"]))
                 phis.setdefault(key, []).append(float(r["phi_peak_deg"]))
+                if "peak_reached" in r:
+                    rising[key] = rising.get(key, 0) + (r["peak_reached"] == "0")
                 if key not in out:
                     out[key] = dict(r)
             except (KeyError, ValueError):
@@ -99,7 +104,18 @@ def read_table3(path):
     for key, v in phis.items():
         out[key]["phi_peak_deg"] = f"{sum(v) / len(v):.3f}"
         out[key]["samples"] = len(v)
+        out[key]["still_rising"] = rising.get(key)
     return out
+
+
+def still_rising(t, x):
+    """Whether test t's phi is a lower bound (no peak before the end of shearing):
+    table3.csv's peak_reached, or, for a table without it, the strain at the
+    peak within one row (0.1 %) of the last sample's (x, in %)."""
+    known = t.table.get("still_rising")
+    if known is not None:
+        return known > 0
+    return x.size > 0 and 100.0 * float(t.table.get("axial_strain_at_peak", 0) or 0) >= x.max() - 0.11
 
 
 def load_campaign(folder):
@@ -182,11 +198,18 @@ def curves_by_series(tests, col, ylabel, title, path, transform=None, extra=None
 
 
 def fig_sin_phi(tests, out):
+    def end_marks(ax, t, all_s3):
+        # A test whose largest value is its end row's: no peak, still rising.
+        x, y = t.shear("sin_phi_boundary")
+        if t.summary.get("peak_reached") is False and x.size:
+            ax.plot(x[-1], y[-1], marker="^", ms=11, mfc="white", mew=2.0, color=ps.sigma3_colour(t.sigma3, all_s3))
     return curves_by_series(
         tests, "sin_phi_boundary", r"$\sin\phi_{mob} = (\sigma_1 - \sigma_3) / (\sigma_1 + \sigma_3)$",
         r"Mobilised friction $\sin\phi_{mob}$ against axial strain (paper fig. 3)",
-        os.path.join(out, "fig3_sin_phi.png"),
-        note="Stresses from the boundary forces (curves.csv: sin_phi_boundary); shearing stage only.")
+        os.path.join(out, "fig3_sin_phi.png"), extra=end_marks,
+        note="Stresses from the boundary forces (curves.csv: sin_phi_boundary); shearing stage only. "
+             "An open triangle at a curve's end: its largest value is the last one (summary.json: "
+             "peak_reached false), still rising when shearing stopped, so no peak was reached.")
 
 
 def fig_volumetric(tests, out):
@@ -485,19 +508,25 @@ def fig_table3(tests, table, out):
             ax.plot([p[0] for p in paper], [p[1] for p in paper], color=colour[s], marker=marker[s], ms=8,
                     mfc="white", lw=1.5, ls="--", label=f"paper, {ps.SERIES_NAME[s]}")
     open_ended = 0
+    bounds = []
     for t in tests:
         r = t.table
         fail = t.failed or not r
         # The maximum at the last sample: shearing stopped before a peak, phi is a lower bound.
         x, _ = t.shear("sin_phi_boundary")
-        at_end = (not fail and x.size > 0
-                  and 100.0 * float(r.get("axial_strain_at_peak", 0) or 0) >= x.max() - 0.11)
+        at_end = not fail and still_rising(t, x)
         open_ended += at_end
+        if at_end:
+            bounds.append((t.sigma3, float(r["phi_peak_deg"])))
         rows.append([t.series, f"{t.sigma3:g}",
                      "failed" if fail else ("≥ " if at_end else "") + f"{float(r['phi_peak_deg']):.1f}",
                      r.get("paper_phi_deg", "") if r else "",
                      "" if fail else f"{float(r['phi_peak_deg']) - float(r['paper_phi_deg']):+.1f}"
                      if r.get("paper_phi_deg") not in (None, "", "nan") else ""])
+    if bounds:
+        # Lower bounds: an open triangle pointing up over the point.
+        ax.plot([b[0] for b in bounds], [b[1] for b in bounds], ls="none", marker="^", ms=15, mfc="none",
+                mec="black", mew=1.6, label="still rising at the end: a lower bound")
     ax.set_xscale("log", base=2)
     s3_all = sorted({t.sigma3 for t in tests} | {k[1] for k in table})
     ax.set_xticks(s3_all)
@@ -516,8 +545,9 @@ def fig_table3(tests, table, out):
         tb.scale(1.0, 1.6)
     tx.set_title("Table 3: breccia beside the paper")
     if open_ended:
-        ps.note(fig, "≥: the largest sin φ_mob came at the end of shearing (no peak before the test stopped), so φ "
-                "is a lower bound. Failed tests are left out.")
+        ps.note(fig, "≥ and an open triangle: the largest sin φ_mob came at the end of shearing (no peak before the "
+                "test stopped; table3.csv: peak_reached 0, in any sample of the mean), so φ is a lower bound, not a "
+                "peak. Failed tests are left out.")
     fig.suptitle("breccia's Table 3 beside the paper's: internal friction angle", fontsize=13)
     return ps.save(fig, os.path.join(out, "table3_friction_angle.png"))
 

@@ -5,7 +5,7 @@
     test_plot_outputs.py CHECK --breccia EXE --work DIR
 
 CHECK: run (the quick campaign, the fixture), figures, not_campaign,
-missing_package, snapshot, vtk. Exit 0 pass, 1 fail.
+missing_package, snapshot, vtk, captions, lower_bounds. Exit 0 pass, 1 fail.
 """
 import argparse
 import json
@@ -289,10 +289,52 @@ def do_captions(a):
     check(not bad, "forces in figures are per metre of thickness (kN/m): " + "; ".join(bad))
 
 
+def do_lower_bounds(a):
+    """A friction angle that is a lower bound (table3.csv: peak_reached 0;
+    summary.json: peak_reached false) is marked as one: an open triangle and
+    "≥" in table3_friction_angle.png, an open triangle at the curve's end in
+    fig3_sin_phi.png; a peak that was reached is not."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import numpy as np
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, here)
+    import campaign_figures as cf
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "table3.csv")
+        with open(path, "w") as f:
+            f.write("series,sigma3_mpa,seed_index,seed,phi_peak_deg,axial_strain_at_peak,peak_reached,paper_phi_deg,"
+                    "state_hash\nA,1,0,1,36.000,0.02500,1,36.2,aa\nB,1,0,1,30.000,0.05000,0,27.4,bb\n")
+        table = cf.read_table3(path)
+        check(table[("A", 1.0)]["still_rising"] == 0 and table[("B", 1.0)]["still_rising"] == 1,
+              "read_table3 counts the samples still rising")
+        e = np.linspace(0.0, 0.05, 51)
+        tests = []
+        for series, reached, sin in (("A", True, 0.59 * np.sin(np.pi * e / 0.05)), ("B", False, 0.5 * e / 0.05)):
+            t = cf.Test(series, 1.0, d)
+            t.curves = {"stage": np.ones_like(e), "axial_strain": e, "volumetric_strain": np.zeros_like(e),
+                        "sin_phi_boundary": sin}
+            t.table, t.summary = table[(series, 1.0)], {"peak_reached": reached}
+            tests.append(t)
+        figs = []
+        cf.ps.save = lambda fig, target: figs.append(fig) or target
+        cf.fig_table3(tests, table, d)
+        ax, tx = figs[-1].axes[0], figs[-1].axes[1]
+        marks = [l for l in ax.get_lines() if l.get_label().startswith("still rising")]
+        check(len(marks) == 1 and list(marks[0].get_xdata()) == [1.0] and list(marks[0].get_ydata()) == [30.0],
+              "table3_friction_angle.png: the one lower bound (B) has its mark")
+        cells = [c.get_text().get_text() for c in tx.tables[0].get_celld().values()]
+        check("≥ 30.0" in cells and "36.0" in cells and "≥ 36.0" not in cells, f"and '≥' in the table ({cells})")
+        cf.fig_sin_phi(tests, d)
+        tri = [(ax.get_title(), l.get_xdata()[0]) for ax in figs[-1].axes for l in ax.get_lines()
+               if l.get_marker() == "^"]
+        check(len(tri) == 1 and tri[0][1] == 5.0, f"fig3_sin_phi.png: a triangle at the end of B's curve only ({tri})")
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("check", choices=["run", "figures", "not_campaign", "missing_package", "snapshot", "vtk",
-                                     "captions"])
+                                     "captions", "lower_bounds"])
     p.add_argument("--breccia", required=True)
     p.add_argument("--work", required=True)
     a = p.parse_args()
