@@ -314,7 +314,7 @@ def do_progress(a):
     log = open(os.path.join(out, "breccia.log")).read().splitlines()
     check(log and log[0].startswith("breccia ") and "campaign small" in log[0], "the log names the campaign")
     check(sum(1 for l in log if "tests]" in l) >= 2, "the log has the progress lines")
-    check(any(l.startswith("B_2MPa_s1: done") and "state_hash=aea0b12bcbd1bd88" in l for l in log),
+    check(any(l.startswith("B_2MPa_s1: done") and "state_hash=7173ac4ca151c21e" in l for l in log),
           "the log has the test's result (sample 1: the hash of the one-sample run)")
     check(sum(1 for l in log if ": done" in l) == 6, "the log has every sample's result")
     check(log[-1].startswith("finished in"), "the log ends with how the campaign ended")
@@ -480,7 +480,61 @@ def do_scenario_options(a):
     check(infos["scenario"]["physics"]["dt_s"] == infos["flags"]["physics"]["dt_s"], "the same dt either way")
 
 
-CHECKS = {"scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+def walls_and_bodies(a, brc, work):
+    """(walls as (nx, ny, offset), {body: (x, y, equivalent diameter)}, wall contacts as (body, depth)) of a checkpoint."""
+    sj = os.path.join(work, os.path.basename(brc) + ".json")
+    exp = os.path.join(work, os.path.basename(brc) + "-csv")
+    run([a.breccia, "snapshot", brc, "--json", sj])
+    run([a.breccia, "export", brc, "--csv", exp])
+    w = strict_json(open(sj).read())["walls"]
+    walls = list(zip(w["nx"], w["ny"], w["offset"]))
+    bodies = {int(r["id"]): (float(r["x_m"]), float(r["y_m"]), math.sqrt(4.0 * float(r["area_m2"]) / math.pi))
+              for r in csv.DictReader(open(os.path.join(exp, "bodies.csv")))}
+    touching = [(int(r["body"]), float(r["depth_m"])) for r in csv.DictReader(open(os.path.join(exp, "wall_contacts.csv")))]
+    return walls, bodies, touching
+
+
+def do_small_example(a):
+    """examples/small.toml does what it says: some bonds break (under the confining
+    stress and in shearing), every overlap stays under the bound a run warns
+    above (0.1 of a grain), no grain sinks into a wall, no warning at all; the
+    same test with the tabled (soft) contacts is warned about."""
+    d = fresh(a.work, "small_example")
+    out = os.path.join(d, "run")
+    r = run([a.breccia, "run", small(a), "--out", out])
+    check(r.returncode == 0, "examples/small.toml runs, exit 0")
+    check("warning" not in r.stderr, f"and warns of nothing ({r.stderr.strip()[-200:]!r})")
+    t = os.path.join(out, "B_2MPa")
+    j = check_json_file(os.path.join(t, "summary.json"))
+    if j is None:
+        return
+    check(j["warning"] == "", "summary.json: no warning")
+    check(j["breaks_total"] > 0, f"some bonds break ({j['breaks_total']} of {j['bonds']})")
+    steps = [int(b["step"]) for b in csv.DictReader(open(os.path.join(t, "breaks.csv")))]
+    check(any(s <= j["compaction_steps"] for s in steps) and any(s > j["compaction_steps"] for s in steps),
+          f"under the confining stress and in shearing (breaks at steps {steps}, shearing from {j['compaction_steps']})")
+    rows = check_csv_file(os.path.join(t, "curves.csv"))
+    worst = max(float(x["max_overlap_rel"]) for x in rows)
+    check(worst < 0.1, f"max_overlap_rel under 0.1 in every row ({worst:.3f})")
+    for brc in ("final.brc", "peak.brc"):
+        walls, bodies, touching = walls_and_bodies(a, os.path.join(t, brc), d)
+        inside = all(nx * x + ny * y - off > 0.0 for x, y, _ in bodies.values() for nx, ny, off in walls)
+        check(len(walls) == 4 and len(bodies) == j["bodies"] and inside, f"{brc}: every grain's centre inside the walls")
+        deepest = max(depth / bodies[b][2] for b, depth in touching)
+        check(deepest < 0.1, f"{brc}: no grain sinks into a wall by 0.1 of its size ({deepest:.3f})")
+    soft = os.path.join(d, "soft.toml")
+    text = open(small(a)).read()
+    check("contact_stiffness_scale = 8.0" in text, "the example stiffens its contacts (contact_stiffness_scale)")
+    with open(soft, "w") as f:
+        f.write(text.replace("contact_stiffness_scale = 8.0", "contact_stiffness_scale = 1.0"))
+    r = run([a.breccia, "run", soft, "--out", os.path.join(d, "soft")])
+    check(r.returncode == 0 and "max_overlap_rel" in r.stderr and "above 0.1" in r.stderr,
+          "with the tabled contacts (overlaps of a third of a grain) the run warns")
+    sj = check_json_file(os.path.join(d, "soft", "B_2MPa", "summary.json"))
+    check(sj is not None and "max_overlap_rel" in sj["warning"], "and its summary.json says so")
+
+
+CHECKS = {"small_example": do_small_example, "scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():

@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -45,16 +44,31 @@ Cli cli(const std::string& args) {
   return r;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-/// examples/small.toml with the paper's flexible boundary.
+/// A small breakage test (examples/small.toml as it was when this hash was
+/// taken, kept here so that the example may change) with the paper's
+/// flexible boundary.
 std::string flexible_scenario() {
-  return slurp(std::string(BRECCIA_SOURCE_DIR) + "/examples/small.toml") + "\n[boundary]\nkind = \"flexible\"\n";
+  return R"(name = "small"
+[campaign]
+series = ["B"]
+sigma3_mpa = [2.0]
+[generation]
+count = 30
+[compaction]
+min_steps = 500
+max_steps = 8000
+tolerance = 0.03
+balance = 0.05
+friction = 0.0
+[shear]
+strain_rate = 0.05
+final_strain = 0.02
+[series.B]
+sigma_t_mpa = 3.5
+cohesion_mpa = 7.5
+[boundary]
+kind = "flexible"
+)";
 }
 
 struct World {
