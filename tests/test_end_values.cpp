@@ -206,7 +206,7 @@ TEST_CASE("a compaction-only run: the end row is stage 2, values of shearing are
   CHECK(j.at("z_initial").get<double>() == j.at("z_final").get<double>());
   CHECK(j.at("calibration").at("damping_stress_over_sigma3").get<double>() > 0.0);
   CHECK(j.at("max_overlap_rel").get<double>() == doctest::Approx(c.at(end, "max_overlap_rel")).epsilon(1e-5));
-  CHECK(peak_text(r) == "no friction angle (compaction only)");
+  CHECK(peak_text(r) == "no friction angle (no shearing, or no compression peak)");
 }
 
 TEST_CASE("the tracker keeps the largest overlap; a tracker of an earlier build still loads") {

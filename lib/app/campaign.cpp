@@ -67,7 +67,7 @@ const char* peak_remark(const TestResult& r) {
 }
 
 std::string peak_text(const TestResult& r) {
-  if (!std::isfinite(r.phi_peak_deg)) return "no friction angle (compaction only)";
+  if (!std::isfinite(r.phi_peak_deg)) return "no friction angle (no shearing, or no compression peak)";
   char b[160];
   std::snprintf(b, sizeof b, "phi_peak=%.2f deg at strain %.4f%s", r.phi_peak_deg, r.axial_strain_at_peak,
                 peak_remark(r));

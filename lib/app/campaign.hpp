@@ -109,7 +109,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
 /// peak was not reached, else "": for the lines that print phi_peak.
 const char* peak_remark(const TestResult& r);
 /// "phi_peak=P deg at strain E" with peak_remark, or "no friction angle
-/// (compaction only)" for a test without a peak.
+/// (...)" for a test without a peak (a compaction-only run).
 std::string peak_text(const TestResult& r);
 
 /// Writes a test's summary.json (atomically: it marks the folder complete).
