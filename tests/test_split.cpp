@@ -181,11 +181,16 @@ TEST_CASE("splitting: edge cases") {
       REQUIRE(p.size() == 1);
       CHECK(p[0] == base);
     }
-    // More pieces than fit at 5 % each: fewer, valid pieces.
+    // 40 pieces, more than fit at 5 % of the area each: above 10 pieces the
+    // floor is half the mean piece, so all 40 come (they used to stop at ~14).
     const Parts many = f(base, 40, rng);
-    CHECK(many.size() <= 20);
-    CHECK(many.size() >= 2);
+    CHECK(many.size() == 40);
     CHECK(check_tiling(base, many) == "");
+    // Above kSplitMaxPieces: treated as 64, valid pieces.
+    const Parts most = f(base, 100, rng);
+    CHECK(most.size() <= static_cast<std::size_t>(kSplitMaxPieces));
+    CHECK(most.size() >= 2);
+    CHECK(check_tiling(base, most) == "");
     const Poly cw(base.rbegin(), base.rend());
     CHECK_THROWS_AS(f(cw, 3, rng), std::invalid_argument);
   }

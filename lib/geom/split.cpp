@@ -15,7 +15,7 @@ namespace {
 using Poly = std::vector<Vec2>;
 
 constexpr int kAttempts = 64;         // redraws per piece count
-constexpr int kMaxPieces = 64;        // larger k is treated as this
+constexpr int kMaxPieces = kSplitMaxPieces;  // larger k is treated as this
 constexpr int kSeedTries = 200;       // dart throws per Voronoi seed
 constexpr double kSeedSpacing = 0.5;  // of sqrt(A/k)
 constexpr double kSeedMargin = 0.15;  // of sqrt(A/k)
@@ -61,9 +61,10 @@ Poly clean(Poly v, double size) {
   return v;
 }
 
-bool acceptable(const Poly& p, const Base& b) {
+// pieces: how many the split is making (it sets the area floor).
+bool acceptable(const Poly& p, const Base& b, int pieces) {
   if (!validate_polygon(p).empty()) return false;
-  if (signed_area(p) < kSplitMinAreaFraction * b.area) return false;
+  if (signed_area(p) < split_min_area_fraction(pieces) * b.area) return false;
   double perimeter = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const double l = length(p[(k + 1) % p.size()] - p[k]);
@@ -143,7 +144,7 @@ std::vector<Poly> split_voronoi(std::span<const Vec2> base, int k, Rng& rng) {
           cell = i == lo ? clip(cell, n, off) : clip(cell, -n, -off);
         }
         cell = clean(std::move(cell), b.size);
-        ok = acceptable(cell, b);
+        ok = acceptable(cell, b, kk);
         if (ok) cells.push_back(std::move(cell));
       }
       if (ok) return cells;
@@ -157,7 +158,8 @@ std::vector<Poly> split_chords(std::span<const Vec2> base, int k, Rng& rng) {
   std::vector<Poly> pieces{Poly(base.begin(), base.end())};
   std::vector<double> areas{b.area};
   const double pi = trig_detail::kPiHi;
-  while (static_cast<int>(pieces.size()) < std::min(k, kMaxPieces)) {
+  const int target = std::min(k, kMaxPieces);
+  while (static_cast<int>(pieces.size()) < target) {
     // The largest piece, lowest index on ties.
     const std::size_t i = static_cast<std::size_t>(std::max_element(areas.begin(), areas.end()) - areas.begin());
     const Poly& p = pieces[i];
@@ -173,7 +175,7 @@ std::vector<Poly> split_chords(std::span<const Vec2> base, int k, Rng& rng) {
       // end points bit for bit.
       Poly left = clean(clip(p, n, off), b.size);
       Poly right = clean(clip(p, -n, -off), b.size);
-      if (!acceptable(left, b) || !acceptable(right, b)) continue;
+      if (!acceptable(left, b, target) || !acceptable(right, b, target)) continue;
       areas[i] = signed_area(left);
       areas.push_back(signed_area(right));
       pieces[i] = std::move(left);

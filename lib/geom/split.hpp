@@ -12,7 +12,7 @@
 namespace breccia {
 
 /// A piece is accepted only if it passes validate_polygon, has at least
-/// kSplitMinAreaFraction of the base area, no edge shorter than kSplitMinEdge
+/// split_min_area_fraction(k) of the base area, no edge shorter than kSplitMinEdge
 /// times the base's equivalent diameter, and a roundness 4 pi A / P^2 of at
 /// least kSplitMinRoundness (a 1:5 rectangle has 0.44, a 1:10 one 0.26: the
 /// limit keeps slivers out, which repeated chords would otherwise make);
@@ -20,13 +20,26 @@ namespace breccia {
 inline constexpr double kSplitMinAreaFraction = 0.05;
 inline constexpr double kSplitMinEdge = 1e-3;
 inline constexpr double kSplitMinRoundness = 0.3;
+/// The most pieces a split makes (a larger k is treated as this).
+inline constexpr int kSplitMaxPieces = 64;
+/// Up to this many pieces the floors are fractions of the grain (5 % of its
+/// area); above it they follow the mean piece, so that k pieces fit: 5 % of
+/// the area is unreachable for more than about 14 pieces, whose mean is 7 %.
+inline constexpr int kSplitGrainScaledPieces = 10;
+
+/// The smallest piece of a split into k, as a fraction of the base area:
+/// 5 % up to 10 pieces, then half the mean piece, 0.5 / k.
+inline constexpr double split_min_area_fraction(int k) {
+  return k <= kSplitGrainScaledPieces ? kSplitMinAreaFraction
+                                      : kSplitMinAreaFraction * kSplitGrainScaledPieces / k;
+}
 
 /// Voronoi split: k seeds drawn inside the base (at least 0.5 sqrt(A/k) apart
 /// and 0.15 sqrt(A/k) from its edges, so that cells are not slivers); cell i
 /// is the base clipped by the perpendicular bisectors of seed i with every
 /// other seed. Pieces are counter-clockwise and valid; if k pieces cannot be
 /// made (after 64 draws for each count) fewer are returned, at least {base};
-/// k above 64 is treated as 64.
+/// k above kSplitMaxPieces (64) is treated as 64.
 /// Throws std::invalid_argument if the base itself is not a valid polygon.
 std::vector<std::vector<Vec2>> split_voronoi(std::span<const Vec2> base, int k, Rng& rng);
 

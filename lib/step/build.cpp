@@ -124,7 +124,15 @@ std::int32_t add_base_particle(World& w, const std::vector<std::vector<Vec2>>& p
     kb *= spec.width;
     ksb *= spec.width;
   }
-  for (const SharedEdge& e : shared_edges(parts, spec.min_edge_fraction * size)) {
+  // Above kSplitGrainScaledPieces parts the threshold follows the mean part's
+  // size, as the split's floors do (geom/split.hpp): a fixed fraction of the
+  // grain would leave a growing share of short interior edges unbonded
+  // (4.5 % of the shared length at 32 parts, against 0.1 % at 4).
+  const auto n_parts = static_cast<double>(parts.size());
+  const double min_edge = parts.size() <= static_cast<std::size_t>(kSplitGrainScaledPieces)
+                              ? spec.min_edge_fraction * size
+                              : spec.min_edge_fraction * size * std::sqrt(kSplitGrainScaledPieces / n_parts);
+  for (const SharedEdge& e : shared_edges(parts, min_edge)) {
     if (spec.width == 1.0) {
       add_bond(w, first + e.a, first + e.b, e.p0, e.p1, kb, ksb, spec.strength);
       continue;

@@ -22,7 +22,9 @@ std::int32_t add_polygon_body(World& w, std::span<const Vec2> vertices, std::int
 struct BondSpec {
   std::int32_t strength = 0;  ///< index into World::bond_strengths
   double lambda = 2.0;        ///< bond-to-contact stiffness ratio
-  double min_edge_fraction = 0.05;  ///< shared edges shorter than this x base size get no bond
+  /// Shared edges shorter than this x base size get no bond (above 10 parts,
+  /// x sqrt(10 / parts): a fraction of the mean part's size, build.cpp).
+  double min_edge_fraction = 0.05;
   /// Bond width as a fraction of the shared edge (PFC's parallel-bond radius
   /// multiplier): a bond of width w = width Lb at the edge's midpoint has
   /// normal and shear stiffness lambda kn width, Ktheta = (its kn) w^2 / 12,
