@@ -157,3 +157,58 @@ TEST_CASE("calibration keys: scales applied once, B-inf from B, bad values named
   e = error_of("[boundary]\nservo_integral = -2.0\n");
   CHECK(e.find("boundary.servo_integral") != std::string::npos);
 }
+
+TEST_CASE("the bond strength law, many cells and the derived time step: keys read, bad values named") {
+  const Scenario s = parse_scenario(
+      "[campaign]\nseries = [\"B\", \"B-inf\"]\n[generation]\ncount = 4\n"
+      "[series.B]\nsubparticles = [32, 32]\ndt_critical_fraction = 0.4\nweibull_modulus = 5.0\n"
+      "weibull_reference_diameter_m = 0.3\n",
+      "t.toml");
+  const WeibullStrength& w = s.series_b.breakage.weibull;
+  CHECK(w.modulus == 5.0);
+  CHECK(w.reference_diameter == 0.3);
+  CHECK(w.exponent() == 0.4);  // 2/m, the 2D weakest-link exponent
+  CHECK(s.series_b.breakage.k_max == 32);
+  CHECK_FALSE(s.series_binf.breakage.weibull.on());  // B-inf's bonds never break: no scatter
+  // The test's dt is derived from its assembly (a campaign plans with it).
+  const BiaxialSpec t = s.test_spec('B', 1.0);
+  CHECK(t.step.dt != s.series_b.step.dt);
+  CHECK(t.step.dt > 0.0);
+  CHECK(parse_scenario("[series.B]\nweibull_modulus = 5.0\nweibull_reference_diameter_m = 0.3\nsize_exponent = 1.5\n",
+                       "t.toml").series_b.breakage.weibull.exponent() == 1.5);
+  // Off unless set: the paper's series have no law and their dt as tabled.
+  CHECK_FALSE(parse_scenario("", "t.toml").series_b.breakage.weibull.on());
+
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_scenario(text, "s.toml");
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string d0 = "weibull_reference_diameter_m = 0.3\n";
+  CHECK(error_of("[series.B]\nweibull_modulus = 0.0\n" + d0) ==
+        "s.toml:2:19: series.B.weibull_modulus = 0 is out of range [0.5, 100] (Weibull modulus m)");
+  CHECK(error_of("[series.B]\nweibull_modulus = -3.0\n" + d0).find("series.B.weibull_modulus = -3 is out of range") !=
+        std::string::npos);
+  CHECK(error_of("[series.B]\nweibull_modulus = 5.0\nweibull_reference_diameter_m = 0.0\n") ==
+        "s.toml:3:32: series.B.weibull_reference_diameter_m = 0 is out of range [1e-06, 1000] m");
+  CHECK(error_of("[series.B]\nweibull_modulus = 5.0\nweibull_reference_diameter_m = 5000.0\n")
+            .find("series.B.weibull_reference_diameter_m = 5000 is out of range") != std::string::npos);
+  CHECK(error_of("[series.B]\nweibull_modulus = 5.0\n" + d0 + "size_exponent = -1.0\n")
+            .find("series.B.size_exponent = -1 is out of range [0, 10]") != std::string::npos);
+  CHECK(error_of("[series.B]\nweibull_modulus = 5.0\n").find("series.B.weibull_modulus needs weibull_reference_diameter_m") !=
+        std::string::npos);
+  CHECK(error_of("[series.B]\n" + d0).find("series.B.weibull_reference_diameter_m needs weibull_modulus") !=
+        std::string::npos);
+  CHECK(error_of("[series.A]\nweibull_modulus = 5.0\n" + d0).find("series.A.weibull_modulus needs breakage = true") !=
+        std::string::npos);
+  CHECK(error_of("[series.B]\nsubparticles = [2, 65]\n").find("series.B.subparticles has an element out of range [1, 64]") !=
+        std::string::npos);
+  CHECK(error_of("[series.B]\nsubparticles = [64, 64]\n") == "accepted");
+  CHECK(error_of("[series.B]\ndt_critical_fraction = 0.0\n").find("series.B.dt_critical_fraction = 0 is out of range") !=
+        std::string::npos);
+  CHECK(error_of("[series.B]\ndt = 1e-4\ndt_critical_fraction = 0.5\n")
+            .find("series.B.dt_critical_fraction and dt are both set") != std::string::npos);
+}

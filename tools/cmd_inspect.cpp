@@ -3,6 +3,7 @@
 // record is scanned chunk by chunk and reports where a damaged tail starts.
 // Exit status 0 for a valid checkpoint or a complete record; 1 for a record
 // that is not whole (not closed, a damaged tail, or no chunk at all).
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "format/protocol_blob.hpp"
 #include "format/record.hpp"
 #include "format/state_hash.hpp"
+#include "step/weibull_strength.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -45,6 +47,42 @@ Counts count(const World& w) {
   c.walls = w.walls.size();
   c.breaks = w.breaks.size();
   return c;
+}
+
+/// The bond strengths: shared entries, or one per bond (a strength law, whose
+/// factors are each bond's sigma_t over entry 0's: step/weibull_strength.hpp).
+struct Strengths {
+  std::size_t entries = 0;
+  bool per_bond = false;
+  double min = 0.0, median = 0.0, max = 0.0;  ///< factors, when per bond
+};
+Strengths strengths(const World& w) {
+  Strengths s;
+  s.entries = w.bond_strengths.size();
+  s.per_bond = per_bond_strengths(w);
+  if (!s.per_bond) return s;
+  std::vector<double> f = strength_factors(w);
+  std::sort(f.begin(), f.end());
+  s.min = f.front();
+  s.max = f.back();
+  const std::size_t n = f.size();
+  s.median = n % 2 ? f[n / 2] : 0.5 * (f[n / 2 - 1] + f[n / 2]);
+  return s;
+}
+
+Json strengths_json(const Strengths& s) {
+  Json j = {{"entries", s.entries}, {"per_bond", s.per_bond}};
+  j["factor"] = s.per_bond ? Json{{"min", num(s.min)}, {"median", num(s.median)}, {"max", num(s.max)}} : Json(nullptr);
+  return j;
+}
+
+void print_strengths(const Strengths& s) {
+  if (!s.per_bond) {
+    std::printf("bond strengths:  %zu shared\n", s.entries);
+    return;
+  }
+  std::printf("bond strengths:  one per bond (a strength law), factor min %.6g, median %.6g, max %.6g\n", s.min,
+              s.median, s.max);
 }
 
 /// The protocol's view of its blob (empty when there is none or it is not the
@@ -97,6 +135,7 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
     j["protocol_hash"] = c.protocol_blob.empty() ? Json(nullptr) : Json(hash_hex(protocol_hash(c.protocol_blob)));
     j["stage"] = stage.empty() ? Json(nullptr) : Json(stage);
     j["counts"] = counts_json(n);
+    j["bond_strengths"] = strengths_json(strengths(c.world));
     // Physics (hashed) apart from the run options it was saved with (not hashed).
     j["physics"] = {{"dt_s", num(c.world.config.dt)}, {"damp_t_per_s", num(c.world.config.damp_t)},
                     {"damp_r_per_s", num(c.world.config.damp_r)}};
@@ -113,6 +152,7 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   std::printf("time:            %.17g s\n", i.time);
   if (!stage.empty()) std::printf("stage:           %s\n", stage.c_str());
   print_counts(n);
+  print_strengths(strengths(c.world));
   std::printf("dt:              %.17g s\n", c.world.config.dt);
   std::printf("run options:     %d threads, SIMD %s (not hashed)\n", c.world.config.threads,
               simd_name(c.world.config.simd));

@@ -93,6 +93,12 @@ void write_summary(const TestResult& r, const std::string& path) {
                       {"damping_translational_per_s", num(r.damp_t)},
                       {"damping_rotational_per_s", num(r.damp_r)},
                       {"damping_stress_over_sigma3", num(r.damping_stress_ratio)}};
+  // Only when set, so that the summaries of the paper's campaigns keep their keys.
+  if (r.dt_critical_fraction > 0.0) j["calibration"]["dt_critical_fraction"] = r.dt_critical_fraction;
+  if (r.weibull.on())
+    j["strength_law"] = {{"weibull_modulus", num(r.weibull.modulus)},
+                         {"weibull_reference_diameter_m", num(r.weibull.reference_diameter)},
+                         {"size_exponent", num(r.weibull.exponent())}};
   j["bodies"] = r.bodies;
   j["bonds"] = r.bonds;
   j["breaks_total"] = r.breaks;
@@ -176,6 +182,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   r.stiffness_scale = spec.stiffness_scale;
   r.strength_scale = spec.breakage.enabled ? spec.breakage.strength_scale : 1.0;
   r.dt = spec.step.dt;
+  r.dt_critical_fraction = spec.dt_critical_fraction;
+  r.weibull = spec.breakage.enabled ? spec.breakage.weibull : WeibullStrength{};
   r.damp_t = spec.step.damp_t;
   r.damp_r = spec.step.damp_r;
   fs::create_directories(dir);
@@ -203,6 +211,8 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     truncate_curves(dir + "/curves.csv", tk.step);
   }
   BiaxialTest& test = *test_ptr;
+  // The dt the test runs (derived from its assembly when the spec says so).
+  s.step.dt = r.dt = test.spec().step.dt;
   if (ctl.resume_from.empty()) tk.warning = test.warning();
   r.warning = tk.warning;
   World& w = test.world();

@@ -32,6 +32,8 @@ struct TestResult {
   // The calibration as applied (docs/model.md section 8).
   double stiffness_scale = 1.0, strength_scale = 1.0;
   double dt = 0.0, damp_t = 0.0, damp_r = 0.0;
+  double dt_critical_fraction = 0.0;  ///< > 0: dt was derived from the assembly (docs/model.md section 4)
+  WeibullStrength weibull;            ///< the bond strength law, when on
   /// Mass-proportional damping resists the affine shearing flow: the platen
   /// stress it adds is about rho c_t rate H^2 / 8 (H the sample height); this
   /// is that estimate over sigma3.

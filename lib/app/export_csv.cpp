@@ -10,6 +10,7 @@
 #include "format/file_io.hpp"
 #include "format/safe_write.hpp"
 #include "step/contact_depth.hpp"
+#include "step/weibull_strength.hpp"
 
 namespace breccia {
 
@@ -127,8 +128,10 @@ std::vector<std::string> export_csv(const World& w, const std::string& dir) {
   {
     out.push_back(dir + "/bonds.csv");
     Csv c(out.back(),
-          "id,i,j,base,intact,mode,x_m,y_m,length_m,kn_N_m,ks_N_m,kr_N_m_rad,fn_N,fs_N,moment_N_m,strength");
+          "id,i,j,base,intact,mode,x_m,y_m,length_m,kn_N_m,ks_N_m,kr_N_m_rad,fn_N,fs_N,moment_N_m,strength,"
+          "sigma_t_pa,sigma_c_pa,cohesion_pa,mu_b,strength_factor");
     const Bonds& d = w.bonds;
+    const std::vector<double> factor = strength_factors(w);
     for (std::size_t k = 0; k < d.size(); ++k) {
       // The anchor in the world frame, from body i (the bond's midpoint at bonding).
       const std::int32_t i = d.i[k];
@@ -137,6 +140,9 @@ std::vector<std::string> export_csv(const World& w, const std::string& dir) {
         << static_cast<std::int64_t>(d.intact(k) ? 1 : 0) << break_mode_name(static_cast<BreakMode>(d.mode[k]))
         << p.x << p.y << d.length[k] << d.kn[k] << d.ks[k] << d.kr[k] << d.fn[k] << d.fs[k] << d.moment[k]
         << d.strength[k];
+      // The bond's own strengths (with a strength law, each its own entry).
+      const BondStrength& st = w.bond_strengths[static_cast<std::size_t>(d.strength[k])];
+      c << st.sigma_t << st.sigma_c << st.cohesion << st.mu_b << factor[k];
       c.end_row();
     }
     c.close();

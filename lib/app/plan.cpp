@@ -56,7 +56,7 @@ std::string hash_of(const std::string& bytes) {
 // The readable copy of a spec: every parameter, SI units as in the struct.
 nlohmann::ordered_json readable(const BiaxialSpec& s) {
   const auto& b = s.breakage;
-  return {{"material", {{"density_kg_m3", s.material.density}, {"kn_n_m", s.material.kn}, {"ks_n_m", s.material.ks},
+  nlohmann::ordered_json j = {{"material", {{"density_kg_m3", s.material.density}, {"kn_n_m", s.material.kn}, {"ks_n_m", s.material.ks},
                         {"mu", s.material.mu}, {"contact_stiffness_scale", s.stiffness_scale}}},
           {"step", {{"dt_s", s.step.dt}, {"damping_translational_per_s", s.step.damp_t},
                     {"damping_rotational_per_s", s.step.damp_r}, {"gravity_m_s2", {s.step.gravity.x, s.step.gravity.y}},
@@ -85,6 +85,13 @@ nlohmann::ordered_json readable(const BiaxialSpec& s) {
                           {"max_steps", s.compaction.max_steps}, {"friction", s.compaction.friction}}},
           {"shear", {{"strain_rate_per_s", s.shear.strain_rate}, {"final_strain", s.shear.final_strain}}},
           {"output_every", s.output_every}};
+  // Only when set, so that the spec files of a test without them are unchanged.
+  if (s.dt_critical_fraction > 0.0) j["step"]["dt_critical_fraction"] = s.dt_critical_fraction;
+  if (b.weibull.on())
+    j["breakage"]["weibull"] = {{"modulus", b.weibull.modulus},
+                                {"reference_diameter_m", b.weibull.reference_diameter},
+                                {"size_exponent", b.weibull.exponent()}};
+  return j;
 }
 
 // A spec with what does not change the bits normalised: the hash of physics.

@@ -8,6 +8,8 @@
 #include <toml++/toml.h>
 
 #include "format/file_io.hpp"
+#include "geom/split.hpp"
+#include "protocol/assembly.hpp"
 
 namespace breccia {
 namespace {
@@ -20,6 +22,8 @@ class Table {
       : t_(t), path_(std::move(path)), origin_(origin) {}
 
   bool present() const { return t_ != nullptr; }
+  /// Whether the file sets `key` (it still has to be read to count as used).
+  bool has(const char* key) const { return t_ && t_->get(key); }
 
   double number(const char* key, double def, double lo, double hi, const char* unit) {
     const toml::node* n = find(key);
@@ -141,16 +145,38 @@ class Table {
   std::set<std::string> used_;
 };
 
+// The bond strength law (step/weibull_strength.hpp): off unless
+// weibull_modulus is set, which then needs breakage and d0.
+void read_strength_law(Table& t, BreakageSpec& b) {
+  WeibullStrength& w = b.weibull;
+  w.modulus = t.number("weibull_modulus", w.modulus, kWeibullModulusMin, kWeibullModulusMax, "(Weibull modulus m)");
+  w.reference_diameter = t.number("weibull_reference_diameter_m", w.reference_diameter, kWeibullDiameterMin,
+                                  kWeibullDiameterMax, "m");
+  w.size_exponent = t.number("size_exponent", w.size_exponent, 0.0, kSizeExponentMax, "(k: median x (d/d0)^-k)");
+  const bool any = t.has("weibull_modulus") || t.has("weibull_reference_diameter_m") || t.has("size_exponent");
+  if (any && !b.enabled)
+    t.invalid({"weibull_modulus", "weibull_reference_diameter_m", "size_exponent"},
+              "needs breakage = true (the law scatters bond strengths)");
+  if (!w.on() && (w.reference_diameter != 0.0 || w.size_exponent >= 0.0))
+    t.invalid({"weibull_reference_diameter_m", "size_exponent"}, "needs weibull_modulus (the law is off without it)");
+  if (w.on() && w.reference_diameter == 0.0)
+    t.invalid({"weibull_modulus"}, "needs weibull_reference_diameter_m (m: the grain size whose median factor is 1)");
+}
+
 void read_series(Table t, BiaxialSpec& s) {
   if (!t.present()) return;
   s.step.dt = t.number("dt", s.step.dt, kDtMin, kDtMax, "s");  // dt's one range (step/config.hpp)
+  s.dt_critical_fraction = t.number("dt_critical_fraction", s.dt_critical_fraction, kDtCriticalFractionMin, 1.0,
+                                    "(dt = this x the assembly's critical step)");
+  if (t.has("dt") && t.has("dt_critical_fraction"))
+    t.invalid({"dt_critical_fraction"}, "and dt are both set: give one (the fraction derives dt)");
   s.step.damp_t = t.number("damping_translational", s.step.damp_t, 0.0, 1e6, "1/s");
   s.step.damp_r = t.number("damping_rotational", s.step.damp_r, 0.0, 1e6, "1/s");
   auto& b = s.breakage;
   b.enabled = t.boolean("breakage", b.enabled);
   b.method = t.choice("split", b.method == SplitMethod::voronoi ? "voronoi" : "chords", {"voronoi", "chords"}) == "voronoi"
                  ? SplitMethod::voronoi : SplitMethod::chords;
-  const auto k = t.numbers("subparticles", {double(b.k_min), double(b.k_max)}, 2, 2, 1, 16, "");
+  const auto k = t.numbers("subparticles", {double(b.k_min), double(b.k_max)}, 2, 2, 1, kSplitMaxPieces, "");
   b.k_min = static_cast<int>(k[0]);
   b.k_max = static_cast<int>(k[1]);
   if (b.k_min > b.k_max)
@@ -165,6 +191,7 @@ void read_series(Table t, BiaxialSpec& s) {
   b.strength.mu_b = t.number("mu_b", b.strength.mu_b, 0.0, 100.0, "");
   const double alpha = t.number("strength_scale", 1.0, 1e-3, 1e6, "(Table 2 strengths divided by it)");
   if (alpha != 1.0) apply_strength_scale(s, alpha);
+  read_strength_law(t, b);
   t.finish();
 }
 
@@ -255,7 +282,7 @@ BiaxialSpec Scenario::test_spec(char which, double sigma3, int seed_index) const
     std::snprintf(buf, sizeof buf, "%s_%gMPa_s%d", series_name(which), sigma3, seed_index + 1);
   else std::snprintf(buf, sizeof buf, "%s_%gMPa", series_name(which), sigma3);
   s.name = buf;
-  return s;
+  return with_derived_time_step(std::move(s));  // the dt the test runs, for its plan
 }
 
 Scenario parse_scenario(std::string_view text, const std::string& origin) {

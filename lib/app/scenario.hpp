@@ -31,7 +31,8 @@ struct Scenario {
   std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: final only)
   bool quick = false;                 ///< made by quick_scenario (a smoke test)
 
-  /// The spec of one test: series code, sigma3 and seed index (0-based).
+  /// The spec of one test: series code, sigma3 and seed index (0-based),
+  /// with its dt derived from its assembly when dt_critical_fraction is set.
   BiaxialSpec test_spec(char series, double sigma3_mpa, int seed_index = 0) const;
   /// The series' spec before sigma3 and the seed are set.
   const BiaxialSpec& series_spec(char series) const;

@@ -41,6 +41,16 @@ void spec_fields(A& ar, BiaxialSpec& s, std::uint32_t version) {
      s.compaction.max_steps, s.compaction.friction, s.shear.strain_rate, s.shear.final_strain, s.output_every);
   if (version >= 2)
     ar(s.stiffness_scale, b.strength_scale, b.unbreakable, b.width, bd.servo_integral);
+  if (version >= 3)
+    ar(b.weibull.modulus, b.weibull.reference_diameter, b.weibull.size_exponent, s.dt_critical_fraction);
+}
+
+// The lowest version that holds the spec (kProtocolBlobVersion's comment).
+std::uint32_t blob_version(const BiaxialSpec& s) {
+  const WeibullStrength& w = s.breakage.weibull;
+  const bool v3 = w.modulus != 0.0 || w.reference_diameter != 0.0 || w.size_exponent != -1.0 ||
+                  s.dt_critical_fraction != 0.0;
+  return v3 ? 3 : 2;
 }
 
 template <class A>
@@ -60,7 +70,7 @@ std::string encode_protocol(const ProtocolImage& p) {
   {
     cereal::PortableBinaryOutputArchive ar(os);
     ProtocolImage q = p;
-    std::uint32_t v = kProtocolBlobVersion;
+    std::uint32_t v = blob_version(q.spec);
     ar(v, q.shear);
     spec_fields(ar, q.spec, v);
     state_fields(ar, q.state);

@@ -11,6 +11,8 @@
 #include "geom/split.hpp"
 #include "geom/trig.hpp"
 #include "step/build.hpp"
+#include "step/critical_dt.hpp"
+#include "step/weibull_strength.hpp"
 
 namespace breccia {
 namespace {
@@ -64,10 +66,17 @@ void validate_spec(const BiaxialSpec& s) {
   require(s.shear.final_strain > 0.0 && s.shear.final_strain < 0.6, "shear.final_strain must be in (0, 0.6)");
   const auto& b = s.breakage;
   if (b.enabled) {
-    require(b.k_min >= 1 && b.k_max <= 16 && b.k_min <= b.k_max, "breakage.subparticles must be in [1, 16]");
+    require(b.k_min >= 1 && b.k_max <= kSplitMaxPieces && b.k_min <= b.k_max,
+            "breakage.subparticles must be in [1, " + std::to_string(kSplitMaxPieces) + "]");
     require(b.lambda > 0.0 && std::isfinite(b.lambda), "breakage.lambda must be > 0");
     require(b.width > 0.0 && b.width <= 1.0, "breakage.bond_width must be in (0, 1]");
   }
+  const std::string law = weibull_error(b.weibull);
+  require(law.empty(), "breakage." + law);
+  require(!b.weibull.on() || b.enabled, "breakage.weibull_modulus needs breakage (bonded grains)");
+  require(s.dt_critical_fraction == 0.0 ||
+              (s.dt_critical_fraction >= kDtCriticalFractionMin && s.dt_critical_fraction <= 1.0),
+          "dt_critical_fraction must be 0 (dt as given) or in [0.001, 1]");
   require(s.boundary.servo_alpha > 0.0 && s.boundary.servo_alpha <= 1.0, "boundary.servo_alpha must be in (0, 1]");
   require(s.boundary.max_wall_speed > 0.0, "boundary.max_wall_speed must be > 0 (m/s)");
   require(s.boundary.servo_integral >= 0.0 && std::isfinite(s.boundary.servo_integral),
@@ -116,6 +125,10 @@ World build_assembly(const BiaxialSpec& s) {
     if (!err.empty()) tiles = {p};  // a failed split keeps the grain whole (counted in docs)
     add_base_particle(w, tiles, mat, bs);
   }
+  // The strength law, then the time step: both from the assembly as built.
+  if (s.breakage.enabled && s.breakage.weibull.on())
+    apply_weibull_strengths(w, base_diameters(w), s.breakage.weibull, weibull_stream(s.generation.seed));
+  if (s.dt_critical_fraction > 0.0) w.config.dt = derived_time_step(w, s.dt_critical_fraction);
   if (s.boundary.kind == BoundaryKind::walls) {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const Vec2 v : sites) {
@@ -128,6 +141,11 @@ World build_assembly(const BiaxialSpec& s) {
     for (Wall& q : w.walls) apply_wall_settings(q, s.boundary);
   }
   return w;
+}
+
+BiaxialSpec with_derived_time_step(BiaxialSpec s) {
+  if (s.dt_critical_fraction > 0.0) s.step.dt = build_assembly(s).config.dt;
+  return s;
 }
 
 void apply_wall_settings(Wall& q, const BoundarySpec& b) {

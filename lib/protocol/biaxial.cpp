@@ -48,6 +48,7 @@ const char* stage_name(Stage s) {
 }
 
 BiaxialTest::BiaxialTest(const BiaxialSpec& spec) : spec_(spec), world_(build_assembly(spec)) {
+  spec_.step.dt = world_.config.dt;  // derived from the assembly when dt_critical_fraction is set
   const TimeStepCheck c = check_time_step(world_);
   if (c.unsafe) throw std::invalid_argument(spec.name + ": " + c.message);
   if (c.warn) warning_ = spec.name + ": " + c.message;

@@ -52,6 +52,7 @@ void make_unbreakable(BiaxialSpec& s) {
   auto& k = s.breakage.strength;
   k.sigma_t = k.sigma_c = k.cohesion = 1e30;
   s.breakage.unbreakable = true;
+  s.breakage.weibull = {};
 }
 
 const char* series_name(char code) {

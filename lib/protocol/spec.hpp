@@ -8,6 +8,7 @@
 #include "state/bonds.hpp"
 #include "state/material.hpp"
 #include "step/config.hpp"
+#include "step/weibull_strength.hpp"
 
 namespace breccia {
 
@@ -39,6 +40,10 @@ struct BreakageSpec {
   double strength_scale = 1.0;
   /// The control series B-inf: bonded grains whose bonds never break.
   bool unbreakable = false;
+  /// Strengths with scatter and a size effect (step/weibull_strength.hpp): off
+  /// unless weibull.modulus > 0; applied by build_assembly, drawn from the
+  /// stream weibull_stream(generation.seed).
+  WeibullStrength weibull;
 };
 
 struct BoundarySpec {
@@ -83,6 +88,10 @@ struct BiaxialSpec {
   CompactionSpec compaction;
   ShearSpec shear;
   std::int64_t output_every = 0;  ///< steps between samples (0: every 0.1 % strain)
+  /// > 0: dt is this fraction of the critical step of the built assembly
+  /// (check_time_step: the smallest cell against its stiffest bonds), set
+  /// by build_assembly in place of step.dt (docs/model.md section 4).
+  double dt_critical_fraction = 0.0;
 
   BiaxialSpec();
 };
@@ -98,7 +107,8 @@ BiaxialSpec paper_spec(char series, double sigma3_pa);
 void apply_stiffness_scale(BiaxialSpec& s, double s_k, bool bonds = true);
 /// Divides the bond strengths sigma_t, sigma_c and c by alpha (mu_b kept).
 void apply_strength_scale(BiaxialSpec& s, double alpha);
-/// Makes bonds that never break (the control series B-inf).
+/// Makes bonds that never break (the control series B-inf); their strengths
+/// have no scatter (the strength law is switched off).
 void make_unbreakable(BiaxialSpec& s);
 
 /// Series codes: 'A', 'B', and 'I' for B-inf (bonds that never break).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace breccia {
 
@@ -58,6 +60,18 @@ TimeStepCheck check_time_step(const World& w) {
     r.message = buf;
   }
   return r;
+}
+
+double derived_time_step(const World& w, double fraction) {
+  if (!(fraction > 0.0 && fraction <= 1.0))
+    throw std::invalid_argument("time step fraction " + std::to_string(fraction) + " is not in (0, 1]");
+  const TimeStepCheck c = check_time_step(w);
+  if (!(c.dt_critical > 0.0))
+    throw std::invalid_argument("no critical time step: the world has no movable body held by a spring");
+  const double dt = fraction * c.dt_critical;
+  const std::string err = dt_error(dt);
+  if (!err.empty()) throw std::invalid_argument("derived time step: " + err);
+  return dt;
 }
 
 }  // namespace breccia

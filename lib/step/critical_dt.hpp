@@ -22,4 +22,11 @@ struct TimeStepCheck {
 /// couples them); dt_crit = 2 / omega_max.
 TimeStepCheck check_time_step(const World& w);
 
+/// fraction x check_time_step(w).dt_critical, s: a time step derived from the
+/// limiting body (in a bonded assembly, its smallest cell against its
+/// stiffest bonds; docs/model.md section 4). Throws std::invalid_argument
+/// when the world has nothing to limit it or the step falls outside dt's
+/// range (step/config.hpp).
+double derived_time_step(const World& w, double fraction);
+
 }  // namespace breccia
