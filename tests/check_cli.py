@@ -480,7 +480,78 @@ def do_scenario_options(a):
     check(infos["scenario"]["physics"]["dt_s"] == infos["flags"]["physics"]["dt_s"], "the same dt either way")
 
 
-CHECKS = {"scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+LAW_SCENARIO = """name = "law"
+[campaign]
+series = ["B"]
+sigma3_mpa = [2.0]
+stages = ["compaction"]
+[generation]
+count = 20
+[compaction]
+min_steps = 100
+max_steps = 300
+[series.B]
+subparticles = [16, 16]
+dt_critical_fraction = 0.5
+weibull_modulus = 3.0
+weibull_reference_diameter_m = 0.3
+"""
+
+
+def do_strength_law(a):
+    """The bond strength law: bad keys are named and nothing is written; its factors are
+    in the checkpoint, inspect, export and summary; without it every bond shares one strength."""
+    d = fresh(a.work, "strength_law")
+    for bad, key in (("weibull_modulus = 0.0", "series.B.weibull_modulus = 0"),
+                     ("weibull_modulus = -2.0", "series.B.weibull_modulus = -2"),
+                     ("weibull_reference_diameter_m = 0.0", "series.B.weibull_reference_diameter_m = 0"),
+                     ("weibull_reference_diameter_m = 5000.0", "series.B.weibull_reference_diameter_m = 5000"),
+                     ("size_exponent = -0.5", "series.B.size_exponent = -0.5")):
+        name = bad.split(" =")[0]
+        text = "\n".join(bad if line.startswith(name + " =") else line for line in LAW_SCENARIO.splitlines())
+        if name not in LAW_SCENARIO:
+            text += "\n" + bad
+        scen = os.path.join(d, "bad.toml")
+        with open(scen, "w") as f:
+            f.write(text + "\n")
+        for cmd in ("run", "plan"):
+            out = os.path.join(d, "bad_" + cmd)
+            r = run([a.breccia, cmd, scen, "--out", out])
+            check(r.returncode != 0 and key in r.stderr and not os.path.exists(out),
+                  f"{cmd} with {bad}: an error naming {key}, nothing written")
+    infos, factors = {}, {}
+    for name, text in (("law", LAW_SCENARIO),
+                       ("off", "\n".join(l for l in LAW_SCENARIO.splitlines() if not l.startswith("weibull_")))):
+        scen = os.path.join(d, name + ".toml")
+        with open(scen, "w") as f:
+            f.write(text + "\n")
+        out = os.path.join(d, name)
+        r = run([a.breccia, "run", scen, "--out", out])
+        if not check(r.returncode == 0, f"{name}: run exits 0"):
+            return
+        final = os.path.join(out, "B_2MPa", "final.brc")
+        r = run([a.breccia, "inspect", "--json", final])
+        infos[name] = json.loads(r.stdout)
+        summary = check_json_file(os.path.join(out, "B_2MPa", "summary.json"))
+        check(summary["calibration"]["dt_critical_fraction"] == 0.5, f"{name}: the summary states the derived dt")
+        check(("strength_law" in summary) == (name == "law"), f"{name}: the summary states the law when on")
+        csvdir = os.path.join(d, name + "_csv")
+        r = run([a.breccia, "export", final, "--csv", csvdir])
+        rows = check_csv_file(os.path.join(csvdir, "bonds.csv"))
+        factors[name] = [float(x["strength_factor"]) for x in rows]
+        check(all(abs(float(x["sigma_t_pa"]) - float(x["strength_factor"]) * 35e6) <= 1e-6 * 35e6 for x in rows),
+              f"{name}: each bond's sigma_t is its factor x the series' (35 MPa)")
+    law, off = infos["law"]["bond_strengths"], infos["off"]["bond_strengths"]
+    check(law["per_bond"] and law["entries"] == infos["law"]["counts"]["bonds"] + 1,
+          f"law: one strength entry per bond after the series' ({law})")
+    check(0 < law["factor"]["min"] < law["factor"]["median"] < law["factor"]["max"],
+          f"law: the factors scatter ({law['factor']})")
+    check(len(set(factors["law"])) == len(factors["law"]) > 100, "law: every bond's factor its own in bonds.csv")
+    check(not off["per_bond"] and off["entries"] == 1 and set(factors["off"]) == {1.0},
+          "off: every bond shares the series' strength, factor 1")
+
+
+CHECKS = {"strength_law": do_strength_law, "scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():
