@@ -29,7 +29,7 @@ using Parts = std::vector<Poly>;
 using Splitter = Parts (*)(std::span<const Vec2>, int, Rng&);
 
 int root(std::vector<int>& p, int x) {
-  while (p[static_cast<std::size_t>(x)] != x) x = p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[static_cast<std::size_t>(x)])];
+  while (p[static_cast<std::size_t>(x)] != x) x = p[static_cast<std::size_t>(x)];
   return x;
 }
 
@@ -97,7 +97,8 @@ TEST_CASE("8, 16 and 32-cell grains: convex cells tiling the grain, bonded on ev
           // The bonds hold the grain together: one piece.
           std::vector<int> p(parts.size());
           std::iota(p.begin(), p.end(), 0);
-          for (std::size_t b = 0; b < w.bonds.size(); ++b) p[static_cast<std::size_t>(root(p, w.bonds.i[b]))] = root(p, w.bonds.j[b]);
+          for (std::size_t b = 0; b < w.bonds.size(); ++b)
+            p[static_cast<std::size_t>(root(p, w.bonds.i[b]))] = root(p, w.bonds.j[b]);
           int pieces = 0;
           for (std::size_t i = 0; i < parts.size(); ++i) pieces += root(p, static_cast<int>(i)) == static_cast<int>(i);
           CHECK(pieces == 1);

@@ -198,17 +198,20 @@ TEST_CASE("the bond strength law, many cells and the derived time step: keys rea
             .find("series.B.weibull_reference_diameter_m = 5000 is out of range") != std::string::npos);
   CHECK(error_of("[series.B]\nweibull_modulus = 5.0\n" + d0 + "size_exponent = -1.0\n")
             .find("series.B.size_exponent = -1 is out of range [0, 10]") != std::string::npos);
-  CHECK(error_of("[series.B]\nweibull_modulus = 5.0\n").find("series.B.weibull_modulus needs weibull_reference_diameter_m") !=
-        std::string::npos);
-  CHECK(error_of("[series.B]\n" + d0).find("series.B.weibull_reference_diameter_m needs weibull_modulus") !=
-        std::string::npos);
-  CHECK(error_of("[series.A]\nweibull_modulus = 5.0\n" + d0).find("series.A.weibull_modulus needs breakage = true") !=
-        std::string::npos);
-  CHECK(error_of("[series.B]\nsubparticles = [2, 65]\n").find("series.B.subparticles has an element out of range [1, 64]") !=
-        std::string::npos);
+  auto names = [&](const std::string& text, const char* what) {
+    return error_of(text).find(what) != std::string::npos;
+  };
+  CHECK(names("[series.B]\nweibull_modulus = 5.0\n", "series.B.weibull_modulus needs weibull_reference_diameter_m"));
+  CHECK(names("[series.B]\n" + d0, "series.B.weibull_reference_diameter_m needs weibull_modulus"));
+  CHECK(names("[series.A]\nweibull_modulus = 5.0\n" + d0, "series.A.weibull_modulus needs breakage = true"));
+  CHECK(names("[series.B]\nsubparticles = [2, 65]\n", "series.B.subparticles has an element out of range [1, 64]"));
   CHECK(error_of("[series.B]\nsubparticles = [64, 64]\n") == "accepted");
-  CHECK(error_of("[series.B]\ndt_critical_fraction = 0.0\n").find("series.B.dt_critical_fraction = 0 is out of range") !=
-        std::string::npos);
+  CHECK(names("[series.B]\ndt_critical_fraction = 0.0\n", "series.B.dt_critical_fraction = 0 is out of range"));
   CHECK(error_of("[series.B]\ndt = 1e-4\ndt_critical_fraction = 0.5\n")
             .find("series.B.dt_critical_fraction and dt are both set") != std::string::npos);
+  // B-inf inherits B's fraction unless it sets its own dt.
+  const Scenario f = parse_scenario("[series.B]\ndt_critical_fraction = 0.5\n[series.B-inf]\ndt = 1e-5\n", "t.toml");
+  CHECK(f.series_b.dt_critical_fraction == 0.5);
+  CHECK(f.series_binf.dt_critical_fraction == 0.0);
+  CHECK(f.series_binf.step.dt == 1e-5);
 }

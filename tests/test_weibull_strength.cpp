@@ -68,7 +68,8 @@ BiaxialSpec law_spec(double m, int count, double d, double d_max = 0.0) {
 std::vector<double> normalised_factors(const World& w, const WeibullStrength& law) {
   const std::vector<double> f = strength_factors(w), d = base_diameters(w);
   std::vector<double> out(f.size());
-  for (std::size_t b = 0; b < f.size(); ++b) out[b] = f[b] / weibull_median(law, d[static_cast<std::size_t>(w.bonds.base[b])]);
+  for (std::size_t b = 0; b < f.size(); ++b)
+    out[b] = f[b] / weibull_median(law, d[static_cast<std::size_t>(w.bonds.base[b])]);
   return out;
 }
 
@@ -112,7 +113,8 @@ TEST_CASE("the factors follow the Weibull CDF: Kolmogorov-Smirnov at the 1 % lev
   }
   const std::vector<double> g = normalised_factors(w, s.breakage.weibull);
   const double d = ks_statistic(g, 4.0);
-  MESSAGE("assembly of " << w.bonds.size() << " bonds, m = 4: D = " << d << ", critical " << ks_critical_1pct(g.size()));
+  MESSAGE("assembly of " << w.bonds.size() << " bonds, m = 4: D = " << d << ", critical "
+                          << ks_critical_1pct(g.size()));
   CHECK(d < ks_critical_1pct(g.size()));
 }
 
@@ -170,7 +172,8 @@ std::string run_hash(BiaxialSpec s, int threads, SimdLevel simd, int steps, std:
 
 bool same_strengths(const World& a, const World& b) {
   if (a.bond_strengths.size() != b.bond_strengths.size() || a.bonds.strength != b.bonds.strength) return false;
-  return std::memcmp(a.bond_strengths.data(), b.bond_strengths.data(), a.bond_strengths.size() * sizeof(BondStrength)) == 0;
+  return std::memcmp(a.bond_strengths.data(), b.bond_strengths.data(),
+                     a.bond_strengths.size() * sizeof(BondStrength)) == 0;
 }
 
 }  // namespace

@@ -56,7 +56,8 @@ std::string hash_of(const std::string& bytes) {
 // The readable copy of a spec: every parameter, SI units as in the struct.
 nlohmann::ordered_json readable(const BiaxialSpec& s) {
   const auto& b = s.breakage;
-  nlohmann::ordered_json j = {{"material", {{"density_kg_m3", s.material.density}, {"kn_n_m", s.material.kn}, {"ks_n_m", s.material.ks},
+  nlohmann::ordered_json j = {
+          {"material", {{"density_kg_m3", s.material.density}, {"kn_n_m", s.material.kn}, {"ks_n_m", s.material.ks},
                         {"mu", s.material.mu}, {"contact_stiffness_scale", s.stiffness_scale}}},
           {"step", {{"dt_s", s.step.dt}, {"damping_translational_per_s", s.step.damp_t},
                     {"damping_rotational_per_s", s.step.damp_r}, {"gravity_m_s2", {s.step.gravity.x, s.step.gravity.y}},

@@ -170,6 +170,7 @@ void read_series(Table t, BiaxialSpec& s) {
                                     "(dt = this x the assembly's critical step)");
   if (t.has("dt") && t.has("dt_critical_fraction"))
     t.invalid({"dt_critical_fraction"}, "and dt are both set: give one (the fraction derives dt)");
+  if (t.has("dt")) s.dt_critical_fraction = 0.0;  // a series' own dt replaces a fraction it inherits
   s.step.damp_t = t.number("damping_translational", s.step.damp_t, 0.0, 1e6, "1/s");
   s.step.damp_r = t.number("damping_rotational", s.step.damp_r, 0.0, 1e6, "1/s");
   auto& b = s.breakage;
