@@ -84,7 +84,10 @@ void apply_weibull_strengths(World& w, std::span<const double> base_diameter, co
                                                                  kWeibullDiameterMin, kWeibullDiameterMax, " m") +
                                   " (bond " + std::to_string(b) + ", base " + std::to_string(base) + ")");
     const double f = weibull_factor(stream, b, law.modulus, weibull_median(law, db));
-    BondStrength s = w.bond_strengths.at(static_cast<std::size_t>(d.strength[b]));
+    const auto entry = static_cast<std::size_t>(d.strength[b]);
+    if (entry >= w.bond_strengths.size())
+      throw std::invalid_argument("strength law: bond " + std::to_string(b) + "'s strength id is out of range");
+    BondStrength s = w.bond_strengths[entry];
     s.sigma_t *= f;
     s.sigma_c *= f;
     s.cohesion *= f;
