@@ -11,6 +11,7 @@
 
 #include "format/file_io.hpp"
 
+#include "app/path_name.hpp"
 #include "app/scenario.hpp"
 
 using namespace breccia;
@@ -214,4 +215,37 @@ TEST_CASE("the bond strength law, many cells and the derived time step: keys rea
   CHECK(f.series_b.dt_critical_fraction == 0.5);
   CHECK(f.series_binf.dt_critical_fraction == 0.0);
   CHECK(f.series_binf.step.dt == 1e-5);
+}
+
+TEST_CASE("a scenario's name is one path component: the refusal names the file, the key and the value") {
+  CHECK(error_of("name = \"..\"\n") ==
+        "t.toml:1:8: name = \"..\" cannot name a folder or file: it holds \"..\" (a name is one path component: "
+        "not empty, no '/' or '\\', no \"..\", no control characters)");
+  CHECK(error_of("name = \"../../escaped\"\n").find("name = \"../../escaped\" cannot name a folder or file: it holds "
+                                                     "a path separator '/'") != std::string::npos);
+  CHECK(error_of("name = \"\"\n").find("t.toml:1:8: name = \"\" cannot name a folder or file: it is empty") == 0);
+  CHECK(error_of("name = \"a\\\\b\"\n").find("path separator '\\'") != std::string::npos);
+  CHECK(error_of("name = \"x\\u0001y\"\n").find("name = \"x\\u0001y\" cannot name a folder or file: it holds a "
+                                                 "control character (byte 0x01)") != std::string::npos);
+  CHECK(error_of("name = \"" + std::string(kMaxPathNameBytes + 1, 'n') + "\"\n").find("bytes long") !=
+        std::string::npos);
+  CHECK(parse_scenario("name = \"small-2.0 é\"\n", "t.toml").name == "small-2.0 é");
+  CHECK(path_name_fault(".") != "");
+  CHECK(path_name_fault("a..b") != "");
+  CHECK(path_name_fault(".hidden") == "");
+}
+
+TEST_CASE("tests that would share a name (and a folder) are refused: a series or a pressure twice, or two alike") {
+  CHECK(error_of("[campaign]\nsigma3_mpa = [1.0, 1.0]\n") ==
+        "t.toml:2:14: campaign.sigma3_mpa = [1, 1]: 1 is given twice (each confining pressure once)");
+  CHECK(error_of("[campaign]\nsigma3_mpa = [2.0, 1.0, 1.0000000001]\n") ==
+        "t.toml:2:14: campaign.sigma3_mpa = [2, 1, 1.0000000001]: 1 and 1.0000000001 make one test name "
+        "(\"1MPa\"): give pressures that differ within 6 significant digits");
+  CHECK(error_of("[campaign]\nseries = [\"A\", \"B\", \"A\"]\n") ==
+        "t.toml:2:10: campaign.series = [\"A\", \"B\", \"A\"]: \"A\" is given twice (each series once)");
+  // Pressures apart in their sixth digit have names apart.
+  const Scenario s = parse_scenario("[campaign]\nsigma3_mpa = [1.0, 1.00001, 0.5]\n", "t.toml");
+  CHECK(s.test_spec('A', 1.00001).name == "A_1.00001MPa");
+  CHECK(sigma3_clash({1.0, 1.00001, 0.5}) == "");
+  CHECK(repeated_series({'A', 'B', 'I'}) == "");
 }

@@ -20,6 +20,11 @@ Scenario campaign_scenario(const CampaignChoice& c) {
   if (c.seeds > 0) sc.seeds = c.seeds;
   if (c.first_seed > 0) sc.first_seed = c.first_seed - 1;
   if (!c.sigma3.empty()) sc.sigma3_mpa = c.sigma3;
+  // Two tests of one name would share a folder (app/scenario.hpp).
+  if (const std::string why = repeated_series(sc.series); !why.empty() && !c.series.empty())
+    throw CLI::ValidationError("--series", why);
+  if (const std::string why = sigma3_clash(sc.sigma3_mpa); !why.empty() && !c.sigma3.empty())
+    throw CLI::ValidationError("--sigma3", why);
   // A flag given wins over the scenario's simulation.simd; none keeps it.
   if (!c.simd.empty()) {
     const SimdLevel simd = c.simd == "scalar" ? SimdLevel::scalar : c.simd == "avx2" ? SimdLevel::avx2

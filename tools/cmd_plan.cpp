@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "app/path_name.hpp"
 #include "app/plan.hpp"
 #include "app/scenario.hpp"
 
@@ -41,7 +42,7 @@ void add_plan(CLI::App& app, int& exit_code) {
     Scenario sc = campaign_scenario({o->scenario, o->literal, o->quick, o->series, o->seeds, o->first_seed,
                                      o->sigma3, o->simd});
     if (o->checkpoint_every >= 0) sc.checkpoint_every = o->checkpoint_every;
-    if (o->out.empty()) o->out = "results/" + sc.name;
+    if (o->out.empty()) o->out = path_in("results", sc.name, "the scenario's name");
     const Plan plan = make_plan(sc);
     write_plan(plan, o->out, o->force);
     std::printf("plan: %zu tests of %s (scenario hash %s) in %s\n", plan.tests.size(), sc.name.c_str(),

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "format/file_io.hpp"
+#include "app/path_name.hpp"
 #include "app/table3.hpp"
 #include "app/test_unit.hpp"
 
@@ -98,7 +99,7 @@ MergeReport merge_campaign(const std::string& dir) {
   }
   std::string foreign;
   for (const auto& t : rep.plan.tests) {
-    const std::string tdir = dir + "/" + t.name;
+    const std::string tdir = path_in(dir, t.name, "test name");
     const UnitStatus st = unit_status(t, tdir);
     if (st.state == UnitState::foreign) {
       foreign += "\n  " + t.name + ": " + st.reason;

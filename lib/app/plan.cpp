@@ -2,11 +2,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "app/path_name.hpp"
 #include "format/checkpoint.hpp"
 #include "format/file_io.hpp"
 #include "format/protocol_blob.hpp"
@@ -136,12 +138,22 @@ Plan make_plan(const Scenario& sc) {
   p.scenario_hash = scenario_hash(sc);
   p.layout_hash = build_layout_hash();
   p.version = build_version();
+  // Each test runs into a folder of its name: names must be folder names,
+  // and no two alike (the scenario reader and the CLI say which key clashed).
+  if (const std::string why = repeated_series(sc.series); !why.empty())
+    throw std::invalid_argument("the campaign's series: " + why);
+  if (const std::string why = sigma3_clash(sc.sigma3_mpa); !why.empty())
+    throw std::invalid_argument("the campaign's sigma3_mpa: " + why);
+  std::set<std::string> names;
   for (const char se : sc.series)
     for (const double s3 : sc.sigma3_mpa)
       for (int k = 0; k < sc.seeds; ++k) {
         PlannedTest t;
         const BiaxialSpec spec = sc.test_spec(se, s3, sc.first_seed + k);
         t.name = spec.name;
+        if (!names.insert(t.name).second) throw std::invalid_argument("two tests of the campaign are named " + t.name);
+        if (const std::string fault = path_name_fault(t.name); !fault.empty())
+          throw std::invalid_argument(path_name_error("test name", t.name, fault));
         t.series = se;
         t.sigma3_mpa = s3;
         t.seed_index = sc.first_seed + k;
@@ -221,6 +233,10 @@ PlannedTest read_test_spec(const std::string& path) {
   }
   if (t.spec.name != t.name)
     throw std::runtime_error(path + ": name \"" + t.name + "\" differs from the spec's \"" + t.spec.name + "\"");
+  // The name becomes the test's folder: one that would leave the plan's
+  // folder is refused before anything is written.
+  if (const std::string fault = path_name_fault(t.name); !fault.empty())
+    throw std::runtime_error(path + ": " + path_name_error("name", t.name, fault));
   return t;
 }
 
@@ -238,11 +254,19 @@ void write_plan(const Plan& plan, const std::string& dir, bool force) {
                                                                           plan.layout_hash + ")") +
                                ": choose another --out, or add --force to replace it");
   }
+  // Every name checked before the first file is written.
+  std::vector<std::string> rels;
+  std::set<std::string> names;
+  for (const auto& t : plan.tests) {
+    rels.push_back(path_in("specs", t.name, "test name") + ".json");
+    if (!names.insert(t.name).second) throw std::invalid_argument("the plan has two tests named " + t.name);
+  }
   fs::create_directories(dir + "/specs");
   nlohmann::ordered_json tests = nlohmann::ordered_json::array();
   std::string list;
-  for (const auto& t : plan.tests) {
-    const std::string rel = "specs/" + t.name + ".json";
+  for (std::size_t k = 0; k < plan.tests.size(); ++k) {
+    const PlannedTest& t = plan.tests[k];
+    const std::string& rel = rels[k];
     write_text_atomic(dir + "/" + rel, test_spec_json(t));
     tests.push_back({{"name", t.name}, {"spec", rel}, {"dir", t.name}, {"spec_hash", t.spec_hash}});
     list += rel + "\n";

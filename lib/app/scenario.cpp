@@ -1,5 +1,6 @@
 #include "app/scenario.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -7,6 +8,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "app/path_name.hpp"
 #include "format/file_io.hpp"
 #include "geom/split.hpp"
 #include "protocol/assembly.hpp"
@@ -71,6 +73,14 @@ class Table {
     if (!n) return def;
     if (!n->is_string()) fail(key, "must be a string", *n);
     return *n->value<std::string>();
+  }
+  /// A string that becomes a folder's or file's name (app/path_name.hpp).
+  std::string path_name(const char* key, const std::string& def) {
+    const std::string v = string(key, def);
+    const std::string fault = path_name_fault(v);
+    if (fault.empty()) return v;
+    const toml::node* n = t_ ? t_->get(key) : nullptr;
+    throw ScenarioError((n ? where(*n) : origin_) + ": " + path_name_error(qualified(key), v, fault));
   }
   std::vector<double> numbers(const char* key, const std::vector<double>& def, std::size_t min_len,
                               std::size_t max_len, double lo, double hi, const char* unit) {
@@ -278,13 +288,83 @@ BiaxialSpec Scenario::test_spec(char which, double sigma3, int seed_index) const
   BiaxialSpec s = series_spec(which);
   s.compaction.sigma3 = sigma3 * 1e6;
   s.generation.seed += static_cast<std::uint64_t>(seed_index);
-  char buf[96];
-  if (seeds > 1 || first_seed > 0)
-    std::snprintf(buf, sizeof buf, "%s_%gMPa_s%d", series_name(which), sigma3, seed_index + 1);
-  else std::snprintf(buf, sizeof buf, "%s_%gMPa", series_name(which), sigma3);
-  s.name = buf;
+  s.name = test_name(which, sigma3, seed_index, seeds > 1 || first_seed > 0);
   return with_derived_time_step(std::move(s));  // the dt the test runs, for its plan
 }
+
+std::string sigma3_label(double sigma3_mpa) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%gMPa", sigma3_mpa);
+  return buf;
+}
+
+std::string test_name(char series, double sigma3_mpa, int seed_index, bool numbered) {
+  std::string n = std::string(series_name(series)) + "_" + sigma3_label(sigma3_mpa);
+  return numbered ? n + "_s" + std::to_string(seed_index + 1) : n;
+}
+
+namespace {
+// The shortest text that reads back as v: 1 and 1.0000000001 stay apart.
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+}  // namespace
+
+std::string repeated_series(const std::vector<char>& series) {
+  for (std::size_t i = 0; i < series.size(); ++i)
+    for (std::size_t j = i + 1; j < series.size(); ++j)
+      if (series[i] == series[j])
+        return std::string("\"") + series_name(series[i]) + "\" is given twice (each series once)";
+  return {};
+}
+
+std::string sigma3_clash(const std::vector<double>& sigma3_mpa) {
+  for (std::size_t i = 0; i < sigma3_mpa.size(); ++i)
+    for (std::size_t j = i + 1; j < sigma3_mpa.size(); ++j) {
+      const double a = sigma3_mpa[i], b = sigma3_mpa[j];
+      if (a == b) return shortest(a) + " is given twice (each confining pressure once)";
+      if (sigma3_label(a) == sigma3_label(b))
+        return shortest(a) + " and " + shortest(b) + " make one test name (\"" + sigma3_label(a) +
+               "\"): give pressures that differ within 6 significant digits";
+    }
+  return {};
+}
+
+namespace {
+
+// [campaign]: which tests, and how each runs.
+void read_campaign(Table camp, Scenario& sc) {
+  std::vector<std::string> ser;
+  for (char c : sc.series) ser.emplace_back(series_name(c));
+  ser = camp.strings("series", ser, {"A", "B", "B-inf"});
+  sc.series.clear();
+  for (const auto& x : ser) sc.series.push_back(series_code(x));
+  // Each test has a folder of its own name: two of one name would share it.
+  if (const std::string why = repeated_series(sc.series); !why.empty()) {
+    std::string list;
+    for (const auto& x : ser) list += (list.empty() ? "\"" : ", \"") + x + "\"";
+    camp.invalid({"series"}, "= [" + list + "]: " + why);
+  }
+  sc.seeds = static_cast<int>(camp.integer("seeds", 1, 1, 1000));
+  sc.sigma3_mpa = camp.numbers("sigma3_mpa", sc.sigma3_mpa, 1, 64, 1e-6, 1e4, "MPa");
+  if (const std::string why = sigma3_clash(sc.sigma3_mpa); !why.empty()) {
+    std::string list;
+    for (const double v : sc.sigma3_mpa) list += (list.empty() ? "" : ", ") + shortest(v);
+    camp.invalid({"sigma3_mpa"}, "= [" + list + "]: " + why);
+  }
+  // A test compacts, then may shear: the two sequences there are.
+  const auto st = camp.strings("stages", {"compaction", "shear"}, {"compaction", "shear"});
+  const bool compaction_only = st == std::vector<std::string>{"compaction"};
+  if (!compaction_only && st != std::vector<std::string>{"compaction", "shear"})
+    camp.invalid({"stages"}, "must be [\"compaction\"] or [\"compaction\", \"shear\"]");
+  sc.shear = !compaction_only;
+  sc.checkpoint_every = camp.integer("checkpoint_every", 0, 0, INT64_MAX / 2);
+  camp.finish();
+}
+
+}  // namespace
 
 Scenario parse_scenario(std::string_view text, const std::string& origin) {
   toml::table root;
@@ -297,23 +377,8 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   }
   Scenario sc;
   Table r(&root, "", origin);
-  sc.name = r.string("name", sc.name);
-  Table camp = r.sub("campaign");
-  std::vector<std::string> ser;
-  for (char c : sc.series) ser.emplace_back(series_name(c));
-  ser = camp.strings("series", ser, {"A", "B", "B-inf"});
-  sc.series.clear();
-  for (const auto& x : ser) sc.series.push_back(series_code(x));
-  sc.seeds = static_cast<int>(camp.integer("seeds", 1, 1, 1000));
-  sc.sigma3_mpa = camp.numbers("sigma3_mpa", sc.sigma3_mpa, 1, 64, 1e-6, 1e4, "MPa");
-  // A test compacts, then may shear: the two sequences there are.
-  const auto st = camp.strings("stages", {"compaction", "shear"}, {"compaction", "shear"});
-  const bool compaction_only = st == std::vector<std::string>{"compaction"};
-  if (!compaction_only && st != std::vector<std::string>{"compaction", "shear"})
-    camp.invalid({"stages"}, "must be [\"compaction\"] or [\"compaction\", \"shear\"]");
-  sc.shear = !compaction_only;
-  sc.checkpoint_every = camp.integer("checkpoint_every", 0, 0, INT64_MAX / 2);
-  camp.finish();
+  sc.name = r.path_name("name", sc.name);
+  read_campaign(r.sub("campaign"), sc);
   BiaxialSpec base;
   read_common(r, base, sc.scale_bonds);
   sc.series_a = base;

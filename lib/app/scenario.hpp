@@ -48,6 +48,19 @@ Scenario paper_literal_scenario();
 /// at most 60 grains, 4x the strain rate, 5 % strain, bond strengths x 0.05.
 Scenario quick_scenario(const Scenario& full);
 
+/// "1MPa", "0.5MPa": a confining pressure as a test's name spells it (%g).
+std::string sigma3_label(double sigma3_mpa);
+/// A test's name: "B_1MPa", or "B_1MPa_s2" when its samples are numbered
+/// (seed_index 0-based). It names the test's folder.
+std::string test_name(char series, double sigma3_mpa, int seed_index, bool numbered);
+/// Test names must not collide (each is a folder). Why this list would make
+/// two tests of one name, or "": a series given twice.
+std::string repeated_series(const std::vector<char>& series);
+/// The same for confining pressures: one given twice, or two that
+/// sigma3_label cannot tell apart (equal in 6 significant digits), which are
+/// refused rather than named with more digits, since a name is meant to be read.
+std::string sigma3_clash(const std::vector<double>& sigma3_mpa);
+
 /// Largest scenario file read, bytes (the paper's is 3 KB): a scenario is
 /// read whole, so a larger file, or one that is not a regular file (a
 /// directory, a device such as /dev/zero, a fifo), is refused unread.
