@@ -8,6 +8,7 @@
 
 #include "format/file_io.hpp"
 #include "format/safe_write.hpp"
+#include "app/test_lock.hpp"
 #include "app/test_tracker.hpp"
 
 namespace fs = std::filesystem;
@@ -18,6 +19,9 @@ TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int th
                             const std::function<void(Stage, double)>& on_progress, const std::string& record_path,
                             std::int64_t record_checkpoint_every, const TestControl& control) {
   fs::create_directories(dir);
+  // Before anything in the folder is read or changed: a second run of the
+  // test while one runs is refused (AlreadyRunning) and touches nothing.
+  const TestFolderLock lock(dir);
   const std::string spec = test_spec_json(t);
   // A run of this same spec that stopped (killed, or stopped by a signal)
   // and left a checkpoint with its tracker goes on from there: the bits are

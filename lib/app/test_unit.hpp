@@ -11,7 +11,9 @@
 
 namespace breccia {
 
-/// Runs `t` into `dir`: removes a stale summary.json and error.txt, writes
+/// Runs `t` into `dir`: takes the folder's lock (app/test_lock.hpp; throws
+/// AlreadyRunning, having changed nothing, while another process runs a test
+/// there), removes a stale summary.json and error.txt, writes
 /// spec.json (the test's spec file) first, runs it (run_test) and returns its
 /// result. A stopped or killed run of the same spec that left checkpoint.brc
 /// and its tracker goes on from there (the same bits), unless it had finished
