@@ -36,11 +36,20 @@ CLI::Validator non_negative_integer() {
       "INTEGER >= 0");
 }
 
-void require_parent_folder(const std::string& path, const std::string& option) {
+void require_parent_folder(const std::string& path, const std::string& option, const std::string& created) {
+  namespace fs = std::filesystem;
   if (path.empty()) return;
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;
-  if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+  // The folder the command makes before it writes `path` is as good as one
+  // that exists (e.g. --record OUT/run.brr with --out OUT).
+  auto same = [](const fs::path& a, const fs::path& b) {
+    std::error_code e1, e2;
+    const fs::path ca = fs::weakly_canonical(a, e1), cb = fs::weakly_canonical(b, e2);
+    return !e1 && !e2 && (ca / "").lexically_normal() == (cb / "").lexically_normal();
+  };
+  if (!created.empty() && same(parent.empty() ? fs::path(".") : parent, created)) return;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
     throw CLI::ValidationError(option, "cannot write " + path + ": the folder " + parent.string() +
                                            " does not exist (create it first)");
 }

@@ -2,19 +2,25 @@
 // from a checkpoint. Loads it (the file is fully validated first). A campaign
 // test's checkpoint (checkpoint.json beside it) continues the test in its own
 // folder: its curves.csv, breaks.csv, and at its end summary.json, final.brc.
-// Any other biaxial test's checkpoint resumes its protocol (stage,
-// controllers) exactly, any other state runs plain steps; those write
-// DIR/final.brc. A finished test is refused, saying why. Prints state_hash=<16 hex>.
+// Any other checkpoint in a test's folder (peak.brc, a checkpoint.brc whose
+// tracker is gone) is refused: it cannot continue the test, and must not
+// write beside the test's files. Any other biaxial test's checkpoint resumes
+// its protocol (stage, controllers) exactly, any other state runs plain
+// steps; those write OUT/final.brc, beside the checkpoint unless --out says
+// otherwise, and never over an existing file without --force. A finished
+// test is refused, saying why. Prints state_hash=<16 hex>.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "app/campaign.hpp"
 #include "format/checkpoint.hpp"
 #include "app/interrupt.hpp"
+#include "app/test_lock.hpp"
 #include "format/protocol_blob.hpp"
 #include "format/state_hash.hpp"
 #include "app/test_tracker.hpp"
@@ -24,7 +30,7 @@ namespace {
 
 struct ResumeOptions {
   std::string checkpoint;
-  std::string out = ".";
+  std::string out;  ///< "": the checkpoint's folder
   std::int64_t steps = 0;
   std::int64_t checkpoint_every = 0;  ///< 0: only final.brc
   int threads = 0;                    ///< 0: as saved (not physics: the bits do not depend on it)
@@ -32,9 +38,25 @@ struct ResumeOptions {
   std::int64_t dump_every = 0;  ///< campaign tests: VTK dumps as `run --dump-every`
   bool steps_given = false;
   bool out_given = false;
+  bool force = false;  ///< write over an existing OUT/final.brc, OUT/checkpoint.brc
 };
 
 namespace fs = std::filesystem;
+
+/// The folder a file lies in ("." for a bare file name).
+std::string folder_of(const std::string& path) {
+  const fs::path p = fs::path(path).parent_path();
+  return p.empty() ? "." : p.string();
+}
+
+/// A campaign test's folder: run --test writes spec.json first, a test its
+/// curves.csv from its first step, summary.json at its end.
+bool is_test_folder(const std::string& dir) {
+  std::error_code ec;
+  for (const char* f : {"spec.json", "curves.csv", "summary.json"})
+    if (fs::exists(dir + "/" + f, ec)) return true;
+  return false;
+}
 
 /// A campaign test from its checkpoint and tracker, in its folder, to its end
 /// or --steps more; stopped again (a signal, --steps), it says how to go on.
@@ -44,13 +66,15 @@ int resume_campaign_test(const ResumeOptions& o, const LoadedCheckpoint& c, cons
                                 "its own folder (its curves.csv, breaks.csv and summary.json are there)");
   if (!o.until_stage.empty())
     throw std::invalid_argument("--until-stage: not for a campaign test's checkpoint (use --steps N)");
-  const std::string dir = fs::path(o.checkpoint).parent_path().string();
+  const std::string dir = folder_of(o.checkpoint);
+  // One process at a time in the folder (a second resume, or a run --test).
+  const TestFolderLock lock(dir);
   TestControl ctl;
   ctl.resume_from = o.checkpoint;
   if (o.steps_given) ctl.stop_at_step = c.world.step + o.steps;
   ctl.dump_every = o.dump_every;
   install_stop_handlers();
-  const TestResult r = run_test(p.spec, p.shear, dir.empty() ? "." : dir,
+  const TestResult r = run_test(p.spec, p.shear, dir,
                                 o.threads > 0 ? o.threads : c.world.config.threads, o.checkpoint_every, {}, {},
                                 kRecordCheckpointEvery, ctl);
   if (!r.paused_at.empty()) {
@@ -77,8 +101,7 @@ void refuse_finished(const ResumeOptions& o, const LoadedCheckpoint& c, const Pr
   const bool done = p.state.stage == Stage::done || (p.state.stage == Stage::shear && !p.shear);
   const fs::path summary = fs::path(o.checkpoint).parent_path() / "summary.json";
   std::error_code ec;
-  const bool tracked = fs::exists(tracker_path(o.checkpoint), ec);
-  if (!done && !(tracked && fs::exists(summary, ec))) return;
+  if (!done && !fs::exists(summary, ec)) return;
   char b[512];
   std::snprintf(b, sizeof b,
                 "%s: the test %s is finished (%s at step %lld): there is nothing to resume, and %s cannot extend it "
@@ -91,6 +114,31 @@ void refuse_finished(const ResumeOptions& o, const LoadedCheckpoint& c, const Pr
   throw std::invalid_argument(b);
 }
 
+/// A checkpoint in a test's folder without its tracker cannot continue the
+/// test (its summary would lack what was tracked up to it), and run on as a
+/// plain state it would write beside the test's files: refused, saying
+/// where the test goes on from.
+void refuse_untracked(const ResumeOptions& o, const ProtocolImage& p) {
+  const std::string dir = folder_of(o.checkpoint);
+  if (!is_test_folder(dir)) return;
+  const std::string ck = dir + "/checkpoint.brc";
+  std::error_code ec;
+  // The spec of a planned test lies in the plan's specs/ (app/plan.hpp).
+  const fs::path spec = fs::path(dir).parent_path() / "specs" / (p.spec.name + ".json");
+  const std::string again = "run the test again: breccia run --test " +
+                            (fs::exists(spec, ec) ? spec.string() : std::string("SPEC"));
+  const bool resumable = fs::exists(ck, ec) && fs::exists(tracker_path(ck), ec);
+  std::string why = o.checkpoint + ": ";
+  if (fs::path(o.checkpoint).filename() != "checkpoint.brc")
+    why += "not the point the test " + p.spec.name + " in " + dir + " goes on from (that is its checkpoint.brc, " +
+           "with checkpoint.json beside it; peak.brc is the state at the peak, for the figures): " +
+           (resumable ? "to go on with the test, breccia resume " + ck : again);
+  else
+    why += "its tracker " + tracker_path(o.checkpoint) + " is missing, so the test " + p.spec.name +
+           " cannot go on in " + dir + ": " + again;
+  throw std::invalid_argument(why + " (to run the state on by itself, copy it out of the test's folder)");
+}
+
 Stage parse_stage(const std::string& s) {
   if (s == "compaction") return Stage::compaction;
   if (s == "shear") return Stage::shear;
@@ -99,7 +147,7 @@ Stage parse_stage(const std::string& s) {
 
 /// A biaxial test: its own step (boundary control, stage changes) until the
 /// stage or step count is reached; the blob is re-encoded as it goes.
-void advance_test(World& w, std::string& protocol_blob, const ResumeOptions& o) {
+void advance_test(World& w, std::string& protocol_blob, const ResumeOptions& o, const std::string& out) {
   const ProtocolImage p = decode_protocol(protocol_blob);
   BiaxialTest t(p.spec, std::move(w), p.state);
   const Stage until = o.until_stage.empty() ? Stage::done : parse_stage(o.until_stage);
@@ -109,7 +157,7 @@ void advance_test(World& w, std::string& protocol_blob, const ResumeOptions& o) 
          t.state().stage != Stage::done && !(t.state().stage == Stage::shear && !p.shear)) {
     t.step();
     if (o.checkpoint_every > 0 && t.world().step % o.checkpoint_every == 0)
-      save_checkpoint(o.out + "/checkpoint.brc", t.world(), blob());
+      save_checkpoint(out + "/checkpoint.brc", t.world(), blob());
   }
   std::printf("stage: %s, axial strain %.5f\n", stage_name(t.state().stage), t.axial_strain());
   protocol_blob = blob();
@@ -118,14 +166,14 @@ void advance_test(World& w, std::string& protocol_blob, const ResumeOptions& o) 
 
 /// Advances the resumed state. Only plain steps for now; a protocol-aware
 /// driver (--until-stage, from the blob) slots in here and updates the blob.
-void advance(World& w, std::string& protocol_blob, const ResumeOptions& o) {
+void advance(World& w, std::string& protocol_blob, const ResumeOptions& o, const std::string& out) {
   const std::int64_t end = w.step + o.steps;
   while (w.step < end) {
     std::int64_t n = end - w.step;
     if (o.checkpoint_every > 0) n = std::min(n, o.checkpoint_every - w.step % o.checkpoint_every);
     step_world(w, n);
     if (o.checkpoint_every > 0 && w.step % o.checkpoint_every == 0 && w.step < end)
-      save_checkpoint(o.out + "/checkpoint.brc", w, protocol_blob);
+      save_checkpoint(out + "/checkpoint.brc", w, protocol_blob);
   }
 }
 
@@ -136,18 +184,25 @@ int run_resume(const ResumeOptions& o) {
     refuse_finished(o, c, p);
     std::error_code ec;
     if (fs::exists(tracker_path(o.checkpoint), ec)) return resume_campaign_test(o, c, p);
+    refuse_untracked(o, p);
   }
+  if (!o.until_stage.empty() && c.protocol_blob.rfind("BIAX", 0) != 0)
+    throw std::invalid_argument("--until-stage needs a biaxial test checkpoint");
+  // Beside the checkpoint unless told otherwise, and over nothing unasked.
+  const std::string out = o.out_given ? o.out : folder_of(o.checkpoint);
+  std::error_code ec;
+  std::vector<std::string> writes{out + "/final.brc"};
+  if (o.checkpoint_every > 0) writes.push_back(out + "/checkpoint.brc");
+  for (const std::string& f : writes)
+    if (!o.force && fs::exists(f, ec))
+      throw std::invalid_argument(f + " exists: add --force to write over it, or choose another --out");
   if (o.threads > 0) c.world.config.threads = o.threads;
-  std::filesystem::create_directories(o.out);
-  if (c.protocol_blob.rfind("BIAX", 0) == 0) {
-    advance_test(c.world, c.protocol_blob, o);
-  } else {
-    if (!o.until_stage.empty()) throw std::invalid_argument("--until-stage needs a biaxial test checkpoint");
-    advance(c.world, c.protocol_blob, o);
-  }
-  save_checkpoint(o.out + "/final.brc", c.world, c.protocol_blob);
+  std::filesystem::create_directories(out);
+  if (c.protocol_blob.rfind("BIAX", 0) == 0) advance_test(c.world, c.protocol_blob, o, out);
+  else advance(c.world, c.protocol_blob, o, out);
+  save_checkpoint(out + "/final.brc", c.world, c.protocol_blob);
   std::printf("resumed %s at step %lld, now step %lld: %s/final.brc\n", o.checkpoint.c_str(),
-              static_cast<long long>(c.info.step), static_cast<long long>(c.world.step), o.out.c_str());
+              static_cast<long long>(c.info.step), static_cast<long long>(c.world.step), out.c_str());
   std::printf("state_hash=%s\n", hash_hex(state_hash(c.world)).c_str());
   return 0;
 }
@@ -163,8 +218,9 @@ void add_resume(CLI::App& app, int& exit_code) {
   cmd->add_option("--until-stage", o->until_stage, "biaxial test: run until this stage begins")
       ->check(CLI::IsMember({"shear", "done"}))
       ->excludes(steps);
-  auto* out = cmd->add_option("--out", o->out, "output folder for final.brc (not for a campaign test's checkpoint: "
-                              "it goes on in its own folder)")->capture_default_str();
+  auto* out = cmd->add_option("--out", o->out, "output folder for final.brc (default: the checkpoint's folder; not "
+                              "for a campaign test's checkpoint: it goes on in its own folder)");
+  cmd->add_flag("--force", o->force, "write over an existing OUT/final.brc (and OUT/checkpoint.brc)");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "also write OUT/checkpoint.brc every N steps")
       ->check(non_negative_integer());
   cmd->add_option("--dump-every", o->dump_every, "a campaign test: VTK every N steps into its vtk/ (as run)")

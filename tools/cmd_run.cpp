@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "app/campaign.hpp"
+#include "app/path_name.hpp"
 #include "app/scenario.hpp"
 
 namespace breccia::cli {
@@ -59,11 +60,11 @@ void add_run(CLI::App& app, int& exit_code) {
                                 cmd->count("--checkpoint-every") ? o->checkpoint_every : -1);
       return;
     }
-    require_parent_folder(o->record, "--record");
     Scenario sc = campaign_scenario({o->scenario, o->literal, o->quick, o->series, o->seeds, o->first_seed,
                                      o->sigma3, o->simd});
     // Each scenario gets its own folder, so that one run never overwrites another's.
-    if (o->out.empty()) o->out = "results/" + sc.name;
+    if (o->out.empty()) o->out = path_in("results", sc.name, "the scenario's name");
+    require_parent_folder(o->record, "--record", o->out);
     std::error_code ec;
     for (const char* f : {"table3.csv", "breccia.log"})
       if (!o->force && std::filesystem::exists(o->out + "/" + f, ec))

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "app/path_name.hpp"
 #include "app/plan.hpp"
 #include "app/test_unit.hpp"
 
@@ -29,7 +30,8 @@ int run_test_spec(const CLI::App& cmd, const std::string& spec_path, const std::
   // DIR/specs/NAME.json runs into DIR/NAME; a spec elsewhere, beside itself.
   fs::path where = fs::path(spec_path).parent_path();
   if (where.filename() == "specs") where = where.parent_path();
-  const std::string dir = !out.empty() ? out : (where / t.name).string();
+  const std::string dir = !out.empty() ? out : path_in(where.string(), t.name, "test name");
+  require_parent_folder(record, "--record", dir);
   const UnitStatus st = unit_status(t, dir);
   if (!force && st.state == UnitState::complete) {
     std::printf("%s: complete in %s (summary.json): nothing to do (--force runs it again)\n", t.name.c_str(),

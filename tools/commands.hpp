@@ -44,8 +44,9 @@ CLI::Validator positive_number(const std::string& unit = "");
 CLI::Validator non_negative_integer();
 std::string closest_command(const CLI::App& app, const std::string& word);
 std::string build_description();
-/// A usage error (exit 2) unless the folder `path` would be written into exists.
-void require_parent_folder(const std::string& path, const std::string& option);
+/// A usage error (exit 2) unless the folder `path` would be written into
+/// exists or is `created`, the folder the command makes before writing it.
+void require_parent_folder(const std::string& path, const std::string& option, const std::string& created = {});
 
 // stop_signals.cpp: SIGINT/SIGTERM ask running tests to stop with a checkpoint.
 void install_stop_handlers();

@@ -23,6 +23,7 @@
 #include "app/progress.hpp"
 #include "format/protocol_calls.hpp"
 #include "app/merge.hpp"
+#include "app/path_name.hpp"
 #include "app/plan.hpp"
 #include "format/record.hpp"
 #include "format/safe_write.hpp"
@@ -137,7 +138,7 @@ bool complete_table3(const std::string& out_dir) {
   if (!fs::exists(out_dir + "/plan.json", ec)) return false;
   const Plan plan = read_plan(out_dir);
   for (const PlannedTest& t : plan.tests)
-    if (unit_status(t, out_dir + "/" + t.name).state != UnitState::complete) return false;
+    if (unit_status(t, path_in(out_dir, t.name, "test name")).state != UnitState::complete) return false;
   merge_campaign(out_dir);
   return true;
 }
@@ -334,6 +335,11 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       tk.compaction_converged = test.state().compaction_converged;
     }
   }
+  // A finished test's checkpoint.brc is its end, with its tracker, before the
+  // end row: `breccia resume` of it says the test is finished (not that
+  // there is no file), and a run killed from here on goes on from the end
+  // (the end row tracked again, from the same state and tracker).
+  save_point(dir + "/checkpoint.brc");
   // The end row: the end state, of a compaction-only run too (stage 2). It
   // is a row of shearing like the others, so the end-of-test values are its
   // own and the peak may be the end row.
@@ -478,7 +484,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
             record = (p.parent_path() / (p.stem().string() + "_" + name + p.extension().string())).string();
           }
         }
-        results[k] = run_planned_test(spec, opt.out_dir + "/" + name, opt.threads,
+        results[k] = run_planned_test(spec, path_in(opt.out_dir, name, "test name"), opt.threads,
                               opt.checkpoint_every > 0 ? opt.checkpoint_every : -1,
                               [&](Stage st, double p) {
                                 if (st == Stage::compaction)
