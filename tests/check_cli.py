@@ -280,6 +280,33 @@ def do_resume(a):
     check(not os.path.exists(os.path.join(out, "B_1MPa", "summary.json")), "no summary before the end")
     r = run([a.breccia, "resume", ck, "--out", os.path.join(a.work, "elsewhere")])
     check(r.returncode != 0 and "own folder" in r.stderr, "--out is refused for a campaign test")
+    # A checkpoint in a test's folder without its tracker cannot go on with
+    # the test, and must not write anywhere either.
+    sentinel = os.path.join(a.work, "final.brc")
+    with open(sentinel, "w") as f:
+        f.write("not to be written over\n")
+    lost = os.path.join(out, "B_3MPa")
+    os.remove(os.path.join(lost, "checkpoint.json"))
+    before = tree(lost)
+    r = run([a.breccia, "resume", os.path.join(lost, "checkpoint.brc"), "--steps", "10"], cwd=a.work)
+    check(r.returncode != 0 and "checkpoint.json is missing" in r.stderr and
+          f"breccia run --test {out}/specs/B_3MPa.json" in r.stderr,
+          "a test's checkpoint without its tracker is refused, saying how to run the test again")
+    check(tree(lost) == before and open(sentinel, "rb").read() == b"not to be written over\n",
+          "the refusal wrote nothing, in the test's folder or the working one")
+    # Any other checkpoint: written beside itself (not in the working folder),
+    # never over a file without --force.
+    plain = fresh(a.work, "plain")
+    shutil.copy(os.path.join(out, "B_2MPa", "checkpoint.brc"), os.path.join(plain, "state.brc"))
+    r = run([a.breccia, "resume", os.path.join(plain, "state.brc"), "--steps", "10"], cwd=a.work)
+    check(r.returncode == 0 and os.path.isfile(os.path.join(plain, "final.brc")) and
+          open(sentinel, "rb").read() == b"not to be written over\n", "a plain resume writes final.brc beside its checkpoint")
+    again = [a.breccia, "resume", os.path.join(plain, "state.brc"), "--steps", "10"]
+    r = run(again, cwd=a.work)
+    check(r.returncode != 0 and "final.brc exists" in r.stderr and "--force" in r.stderr,
+          "and not over an existing final.brc without --force")
+    check(run(again + ["--force"], cwd=a.work).returncode == 0, "with --force it does")
+    os.remove(sentinel)
     r = run([a.breccia, "resume", ck], cwd=a.work)
     check(r.returncode == 0, "resume to the end exits 0")
     check(not os.path.exists(os.path.join(a.work, "final.brc")), "nothing is written in the working folder")
@@ -292,8 +319,16 @@ def do_resume(a):
               f"resume {' '.join(extra)} of a finished test is refused, saying why")
     r = run([a.breccia, "resume", ck])
     check(r.returncode != 0 and "finished" in r.stderr, "resuming an old checkpoint of a finished test is refused")
+    # peak.brc of a finished test (no tracker beside it): refused too.
+    r = run([a.breccia, "resume", os.path.join(out, "B_1MPa", "peak.brc")], cwd=a.work)
+    check(r.returncode != 0 and "finished" in r.stderr, "resuming a finished test's peak.brc is refused")
     check(sorted(os.listdir(os.path.join(out, "B_1MPa"))) == before and
           not os.path.exists(os.path.join(a.work, "final.brc")), "the refusals wrote nothing")
+    # The README's line: a test run to its end (no --checkpoint-every) leaves
+    # a checkpoint.brc, which resume refuses as finished.
+    r = run([a.breccia, "resume", os.path.join(ref, "B_1MPa", "checkpoint.brc")], cwd=a.work)
+    check(r.returncode != 0 and "is finished" in r.stderr and "does not exist" not in r.stderr,
+          "`breccia resume OUT/<test>/checkpoint.brc` of a test run to its end says it is finished")
 
 
 def do_progress(a):
@@ -349,6 +384,15 @@ def do_conventions(a):
     r = run([a.breccia, "run", small(a), "--out", out, "--record", os.path.join(missing, "r.brr")])
     check(r.returncode == 2 and "does not exist" in r.stderr and not os.path.exists(out),
           "--record into a missing folder: exit 2 before anything runs, nothing written")
+    # --record into the folder that the run itself creates (--out, or a test's).
+    full = os.path.join(a.work, "full")
+    shutil.rmtree(full, ignore_errors=True)
+    r = run([a.breccia, "run", small(a), "--out", full, "--record", os.path.join(full, "run.brr")])
+    check(r.returncode == 0 and os.path.isfile(os.path.join(full, "run.brr")), "--record OUT/run.brr with --out OUT")
+    r = run([a.breccia, "plan", small(a), "--out", os.path.join(full, "plan")])
+    rec = os.path.join(full, "plan", "B_2MPa", "run.brr")
+    r = run([a.breccia, "run", "--test", os.path.join(full, "plan", "specs", "B_2MPa.json"), "--record", rec])
+    check(r.returncode == 0 and os.path.isfile(rec), "run --test SPEC --record into the test's own folder")
     r = run([a.breccia, "run", small(a), "--out", out, "--sigma3", "3"])
     check(r.returncode == 0 and "no paper value" in r.stdout and "nan" not in r.stdout.lower(),
           "sigma3 with no paper value: 'no paper value'")
@@ -605,7 +649,131 @@ def do_strength_law(a):
           "off: every bond shares the series' strength, factor 1")
 
 
-CHECKS = {"small_example": do_small_example, "strength_law": do_strength_law, "scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
+def tree(d):
+    """Every file and folder under d, with the size and mtime of each file."""
+    out = {}
+    for root, dirs, files in os.walk(d):
+        for x in dirs:
+            out[os.path.relpath(os.path.join(root, x), d)] = "dir"
+        for x in files:
+            st = os.stat(os.path.join(root, x))
+            out[os.path.relpath(os.path.join(root, x), d)] = (st.st_size, st.st_mtime_ns)
+    return out
+
+
+def scenario_with(a, path, **keys):
+    """examples/small.toml with top-level `name` or [campaign] keys replaced (TOML values as text)."""
+    import re
+    text = open(small(a)).read()
+    for k, v in keys.items():
+        text, n = re.subn(r"^" + k + r" = .*$", lambda m: f"{k} = {v}", text, flags=re.M)
+        assert n == 1, k
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def do_names(a):
+    """A name that becomes a path (a scenario's name, a test's) is one plain
+    path component; names that would collide are refused; either refusal
+    names the key and the value and writes nothing."""
+    d = fresh(a.work, "names")
+    # A deep working folder, so that "../.." stays inside d.
+    cwd = os.path.join(d, "a", "b", "work")
+    os.makedirs(cwd)
+    bad = {"..": "it holds \"..\"", "../../escaped": "path separator '/'", "": "it is empty",
+           "x/y": "path separator '/'", "\x01x": "control character (byte 0x01)", ".": "the folder itself"}
+    for value, why in bad.items():
+        scen = scenario_with(a, os.path.join(d, "s.toml"), name=json.dumps(value))
+        before = tree(d)
+        for cmd in (["run", scen], ["plan", scen]):
+            r = run([a.breccia] + cmd, cwd=cwd)
+            check(r.returncode == 2 and f"name = {json.dumps(value)}" in r.stderr and why in r.stderr,
+                  f"{cmd[0]}: name = {json.dumps(value)} is refused, naming the key, the value and why")
+            check(tree(d) == before, f"{cmd[0]}: name = {json.dumps(value)}: nothing written anywhere")
+    # Collisions: tests that would share a folder.
+    out = os.path.join(d, "out")
+    for args, what in [(["plan", "--quick", "--series", "A", "--series", "A", "--sigma3", "1"],
+                        '--series: "A" is given twice'),
+                       (["plan", "--quick", "--series", "A", "--sigma3", "1", "--sigma3", "1.0"],
+                        "--sigma3: 1 is given twice"),
+                       (["run", small(a), "--sigma3", "1", "--sigma3", "1.0000000001"],
+                        '--sigma3: 1 and 1.0000000001 make one test name ("1MPa")'),
+                       (["plan", small(a), "--sigma3", "0.5", "--sigma3", "0.50000001"],
+                        '0.5 and 0.50000001 make one test name ("0.5MPa")')]:
+        r = run([a.breccia] + args + ["--out", out], cwd=cwd)
+        check(r.returncode == 2 and what in r.stderr and not os.path.exists(out),
+              f"{' '.join(os.path.basename(x) for x in args)}: refused ({what!r}), nothing written")
+    for key, value, what in [("sigma3_mpa", "[1.0, 1.0]", "campaign.sigma3_mpa = [1, 1]: 1 is given twice"),
+                             ("series", '["B", "B"]', 'campaign.series = ["B", "B"]: "B" is given twice')]:
+        scen = scenario_with(a, os.path.join(d, "dup.toml"), **{key: value})
+        for cmd in ("run", "plan"):
+            r = run([a.breccia, cmd, scen, "--out", out], cwd=cwd)
+            check(r.returncode == 2 and "dup.toml:" in r.stderr and what in r.stderr and not os.path.exists(out),
+                  f"{cmd}: {key} = {value} is refused ({what!r}), nothing written")
+
+
+def do_lock(a):
+    """A second `run --test` or `resume` of a test while one runs says
+    "already running", naming the folder, exits non-zero and touches
+    nothing; the first goes on to its end."""
+    import signal
+    import time
+    d = fresh(a.work, "lock")
+    # Long enough (a few seconds) that the first is caught running.
+    scen = scenario_with(a, os.path.join(d, "long.toml"), final_strain="0.2")
+    plan = os.path.join(d, "p")
+    check(run([a.breccia, "plan", scen, "--out", plan, "--checkpoint-every", "500"]).returncode == 0, "plan")
+    spec = os.path.join(plan, "specs", "B_2MPa.json")
+    test = os.path.join(plan, "B_2MPa")
+
+    def start(cmd, ready):
+        print("$ " + " ".join(cmd) + "  (stopped once it runs)")
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        t0 = time.time()
+        while time.time() - t0 < 60 and p.poll() is None and not ready():
+            time.sleep(0.002)
+        p.send_signal(signal.SIGSTOP)
+        check(p.poll() is None, "the first is still running when the second starts")
+        return p
+
+    def second_refused(first_cmd, test):
+        before = tree(test)
+        spec = os.path.join(os.path.dirname(test), "specs", "B_2MPa.json")
+        for cmd in first_cmd, [a.breccia, "run", "--test", spec, "--force"]:
+            r = run(cmd)
+            check(r.returncode != 0 and f"{test}: already running" in r.stderr,
+                  f"a second `{' '.join(cmd[1:3])}` says \"already running\" naming the folder, exit {r.returncode}")
+        check(tree(test) == before, "the second touched nothing in the test's folder")
+
+    first = [a.breccia, "run", "--test", spec]
+    p = start(first, lambda: os.path.isfile(os.path.join(test, "spec.json")))
+    second_refused(first, test)
+    p.send_signal(signal.SIGCONT)
+    so, se = p.communicate(timeout=120)
+    check(p.returncode == 0 and os.path.isfile(os.path.join(test, "summary.json")), "the first ran to its end")
+    check(not os.path.exists(os.path.join(test, ".breccia.lock")), "and removed its lock file")
+    # A stopped test resumed twice at once.
+    camp = os.path.join(d, "campaign")
+    test = os.path.join(camp, "B_2MPa")
+    p = subprocess.Popen([a.breccia, "run", scen, "--out", camp, "--checkpoint-every", "500"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.time()
+    while time.time() - t0 < 60 and p.poll() is None and not os.path.isfile(os.path.join(test, "checkpoint.json")):
+        time.sleep(0.002)
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=120)
+    check(p.returncode == 130, f"the campaign stopped by SIGINT (exit {p.returncode})")
+    ck = os.path.join(test, "checkpoint.brc")
+    first = [a.breccia, "resume", ck]
+    p = start(first, lambda: os.path.isfile(os.path.join(test, ".breccia.lock")))
+    second_refused(first, test)
+    p.send_signal(signal.SIGCONT)
+    so, se = p.communicate(timeout=120)
+    check(p.returncode == 0 and "finished" in so, "the first resume ran the test to its end")
+
+
+CHECKS = {"names": do_names, "lock": do_lock, "small_example": do_small_example, "strength_law": do_strength_law, "scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}
 
 
 def main():
@@ -619,6 +787,7 @@ def main():
     p.add_argument("--python", default=sys.executable)
     a = p.parse_args()
     a.breccia = os.path.abspath(a.breccia)
+    a.source = os.path.abspath(a.source)
     a.work = os.path.abspath(os.path.join(a.work, a.check))
     os.makedirs(a.work, exist_ok=True)
     CHECKS[a.check](a)

@@ -7,7 +7,7 @@ find_program(BRECCIA_CLI_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT BRECCIA_CLI_PYTHON)
   return()
 endif()
-foreach(check outputs interrupt resume progress conventions install dumps scenario_options small_example strength_law)
+foreach(check outputs interrupt resume progress conventions install dumps scenario_options small_example strength_law names lock)
   add_test(NAME cli_${check} COMMAND ${BRECCIA_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py ${check}
            --breccia $<TARGET_FILE:breccia_cli> --work ${CMAKE_BINARY_DIR}/cli-tests --source ${CMAKE_SOURCE_DIR}
            --build ${CMAKE_BINARY_DIR} --cmake ${CMAKE_COMMAND})

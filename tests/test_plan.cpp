@@ -14,7 +14,9 @@
 #include "app/merge.hpp"
 #include "app/plan.hpp"
 #include "format/protocol_blob.hpp"
+#include "app/test_lock.hpp"
 #include "app/test_unit.hpp"
+#include "format/file_io.hpp"
 
 using namespace breccia;
 namespace fs = std::filesystem;
@@ -185,4 +187,55 @@ TEST_CASE("a planned sample's summary says which sample it is") {
   CHECK(j.at("seed_index").get<int>() == 1);
   CHECK(j.at("seed").get<std::uint64_t>() == plan.tests[1].seed);
   CHECK(j.at("layout_hash").get<std::string>() == build_layout_hash());
+}
+
+TEST_CASE("test names: never two alike, never a path out of the plan's folder; refused before a file is written") {
+  Scenario sc = two_tests();
+  sc.sigma3_mpa = {1.0, 1.0000000001};
+  CHECK_THROWS_WITH_AS(make_plan(sc), doctest::Contains("1 and 1.0000000001 make one test name"),
+                       std::invalid_argument);
+  sc.sigma3_mpa = {1.0};
+  sc.series = {'A', 'A'};
+  CHECK_THROWS_WITH_AS(make_plan(sc), doctest::Contains("\"A\" is given twice"), std::invalid_argument);
+  // A plan made by hand: a name that leaves the folder, or two alike.
+  Plan plan = make_plan(two_tests());
+  const std::string dir = fresh("test-plan-names");
+  plan.tests[1].name = "../escaped";
+  CHECK_THROWS_WITH_AS(write_plan(plan, dir), doctest::Contains("test name = \"../escaped\" cannot name a folder"),
+                       std::invalid_argument);
+  plan.tests[1].name = plan.tests[0].name;
+  CHECK_THROWS_WITH_AS(write_plan(plan, dir), doctest::Contains("two tests named A_1MPa"), std::invalid_argument);
+  CHECK_FALSE(fs::exists(dir));
+  // A spec file whose name (in its blob too, the hash made to match) would
+  // leave the folder is refused when read.
+  PlannedTest t = make_plan(two_tests()).tests[0];
+  t.name = t.spec.name = "../../x";
+  t.blob = encode_protocol({t.spec, BiaxialState{}, true});
+  t.spec_hash = hex64(xxh3({reinterpret_cast<const std::uint8_t*>(t.blob.data()), t.blob.size()}));
+  fs::create_directories(dir);
+  spit(dir + "/evil.json", test_spec_json(t));
+  CHECK_THROWS_WITH(read_test_spec(dir + "/evil.json"), doctest::Contains("name = \"../../x\" cannot name a folder"));
+}
+
+TEST_CASE("a test folder another run holds is refused, untouched; the lock goes with its holder") {
+  const Plan plan = make_plan(two_tests());
+  const std::string dir = fresh("test-plan-lock");
+  fs::create_directories(dir);
+  spit(dir + "/summary.json", "{}");
+  spit(dir + "/error.txt", "earlier\n");
+  {
+    const TestFolderLock held(dir);
+    CHECK(fs::exists(dir + "/.breccia.lock"));
+    CHECK_THROWS_WITH_AS(TestFolderLock{dir}, doctest::Contains((dir + ": already running").c_str()), AlreadyRunning);
+    CHECK_THROWS_AS(run_planned_test(plan.tests[0], dir, 1, -1), AlreadyRunning);
+    // (a run would have removed these first)
+    CHECK(slurp(dir + "/summary.json") == "{}");
+    CHECK(slurp(dir + "/error.txt") == "earlier\n");
+    CHECK_FALSE(fs::exists(dir + "/spec.json"));
+  }
+  CHECK_FALSE(fs::exists(dir + "/.breccia.lock"));
+  // One left by a killed process is taken over.
+  spit(dir + "/.breccia.lock", "");
+  { const TestFolderLock again(dir); }
+  CHECK_FALSE(fs::exists(dir + "/.breccia.lock"));
 }
