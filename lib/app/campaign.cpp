@@ -220,6 +220,9 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   r.weibull = spec.breakage.enabled ? spec.breakage.weibull : WeibullStrength{};
   r.damp_t = spec.step.damp_t;
   r.damp_r = spec.step.damp_r;
+  // The dumps are named after the test (from a checkpoint's spec, when
+  // resumed): a name that would leave vtk/ is refused before a file is written.
+  if (ctl.dump_every > 0) (void)path_in(dir + "/vtk", spec.name, "test name");
   fs::create_directories(dir);
   BiaxialSpec s = spec;
   if (threads > 0) s.step.threads = threads;  // 0: the spec's (the scenario's simulation.threads)

@@ -25,7 +25,7 @@ struct PlannedTest {
   int seed_index = 0;              ///< 0-based sample index
   std::uint64_t seed = 0;          ///< the generation seed
   bool shear = true;               ///< false: stop after compaction
-  std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: final only)
+  std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: only at the end)
   BiaxialSpec spec;
   std::string blob;                ///< encode_protocol of the spec (what the test runs)
   std::string spec_hash;           ///< XXH3-64 of `blob`, "0x" + 16 hex digits

@@ -28,7 +28,7 @@ struct Scenario {
   int first_seed = 0;              ///< k of the first sample: a campaign split over runs or machines
   double stiffness_scale = 1.0;    ///< s_k (material.contact_stiffness_scale), applied
   bool scale_bonds = true;         ///< material.scale_bond_stiffness: bonds follow s_k
-  std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: final only)
+  std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: only at the end)
   bool quick = false;                 ///< made by quick_scenario (a smoke test)
 
   /// The spec of one test: series code, sigma3 and seed index (0-based),
