@@ -94,7 +94,7 @@ brc_status brc_world_load_checkpoint(brc_world* world, const char* path) {
   return guarded(api, [&] {
     brc_world* h = live(world);
     const std::string p = path_arg(path);
-    const std::vector<std::uint8_t> bytes = read_file(p, kCheckpointHeaderSize + kMaxCheckpointCompressed);
+    const std::vector<std::uint8_t> bytes = read_checkpoint_file(InputFile(p));
     LoadedCheckpoint lc;
     try {
       lc = decode_checkpoint(bytes);

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     rec.record_call("custom.call", "args");
     rec.close(w);
   }
-  auto bytes = read_file(dir + "/record/short.brr");
+  auto bytes = read_file(dir + "/record/short.brr", std::uint64_t{1} << 30);
   bytes.resize(bytes.size() - 20);
   write_file_atomic(dir + "/record/truncated.brr", bytes);
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir))

@@ -319,6 +319,11 @@ def do_resume(a):
               f"resume {' '.join(extra)} of a finished test is refused, saying why")
     r = run([a.breccia, "resume", ck])
     check(r.returncode != 0 and "finished" in r.stderr, "resuming an old checkpoint of a finished test is refused")
+    # Each step quoted is its own: the summary's end, and the checkpoint's.
+    end = json.load(open(os.path.join(out, "B_1MPa", "summary.json")))["steps"]
+    ck_step = json.loads(run([a.breccia, "inspect", "--json", ck]).stdout)["step"]
+    check(f"summary.json written at step {end}; this checkpoint is of step {ck_step}" in r.stderr,
+          "the refusal quotes the summary's step and the checkpoint's, each as its own")
     # peak.brc of a finished test (no tracker beside it): refused too.
     r = run([a.breccia, "resume", os.path.join(out, "B_1MPa", "peak.brc")], cwd=a.work)
     check(r.returncode != 0 and "finished" in r.stderr, "resuming a finished test's peak.brc is refused")

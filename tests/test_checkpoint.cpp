@@ -316,6 +316,23 @@ TEST_CASE("wrong magic, future version, foreign endianness, other layout, huge s
     CHECK(e.find("newer") != std::string::npos);
   }
   {
+    // The header hash covers the version and the header size: a flipped
+    // version byte or a changed size is a damaged header, not a newer
+    // format; a sealed header of another size names the version's size.
+    auto b = good;
+    b[16] ^= 1;
+    CHECK(error_of(b).find("checkpoint header checksum mismatch (the header is damaged) (at byte 120)") !=
+          std::string::npos);
+    CHECK(error_of(b).find("newer") == std::string::npos);
+    b = good;
+    put_u32(b, 20, kCheckpointHeaderSize + 1);
+    CHECK(error_of(b).find("the header is damaged") != std::string::npos);
+    reseal_header(b);
+    CHECK(error_of(b).find("bad checkpoint header size 129 (format version " +
+                           std::to_string(kCheckpointFormatVersion) + " checkpoint headers are 128 bytes)") !=
+          std::string::npos);
+  }
+  {
     auto b = good;
     put_u32(b, 12, kEndianMarkerSwapped);
     reseal_header(b);

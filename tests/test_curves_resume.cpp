@@ -39,7 +39,7 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 std::string slurp(const std::string& path) {
-  const auto b = read_file(path);
+  const auto b = read_file(path, std::uint64_t{1} << 30);
   return {b.begin(), b.end()};
 }
 

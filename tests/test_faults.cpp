@@ -138,7 +138,7 @@ std::vector<std::uint8_t> small_record(const std::string& path, std::int64_t has
     rec.after_step(w);
   }
   rec.close(w);
-  return read_file(path);
+  return read_file(path, std::uint64_t{1} << 30);
 }
 
 }  // namespace

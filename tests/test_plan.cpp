@@ -3,7 +3,9 @@
 // campaign's files, missing tests named, mixed scenarios and builds refused.
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -159,7 +161,9 @@ TEST_CASE("plan + run each + merge: the campaign's files; missing tests named; m
   // A test folder from another scenario: refused, nothing written.
   const std::string table = slurp(dir + "/table3.csv"), spec = dir + "/A_2MPa/spec.json";
   const std::string spec_text = slurp(spec);
-  edit(spec, plan.scenario_hash, "0x0123456789abcdef");
+  Scenario other = sc;
+  other.series_a.material.mu = 0.4;
+  spit(spec, test_spec_json(make_plan(other).tests[1]));
   CHECK_THROWS_WITH_AS(merge_campaign(dir), doctest::Contains("A_2MPa: a run of another scenario"), MergeError);
   CHECK(slurp(dir + "/table3.csv") == table);
   spit(spec, spec_text);
@@ -238,4 +242,137 @@ TEST_CASE("a test folder another run holds is refused, untouched; the lock goes 
   spit(dir + "/.breccia.lock", "");
   { const TestFolderLock again(dir); }
   CHECK_FALSE(fs::exists(dir + "/.breccia.lock"));
+}
+
+namespace {
+
+// A planned folder of one short test (not run), for the edits below.
+std::string planned(const char* name) {
+  Scenario sc = two_tests();
+  sc.sigma3_mpa = {1.0};
+  const std::string dir = fresh(name);
+  write_plan(make_plan(sc), dir);
+  return dir;
+}
+
+std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+}  // namespace
+
+TEST_CASE("a spec file cannot be edited into a lie: each field is checked against the blob or by fields_hash") {
+  const std::string dir = planned("test-plan-edits"), spec = dir + "/specs/A_1MPa.json";
+  const std::string text = slurp(spec);
+  REQUIRE(read_test_spec(spec).seed_index == 0);
+  struct Edit {
+    const char *from, *to, *says;
+  };
+  const Edit edits[] = {
+      {"\"series\": \"A\"", "\"series\": \"B\"", "fields_hash"},
+      {"\"series\": \"A\"", "\"series\": \"C\"", "series: \"C\" is not A, B or B-inf"},
+      {"\"sigma3_mpa\": 1.0", "\"sigma3_mpa\": 99.0", "sigma3_mpa 99.000000 differs from the protocol_blob's"},
+      {"\"sigma3_mpa\": 1.0", "\"sigma3_mpa\": \"1\"", "sigma3_mpa: expected a number, got a string"},
+      {"\"seed_index\": 0", "\"seed_index\": 7", "fields_hash"},
+      {"\"seed_index\": 0", "\"seed_index\": 7.5", "seed_index: expected an integer, got the number 7.5"},
+      {"\"seed_index\": 0", "\"seed_index\": -1", "seed_index: -1 is out of range [0, 2147483647]"},
+      {"\"seed\": 1", "\"seed\": -5", "seed: -5 is out of range [0, 18446744073709551615]"},
+      {"\"seed\": 1", "\"seed\": 1e308", "seed: expected an integer, got the number 1e+308"},
+      {"\"seed\": 1", "\"seed\": 2", "seed 2 differs from the protocol_blob's 1"},
+      {"\"checkpoint_every\": 0", "\"checkpoint_every\": -1", "checkpoint_every: -1 is out of range"},
+      {"\"checkpoint_every\": 0", "\"checkpoint_every\": 100", "fields_hash"},
+      {"\"quick\": true", "\"quick\": false", "fields_hash"},
+      {"\"mu\": 0.5", "\"mu\": 0.4", "fields_hash"},
+      {"\"shear\": true", "\"shear\": false", "shear false differs from the protocol_blob's true"},
+      {"\"name\": \"A_1MPa\"", "\"name\": 5", "name: expected a string, got the integer 5"},
+  };
+  for (const Edit& e : edits) {
+    INFO(e.to);
+    const auto at = text.find(e.from);
+    REQUIRE(at != std::string::npos);
+    std::string t = text;
+    t.replace(at, std::strlen(e.from), e.to);
+    spit(spec, t);
+    const std::string why = refusal([&] { read_test_spec(spec); });
+    CHECK(why.find(spec) != std::string::npos);
+    CHECK(why.find(e.says) != std::string::npos);
+    // run --test reads the spec first: nothing is run, no folder made.
+    CHECK(refusal([&] { read_plan(dir); }) != "(accepted)");
+    CHECK_FALSE(fs::exists(dir + "/A_1MPa"));
+  }
+  spit(spec, text);
+  CHECK(read_plan(dir).tests.size() == 1);
+}
+
+TEST_CASE("a plan's hashes are verified; a test listed twice and an empty list are refused, nothing written") {
+  const std::string dir = planned("test-plan-manifest"), manifest = dir + "/plan.json";
+  const std::string text = slurp(manifest);
+  auto merge_refused = [&](const char* says) {
+    const std::string why = refusal([&] { merge_campaign(dir); });
+    INFO(why);
+    CHECK(why.find(manifest) != std::string::npos);
+    CHECK(why.find(says) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/table3.csv"));
+    CHECK_FALSE(fs::exists(dir + "/manifest.json"));
+  };
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  j["layout_hash"] = "0x1";
+  spit(manifest, j.dump(2));
+  merge_refused("layout_hash 0x1 differs from that of spec specs/A_1MPa.json");
+  j = nlohmann::ordered_json::parse(text);
+  j["breccia_version"] = "9.9.9";
+  spit(manifest, j.dump(2));
+  merge_refused("breccia_version 9.9.9 differs");
+  j = nlohmann::ordered_json::parse(text);
+  j["tests"].push_back(j["tests"][0]);
+  spit(manifest, j.dump(2));
+  merge_refused("test A_1MPa is listed twice (tests[1])");
+  j = nlohmann::ordered_json::parse(text);
+  j["tests"] = nlohmann::ordered_json::array();
+  spit(manifest, j.dump(2));
+  merge_refused("tests: expected a non-empty array");
+  j = nlohmann::ordered_json::parse(text);
+  j["tests"][0]["spec"] = "specs/../specs/A_1MPa.json";
+  spit(manifest, j.dump(2));
+  merge_refused("tests[0].spec");
+  j = nlohmann::ordered_json::parse(text);
+  j["tests"][0]["spec_hash"] = "0x0000000000000001";
+  spit(manifest, j.dump(2));
+  merge_refused("is not the one planned");
+  spit(manifest, text);
+  CHECK(read_plan(dir).tests.size() == 1);
+}
+
+TEST_CASE("an unreadable summary is a missing test (exit 3 in the CLI), not another build's") {
+  Scenario sc = two_tests();
+  sc.sigma3_mpa = {1.0};
+  const Plan plan = make_plan(sc);
+  const std::string dir = fresh("test-plan-summary");
+  write_plan(plan, dir);
+  REQUIRE(run_planned_test(plan.tests[0], dir + "/A_1MPa", 1, -1).error.empty());
+  const std::string summary = dir + "/A_1MPa/summary.json", good = slurp(summary);
+  for (const std::string bad : {"{\"name\": 5}", "[]", "{\"layout_hash\": 7}", "not json"}) {
+    INFO(bad);
+    spit(summary, bad);
+    const UnitStatus st = unit_status(plan.tests[0], dir + "/A_1MPa");
+    CHECK(st.state == UnitState::missing);
+    CHECK(st.reason.find("unreadable summary") != std::string::npos);
+    const MergeReport rep = merge_campaign(dir);
+    REQUIRE(rep.missing.size() == 1);
+    CHECK(rep.missing[0].second.find("unreadable summary") != std::string::npos);
+  }
+  // Whole but with a field of another type: missing too, naming the field.
+  std::string t = good;
+  t.replace(t.find("\"bodies\": "), 10, "\"bodies\": -");
+  spit(summary, t);
+  const MergeReport rep = merge_campaign(dir);
+  REQUIRE(rep.missing.size() == 1);
+  CHECK(rep.missing[0].second.find("bodies: -") != std::string::npos);
+  spit(summary, good);
+  CHECK(merge_campaign(dir).missing.empty());
 }

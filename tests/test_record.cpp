@@ -68,7 +68,7 @@ World driven_run(const std::string& path, const Run& run) {
   return w;
 }
 
-std::vector<std::uint8_t> read_all(const std::string& path) { return read_file(path); }
+std::vector<std::uint8_t> read_all(const std::string& path) { return read_file(path, std::uint64_t{1} << 30); }
 
 std::uint64_t chunk_hash(const std::uint8_t* head24, const std::vector<std::uint8_t>& payload) {
   XXH3_state_t* st = XXH3_createState();
@@ -311,9 +311,26 @@ TEST_CASE("record headers: wrong magic, future version, foreign endianness") {
   auto b = good;
   b[3] ^= 1;
   expect_error(b, "bad magic");
+  // A flipped version byte is a damaged header (its hash covers the
+  // version), not a newer format; a sealed header of version 9 is newer.
   b = good;
   b[16] = 9;
-  expect_error(b, "version 9");
+  expect_error(b, "run record header checksum mismatch (the header is damaged)");
+  auto reseal = [](std::vector<std::uint8_t>& v) {
+    const std::uint64_t h = xxh3(std::span<const std::uint8_t>(v).first(kRecordHeaderSize - 8));
+    for (int k = 0; k < 8; ++k) v[kRecordHeaderSize - 8 + k] = static_cast<std::uint8_t>(h >> (8 * k));
+  };
+  reseal(b);
+  expect_error(b, "run record format version 9");
+  expect_error(b, "is newer than this library supports");
+  // A changed header size: damaged; sealed, it names the version's size.
+  b = good;
+  b[20] = 81;
+  expect_error(b, "header is damaged");
+  reseal(b);
+  const std::string size_msg = "bad run record header size 81 (format version " +
+                               std::to_string(kRecordFormatVersion) + " run record headers are 80 bytes)";
+  expect_error(b, size_msg.c_str());
   b = good;
   b[12] = 0x0A;
   b[13] = 0x0B;

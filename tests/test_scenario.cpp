@@ -66,6 +66,19 @@ TEST_CASE("bad scenarios are rejected with a message naming file, key and range"
   CHECK(e.find("compaction.min_steps must be an integer") != std::string::npos);
   e = error_of("[shear]\nfinal_strain = 0.9\n");
   CHECK(e.find("[1e-06, 0.5]") != std::string::npos);
+  // An element of an array: its index, and what is wrong with it (its type
+  // is not "out of range").
+  e = error_of("[campaign]\nsigma3_mpa = [\"1\"]\n");
+  CHECK(e.find("t.toml:2:15: campaign.sigma3_mpa[0] must be a number (MPa), not a string") != std::string::npos);
+  e = error_of("[campaign]\nsigma3_mpa = [1.0, 2e9]\n");
+  CHECK(e.find("campaign.sigma3_mpa[1] = 2e+09 is out of range [1e-06, 10000] MPa") != std::string::npos);
+  e = error_of("[campaign]\nseries = [\"A\", \"C\"]\n");
+  CHECK(e.find("campaign.series[1] = \"C\"; allowed: \"A\", \"B\", \"B-inf\"") != std::string::npos);
+  // A file that sets nothing is refused (the embedded campaign needs no file).
+  CHECK(error_of("").find("t.toml: sets no key (an empty scenario)") != std::string::npos);
+  CHECK(error_of("# only a comment\n\n").find("sets no key") != std::string::npos);
+  e = error_of("[campaign]\nseries = [1]\n");
+  CHECK(e.find("campaign.series[0] must be a string, not an integer") != std::string::npos);
 }
 
 TEST_CASE("rules between keys name the file, line, key and values") {

@@ -166,8 +166,8 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   return 0;
 }
 
-int inspect_record(const std::string& path, std::vector<std::uint8_t> bytes, bool json, bool all_chunks) {
-  const RecordReader r(std::move(bytes), path);
+int inspect_record(const std::string& path, const InputFile& f, bool json, bool all_chunks) {
+  const RecordReader r(f);
   const auto& chunks = r.chunks();
   std::size_t by_type[5] = {};
   for (const auto& c : chunks) ++by_type[static_cast<std::uint32_t>(c.type)];
@@ -274,10 +274,12 @@ void add_inspect(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", o->json, "machine-readable output");
   cmd->add_flag("--chunks", o->chunks, "list every chunk of a record");
   cmd->callback([o, &exit_code] {
-    auto bytes = read_file(o->file);  // the kind from the magic, not the extension
-    switch (file_kind(bytes)) {
-      case FileKind::checkpoint: exit_code = inspect_checkpoint(o->file, bytes, o->json); break;
-      case FileKind::record: exit_code = inspect_record(o->file, std::move(bytes), o->json, o->chunks); break;
+    // The kind from the magic, not the extension; then each reader checks
+    // its header before it reads the rest.
+    const InputFile f(o->file);
+    switch (file_kind(f.head(12))) {
+      case FileKind::checkpoint: exit_code = inspect_checkpoint(o->file, read_checkpoint_file(f), o->json); break;
+      case FileKind::record: exit_code = inspect_record(o->file, f, o->json, o->chunks); break;
       case FileKind::unknown: throw FileError(o->file + ": not a breccia checkpoint or run record (bad magic)", 0);
     }
   });

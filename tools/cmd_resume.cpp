@@ -20,6 +20,7 @@
 #include "app/campaign.hpp"
 #include "format/checkpoint.hpp"
 #include "app/interrupt.hpp"
+#include "app/json_file.hpp"
 #include "app/test_lock.hpp"
 #include "format/protocol_blob.hpp"
 #include "format/state_hash.hpp"
@@ -102,16 +103,26 @@ void refuse_finished(const ResumeOptions& o, const LoadedCheckpoint& c, const Pr
   const fs::path summary = fs::path(o.checkpoint).parent_path() / "summary.json";
   std::error_code ec;
   if (!done && !fs::exists(summary, ec)) return;
-  char b[512];
-  std::snprintf(b, sizeof b,
-                "%s: the test %s is finished (%s at step %lld): there is nothing to resume, and %s cannot extend it "
-                "(its curves, peak and summary are those of a test that ends at shear.final_strain = %g). To shear "
-                "further, run its scenario again with a larger [shear] final_strain.",
-                o.checkpoint.c_str(), p.spec.name.c_str(),
-                done ? (p.shear ? "stage done" : "compacted, no shearing") : "summary.json written",
-                static_cast<long long>(c.world.step), o.steps_given ? "--steps" : "resuming",
-                p.spec.shear.final_strain);
-  throw std::invalid_argument(b);
+  // Which step is whose: the checkpoint's own, and the end the summary records.
+  std::string when = "stage done at step " + std::to_string(c.world.step);
+  if (done && !p.shear) when = "compacted, no shearing, at step " + std::to_string(c.world.step);
+  if (!done) {
+    when = "summary.json written";
+    try {
+      const OrderedJson j = read_json_file(summary.string(), "summary");
+      when += " at step " + std::to_string(JsonFields(j, summary.string()).integer("steps", 0, INT64_MAX));
+    } catch (const std::exception&) {
+      // (an unreadable summary: its step is not quoted)
+    }
+    when += "; this checkpoint is of step " + std::to_string(c.world.step);
+  }
+  char strain[32];
+  std::snprintf(strain, sizeof strain, "%g", p.spec.shear.final_strain);
+  throw std::invalid_argument(o.checkpoint + ": the test " + p.spec.name + " is finished (" + when +
+                              "): there is nothing to resume, and " + (o.steps_given ? "--steps" : "resuming") +
+                              " cannot extend it (its curves, peak and summary are those of a test that ends at "
+                              "shear.final_strain = " + strain + "). To shear further, run its scenario again "
+                              "with a larger [shear] final_strain.");
 }
 
 /// A checkpoint in a test's folder without its tracker cannot continue the

@@ -13,6 +13,7 @@
 
 #include "app/merge.hpp"
 #include "app/plan.hpp"
+#include "format/file_io.hpp"
 #include "format/safe_write.hpp"
 #include "format/state_hash.hpp"
 
@@ -89,11 +90,11 @@ struct Cache {
 
 Cache read_cache(const std::string& path) {
   Cache c;
-  std::ifstream f(path);
-  if (!f) return c;
+  std::error_code ec;
+  if (!fs::exists(path, ec) && !fs::is_symlink(path, ec)) return c;
   json j;
   try {
-    j = json::parse(f);
+    j = json::parse(read_text_file(path, kMaxJsonBytes, "calibration cache"));
     for (const auto& e : j.at("evaluations")) {
       CalibrationEval ev;
       ev.parameter = e.at("parameter").get<std::string>();

@@ -255,6 +255,9 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
   World& w = test.world();
   r.bodies = static_cast<int>(w.bodies.size());
   r.bonds = static_cast<int>(w.bonds.size());
+  // A stream, not AtomicFile (rows go out as the test runs): the same check of
+  // the path first, so that a fifo or device there is refused, never opened.
+  resolve_write_target(dir + "/curves.csv");
   std::ofstream curves(dir + "/curves.csv", ctl.resume_from.empty() ? std::ios::trunc : std::ios::app);
   if (ctl.resume_from.empty()) curves << sample_csv_header() << "\n";
   // Every 0.1 % of axial strain in shear; every 500 steps in compaction.
@@ -439,6 +442,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   // The campaign's log (like LAMMPS's log.lammps): what ran, progress every
   // opt.progress_every seconds, each test's result, how it ended.
   std::mutex log_mu;
+  resolve_write_target(opt.out_dir + "/breccia.log");  // a regular file only (as curves.csv)
   std::ofstream log(opt.out_dir + "/breccia.log", std::ios::trunc);
   auto log_line = [&](const std::string& line) {
     std::lock_guard lk(log_mu);

@@ -476,18 +476,13 @@ std::vector<VtkFiles> export_vtk_series(const std::vector<std::string>& files, c
   // One state in memory at a time: a checkpoint is one state, a record has
   // one per checkpoint chunk.
   for (const auto& path : files) {
-    std::vector<std::uint8_t> bytes = read_file(path);
-    if (file_kind(bytes) == FileKind::record) {
-      const RecordReader rec(std::move(bytes), path);
+    const InputFile f(path);
+    if (file_kind(f.head(12)) == FileKind::record) {
+      const RecordReader rec(f);
+      if (rec.checkpoint_chunks().empty()) throw FileError(path + ": record holds no complete checkpoint");
       for (const std::size_t c : rec.checkpoint_chunks()) write(path, rec.checkpoint(rec.chunks()[c]).world, true);
     } else {
-      LoadedCheckpoint ck;
-      try {
-        ck = decode_checkpoint(bytes);
-      } catch (const FileError& e) {
-        throw e.with_prefix(path + ": ");
-      }
-      write(path, ck.world, false);
+      write(path, load_checkpoint(f).world, false);
     }
   }
   std::stable_sort(out.begin(), out.end(), [](const VtkFiles& a, const VtkFiles& b) { return a.time < b.time; });

@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
+#include "app/json_file.hpp"
 #include "format/file_io.hpp"
 #include "app/path_name.hpp"
 #include "app/table3.hpp"
@@ -15,74 +15,58 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace breccia {
-namespace {
-
-// JSON null (written for NaN) reads back as NaN.
-double num(const json& j, const char* key) {
-  const auto it = j.find(key);
-  return it == j.end() || it->is_null() ? std::nan("") : it->get<double>();
-}
-
-std::string file_hash(const std::string& path) {
-  const auto bytes = read_file(path);
-  return hex64(xxh3(bytes));
-}
-
-}  // namespace
-
 TestResult read_summary(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path);
+  const OrderedJson j = read_json_file(path, "summary");
+  const JsonFields f(j, path);
   TestResult r;
-  try {
-    const json j = json::parse(f);
-    r.name = j.at("name").get<std::string>();
-    r.series = series_code(j.at("series").get<std::string>());
-    r.sigma3_mpa = num(j, "sigma3_mpa");
-    r.seed_index = j.at("seed_index").get<int>();
-    r.seed = j.at("seed").get<std::uint64_t>();
-    r.phi_peak_deg = num(j, "phi_peak_deg");
-    r.axial_strain_at_peak = num(j, "axial_strain_at_peak");
-    r.phi_residual_deg = num(j, "phi_residual_deg");
-    if (const auto p = j.find("peak_reached"); p != j.end() && !p->is_null()) r.peak_reached = p->get<bool>();
-    r.bonds_broken_pct = num(j, "bonds_broken_pct");
-    r.bonds_broken_pct_third = num(j, "bonds_broken_pct_at_third_of_strain");
-    r.particles_broken_pct = num(j, "particles_broken_pct");
-    const json& b = j.at("breaks");
-    r.breaks_tension = b.at("tension").get<int>();
-    r.breaks_compression = b.at("compression").get<int>();
-    r.breaks_shear = b.at("shear").get<int>();
-    r.volumetric_strain_final = num(j, "volumetric_strain_final");
-    r.max_dilation = num(j, "max_dilation");
-    r.z_initial = num(j, "z_initial");
-    r.z_final = num(j, "z_final");
-    r.marsal_bg = num(j, "marsal_bg_pct");
-    r.hardin_br = num(j, "hardin_br");
-    r.max_overlap_rel = num(j, "max_overlap_rel");
-    const json& l = j.at("lateral_stress_error");
-    r.lateral_error_max = num(l, "max");
-    r.lateral_error_mean = num(l, "mean");
-    r.lateral_error_at_peak = num(l, "at_peak");
-    const json& c = j.at("calibration");
-    r.stiffness_scale = num(c, "contact_stiffness_scale");
-    r.strength_scale = num(c, "strength_scale");
-    r.dt = num(c, "dt_s");
-    r.damp_t = num(c, "damping_translational_per_s");
-    r.damp_r = num(c, "damping_rotational_per_s");
-    r.damping_stress_ratio = num(c, "damping_stress_over_sigma3");
-    r.bodies = j.at("bodies").get<int>();
-    r.bonds = j.at("bonds").get<int>();
-    r.breaks = j.at("breaks_total").get<int>();
-    r.steps = j.at("steps").get<std::int64_t>();
-    r.compaction_steps = j.at("compaction_steps").get<std::int64_t>();
-    r.compaction_converged = j.at("compaction_converged").get<bool>();
-    r.wall_seconds = num(j, "wall_seconds");
-    r.state_hash = j.at("state_hash").get<std::string>();
-    r.warning = j.value("warning", "");
-    r.error = j.value("error", "");
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  // Numbers written as null (NaN) read back as NaN; which test it is comes
+  // from the plan, but must still be of its type.
+  r.name = f.string("name");
+  const std::string series = f.string("series");
+  r.series = series_code(series);
+  if (!r.series) f.fail("series", "\"" + series + "\" is not A, B or B-inf");
+  r.sigma3_mpa = f.number("sigma3_mpa", true);
+  r.seed_index = static_cast<int>(f.integer("seed_index", 0, INT32_MAX));
+  r.seed = f.unsigned_integer("seed");
+  r.phi_peak_deg = f.number("phi_peak_deg", true);
+  r.axial_strain_at_peak = f.number("axial_strain_at_peak", true);
+  r.phi_residual_deg = f.number("phi_residual_deg", true);
+  if (f.has("peak_reached") && !f.at("peak_reached").is_null()) r.peak_reached = f.boolean("peak_reached");
+  r.bonds_broken_pct = f.number("bonds_broken_pct", true);
+  r.bonds_broken_pct_third = f.number("bonds_broken_pct_at_third_of_strain", true);
+  r.particles_broken_pct = f.number("particles_broken_pct", true);
+  const JsonFields b = f.sub("breaks");
+  r.breaks_tension = static_cast<int>(b.integer("tension", 0, INT32_MAX));
+  r.breaks_compression = static_cast<int>(b.integer("compression", 0, INT32_MAX));
+  r.breaks_shear = static_cast<int>(b.integer("shear", 0, INT32_MAX));
+  r.volumetric_strain_final = f.number("volumetric_strain_final", true);
+  r.max_dilation = f.number("max_dilation", true);
+  r.z_initial = f.number("z_initial", true);
+  r.z_final = f.number("z_final", true);
+  r.marsal_bg = f.number("marsal_bg_pct", true);
+  r.hardin_br = f.number("hardin_br", true);
+  r.max_overlap_rel = f.number("max_overlap_rel", true);
+  const JsonFields l = f.sub("lateral_stress_error");
+  r.lateral_error_max = l.number("max", true);
+  r.lateral_error_mean = l.number("mean", true);
+  r.lateral_error_at_peak = l.number("at_peak", true);
+  const JsonFields c = f.sub("calibration");
+  r.stiffness_scale = c.number("contact_stiffness_scale", true);
+  r.strength_scale = c.number("strength_scale", true);
+  r.dt = c.number("dt_s", true);
+  r.damp_t = c.number("damping_translational_per_s", true);
+  r.damp_r = c.number("damping_rotational_per_s", true);
+  r.damping_stress_ratio = c.number("damping_stress_over_sigma3", true);
+  r.bodies = static_cast<int>(f.integer("bodies", 0, INT32_MAX));
+  r.bonds = static_cast<int>(f.integer("bonds", 0, INT32_MAX));
+  r.breaks = static_cast<int>(f.integer("breaks_total", 0, INT32_MAX));
+  r.steps = f.integer("steps", 0, INT64_MAX);
+  r.compaction_steps = f.integer("compaction_steps", 0, INT64_MAX);
+  r.compaction_converged = f.boolean("compaction_converged");
+  r.wall_seconds = f.number("wall_seconds", true);
+  r.state_hash = f.string("state_hash");
+  r.warning = f.has("warning") ? f.string("warning") : "";
+  r.error = f.has("error") ? f.string("error") : "";
   r.dir = fs::path(path).parent_path().string();
   return r;
 }
@@ -124,6 +108,21 @@ MergeReport merge_campaign(const std::string& dir) {
     r.seed = t.seed;
     rep.results.push_back(std::move(r));
   }
+  // Each complete test's file hashes, before anything is written: a file
+  // that cannot be read (not a regular file) refuses the merge.
+  json tests = json::array();
+  for (const auto& r : rep.results) {
+    json files = json::object();
+    for (const char* f : {"curves.csv", "breaks.csv", "final.brc", "peak.brc"}) {
+      if (!fs::exists(r.dir + "/" + f, ec)) continue;
+      try {
+        files[f] = hex64(InputFile(r.dir + "/" + f).hash());
+      } catch (const FileError& e) {
+        throw MergeError(std::string("refusing to merge ") + dir + ": " + e.what());
+      }
+    }
+    tests.push_back({{"name", r.name}, {"state_hash", r.state_hash}, {"steps", r.steps}, {"files", files}});
+  }
   if (!foreign.empty())
     throw MergeError("refusing to merge " + dir + ": these test folders hold runs of another scenario or build" +
                      foreign + "\n(re-run those tests, or merge each campaign in its own folder)");
@@ -136,13 +135,6 @@ MergeReport merge_campaign(const std::string& dir) {
   write_table3(rep.results, dir, rep.plan.quick, note);
   // The manifest: the plan's identity, each test's state hash and file hashes
   // (summary.json left out: it holds the wall time).
-  json tests = json::array();
-  for (const auto& r : rep.results) {
-    json files = json::object();
-    for (const char* f : {"curves.csv", "breaks.csv", "final.brc", "peak.brc"})
-      if (fs::exists(r.dir + "/" + f, ec)) files[f] = file_hash(r.dir + "/" + f);
-    tests.push_back({{"name", r.name}, {"state_hash", r.state_hash}, {"steps", r.steps}, {"files", files}});
-  }
   json missing = json::array();
   for (const auto& [name, why] : rep.missing) missing.push_back({{"name", name}, {"why", why}});
   json j;
@@ -155,7 +147,7 @@ MergeReport merge_campaign(const std::string& dir) {
   j["complete"] = rep.results.size();
   j["tests"] = tests;
   j["missing"] = missing;
-  j["table3_csv"] = file_hash(dir + "/table3.csv");
+  j["table3_csv"] = hex64(InputFile(dir + "/table3.csv").hash());
   const std::string text = j.dump(2) + "\n";
   write_file_atomic(dir + "/manifest.json", {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
   return rep;

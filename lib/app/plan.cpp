@@ -1,27 +1,25 @@
 #include "app/plan.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
+#include "app/json_file.hpp"
 #include "app/path_name.hpp"
 #include "format/checkpoint.hpp"
 #include "format/file_io.hpp"
 #include "format/protocol_blob.hpp"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 namespace breccia {
 namespace {
 
 constexpr const char* kSpecFormat = "breccia-test-spec";
 constexpr const char* kPlanFormat = "breccia-plan";
-constexpr int kFormatVersion = 1;
+// Version 2: spec files carry fields_hash; plans of version 1 are planned again.
+constexpr int kFormatVersion = 2;
 
 std::string to_hex(const std::string& bytes) {
   static const char* d = "0123456789abcdef";
@@ -105,14 +103,12 @@ std::string physics_blob(BiaxialSpec s, bool shear) {
   return encode_protocol({s, BiaxialState{}, shear});
 }
 
-json read_json(const std::string& path, const char* what) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + std::string(what) + " " + path);
-  try {
-    return json::parse(f);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + " is not valid JSON (" + e.what() + ")");
-  }
+// The hash that covers every field of a spec file but itself: the compact
+// text of the object without "fields_hash" (nlohmann keeps the key order and
+// writes each number back as it was read).
+std::string fields_hash(OrderedJson j) {
+  j.erase("fields_hash");
+  return hash_of(j.dump());
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {
@@ -191,48 +187,77 @@ std::string test_spec_json(const PlannedTest& t) {
   j["resolved"] = readable(t.spec);
   j["resolved_note"] = "for reading: the test runs protocol_blob, the same spec bit for bit";
   j["protocol_blob"] = to_hex(t.blob);
+  j["fields_hash"] = fields_hash(j);
   return j.dump(2) + "\n";
 }
 
-PlannedTest read_test_spec(const std::string& path) {
-  const json j = read_json(path, "test spec");
+namespace {
+
+// The fields of a spec file, each of its type and range.
+PlannedTest spec_fields(const JsonFields& f) {
   PlannedTest t;
-  try {
-    if (!j.is_object() || j.value("format", "") != kSpecFormat)
-      throw std::runtime_error(path + " is not a breccia test spec (written by `breccia plan`)");
-    if (j.at("format_version").get<int>() != kFormatVersion)
-      throw std::runtime_error(path + ": test spec format " + std::to_string(j.at("format_version").get<int>()) +
-                               " is not this build's (" + std::to_string(kFormatVersion) + "): plan again");
-    t.name = j.at("name").get<std::string>();
-    t.series = series_code(j.at("series").get<std::string>());
-    if (!t.series) throw std::runtime_error(path + ": series \"" + j.at("series").get<std::string>() + "\" is not A, B or B-inf");
-    t.sigma3_mpa = j.at("sigma3_mpa").get<double>();
-    t.seed_index = j.at("seed_index").get<int>();
-    t.seed = j.at("seed").get<std::uint64_t>();
-    t.shear = j.at("shear").get<bool>();
-    t.checkpoint_every = j.at("checkpoint_every").get<std::int64_t>();
-    t.scenario_name = j.at("scenario").at("name").get<std::string>();
-    t.quick = j.at("scenario").at("quick").get<bool>();
-    t.scenario_hash = j.at("scenario").at("hash").get<std::string>();
-    t.layout_hash = j.at("build").at("layout_hash").get<std::string>();
-    t.version = j.at("build").at("breccia_version").get<std::string>();
-    t.spec_hash = j.at("spec_hash").get<std::string>();
-    t.blob = from_hex(j.at("protocol_blob").get<std::string>(), path);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  t.name = f.string("name");
+  const std::string series = f.string("series");
+  t.series = series_code(series);
+  if (!t.series) f.fail("series", "\"" + series + "\" is not A, B or B-inf");
+  t.sigma3_mpa = f.number("sigma3_mpa", 1e-6, 1e4);
+  t.seed_index = static_cast<int>(f.integer("seed_index", 0, INT32_MAX));
+  t.seed = f.unsigned_integer("seed");
+  t.shear = f.boolean("shear");
+  t.checkpoint_every = f.integer("checkpoint_every", 0, INT64_MAX / 2);
+  const JsonFields sc = f.sub("scenario"), b = f.sub("build");
+  t.scenario_name = sc.string("name");
+  t.quick = sc.boolean("quick");
+  t.scenario_hash = sc.string("hash");
+  t.layout_hash = b.string("layout_hash");
+  t.version = b.string("breccia_version");
+  t.spec_hash = f.string("spec_hash");
+  return t;
+}
+
+// What the blob says must be what the fields say.
+void check_against_blob(const PlannedTest& t, bool blob_shear, const std::string& path) {
+  auto differ = [&](const std::string& field, const std::string& file, const std::string& blob) {
+    throw std::runtime_error(path + ": " + field + " " + file + " differs from the protocol_blob's " + blob +
+                             " (the file was edited: plan again)");
+  };
+  if (t.spec.name != t.name) differ("name", "\"" + t.name + "\"", "\"" + t.spec.name + "\"");
+  if (blob_shear != t.shear) differ("shear", t.shear ? "true" : "false", blob_shear ? "true" : "false");
+  if (t.spec.generation.seed != t.seed) differ("seed", std::to_string(t.seed), std::to_string(t.spec.generation.seed));
+  if (t.spec.compaction.sigma3 != t.sigma3_mpa * 1e6)
+    differ("sigma3_mpa", std::to_string(t.sigma3_mpa), std::to_string(t.spec.compaction.sigma3 / 1e6));
+}
+
+}  // namespace
+
+PlannedTest read_test_spec(const std::string& path) {
+  const OrderedJson j = read_json_file(path, "test spec");
+  if (!j.is_object() || !j.contains("format") || j["format"] != kSpecFormat)
+    throw std::runtime_error(path + " is not a breccia test spec (written by `breccia plan`)");
+  const JsonFields f(j, path);
+  const std::int64_t version = f.integer("format_version", 0, INT32_MAX);
+  if (version != kFormatVersion)
+    throw std::runtime_error(path + ": test spec format " + std::to_string(version) + " is not this build's (" +
+                             std::to_string(kFormatVersion) + "): plan again");
+  PlannedTest t = spec_fields(f);
+  t.blob = from_hex(f.string("protocol_blob"), path);
   if (hash_of(t.blob) != t.spec_hash)
     throw std::runtime_error(path + ": protocol_blob does not match spec_hash " + t.spec_hash +
                              " (the file was changed or damaged: plan again)");
+  bool shear = false;
   try {
     const ProtocolImage img = decode_protocol(t.blob);
     t.spec = img.spec;
-    if (img.shear != t.shear) throw std::runtime_error("shear differs from the blob's");
+    shear = img.shear;
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": protocol_blob: " + e.what());
   }
-  if (t.spec.name != t.name)
-    throw std::runtime_error(path + ": name \"" + t.name + "\" differs from the spec's \"" + t.spec.name + "\"");
+  check_against_blob(t, shear, path);
+  // The fields the blob does not hold (series, sample, checkpoints, the
+  // scenario and build, the readable copy) are covered by fields_hash.
+  if (f.string("fields_hash") != fields_hash(j))
+    throw std::runtime_error(path + ": its fields do not match fields_hash (the file was edited or damaged: "
+                             "plan again)");
   // The name becomes the test's folder: one that would leave the plan's
   // folder is refused before anything is written.
   if (const std::string fault = path_name_fault(t.name); !fault.empty())
@@ -244,8 +269,9 @@ void write_plan(const Plan& plan, const std::string& dir, bool force) {
   const std::string manifest = dir + "/plan.json";
   std::error_code ec;
   if (!force && fs::exists(manifest, ec)) {
-    const json old = read_json(manifest, "plan");
-    const std::string sh = old.value("scenario_hash", ""), lh = old.value("layout_hash", "");
+    const OrderedJson old = read_json_file(manifest, "plan");
+    const JsonFields of(old, manifest);
+    const std::string sh = of.string("scenario_hash"), lh = of.string("layout_hash");
     if (sh != plan.scenario_hash || lh != plan.layout_hash)
       throw std::runtime_error(dir + " holds the plan of another " +
                                std::string(sh != plan.scenario_hash ? "scenario (scenario hash " + sh + ", this one " +
@@ -284,29 +310,59 @@ void write_plan(const Plan& plan, const std::string& dir, bool force) {
   write_text_atomic(manifest, j.dump(2) + "\n");
 }
 
+namespace {
+
+// A planned test of plan.json: its entry, then its spec file, which must be
+// the one planned and agree with the plan on the campaign and the build.
+PlannedTest planned_test(const Plan& p, const OrderedJson& e, std::size_t k, const std::string& dir) {
+  const JsonFields f(e, dir + "/plan.json", "tests[" + std::to_string(k) + "].");
+  const std::string name = f.string("name"), spec = f.string("spec"), hash = f.string("spec_hash");
+  if (const std::string fault = path_name_fault(name); !fault.empty()) f.fail("name", path_name_error("name", name, fault));
+  if (spec != "specs/" + name + ".json") f.fail("spec", "\"" + spec + "\" is not specs/" + name + ".json");
+  if (f.string("dir") != name) f.fail("dir", "\"" + f.string("dir") + "\" is not the test's name " + name);
+  PlannedTest t = read_test_spec(dir + "/" + spec);
+  if (t.name != name || t.spec_hash != hash)
+    f.fail("spec_hash", "test " + name + ": its spec file " + spec + " is not the one planned (spec hash " +
+                            t.spec_hash + ", planned " + hash + ")");
+  auto differs = [&](const char* what, const std::string& spec_v, const std::string& plan_v) {
+    if (spec_v != plan_v)
+      throw std::runtime_error(dir + "/plan.json: " + what + " " + plan_v + " differs from that of spec " + spec +
+                               " (" + spec_v + "): the plan was edited or mixed with another (plan again)");
+  };
+  differs("scenario_hash", t.scenario_hash, p.scenario_hash);
+  differs("scenario", t.scenario_name, p.scenario_name);
+  differs("quick", t.quick ? "true" : "false", p.quick ? "true" : "false");
+  differs("layout_hash", t.layout_hash, p.layout_hash);
+  differs("breccia_version", t.version, p.version);
+  return t;
+}
+
+}  // namespace
+
 Plan read_plan(const std::string& dir) {
   const std::string manifest = dir + "/plan.json";
-  const json j = read_json(manifest, "plan");
+  const OrderedJson j = read_json_file(manifest, "plan");
+  if (!j.is_object() || !j.contains("format") || j["format"] != kPlanFormat)
+    throw std::runtime_error(manifest + " is not a breccia plan (written by `breccia plan` or `breccia run`)");
+  const JsonFields f(j, manifest);
+  if (const std::int64_t v = f.integer("format_version", 0, INT32_MAX); v != kFormatVersion)
+    throw std::runtime_error(manifest + ": plan format " + std::to_string(v) + " is not this build's (" +
+                             std::to_string(kFormatVersion) + "): plan again");
   Plan p;
-  try {
-    if (!j.is_object() || j.value("format", "") != kPlanFormat)
-      throw std::runtime_error(manifest + " is not a breccia plan (written by `breccia plan` or `breccia run`)");
-    p.scenario_name = j.at("scenario").get<std::string>();
-    p.quick = j.at("quick").get<bool>();
-    p.scenario_hash = j.at("scenario_hash").get<std::string>();
-    p.layout_hash = j.at("layout_hash").get<std::string>();
-    p.version = j.at("breccia_version").get<std::string>();
-    for (const auto& e : j.at("tests")) {
-      PlannedTest t = read_test_spec(dir + "/" + e.at("spec").get<std::string>());
-      if (t.name != e.at("name").get<std::string>() || t.spec_hash != e.at("spec_hash").get<std::string>())
-        throw std::runtime_error(manifest + ": test " + e.at("name").get<std::string>() + ": its spec file " +
-                                 e.at("spec").get<std::string>() + " is not the one planned (spec hash differs)");
-      if (t.scenario_hash != p.scenario_hash)
-        throw std::runtime_error(manifest + ": spec " + t.name + " is of another scenario");
-      p.tests.push_back(std::move(t));
-    }
-  } catch (const json::exception& e) {
-    throw std::runtime_error(manifest + ": " + e.what());
+  p.scenario_name = f.string("scenario");
+  p.quick = f.boolean("quick");
+  p.scenario_hash = f.string("scenario_hash");
+  p.layout_hash = f.string("layout_hash");
+  p.version = f.string("breccia_version");
+  const OrderedJson& tests = f.at("tests");
+  if (!tests.is_array() || tests.empty()) f.fail("tests", "expected a non-empty array of the planned tests");
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < tests.size(); ++k) {
+    PlannedTest t = planned_test(p, tests[k], k, dir);
+    if (!seen.insert(t.name).second)
+      throw std::runtime_error(manifest + ": test " + t.name + " is listed twice (tests[" + std::to_string(k) +
+                               "]): the plan was edited (plan again)");
+    p.tests.push_back(std::move(t));
   }
   return p;
 }

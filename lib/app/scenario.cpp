@@ -16,6 +16,19 @@
 namespace breccia {
 namespace {
 
+// "a string", "an integer"...: what a TOML value is, for messages.
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
 // Reads one table, remembering which keys were used so that an unknown key
 // (a typo) is an error rather than silently ignored.
 class Table {
@@ -90,12 +103,15 @@ class Table {
     if (!a || a->size() < min_len || a->size() > max_len)
       fail(key, "must be an array of " + std::to_string(min_len) + " to " + std::to_string(max_len) + " numbers", *n);
     std::vector<double> out;
-    for (const auto& e : *a) {
-      auto v = e.value<double>();
-      if (!v || !std::isfinite(*v) || *v < lo || *v > hi) {
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const toml::node& e = *a->get(k);
+      const std::string ek = std::string(key) + "[" + std::to_string(k) + "]";
+      const auto v = e.is_number() ? e.value<double>() : std::nullopt;
+      if (!v) fail(ek.c_str(), "must be a number (" + std::string(unit) + "), not " + type_name(e), e);
+      if (!std::isfinite(*v) || *v < lo || *v > hi) {
         std::ostringstream os;
-        os << "has an element out of range [" << lo << ", " << hi << "] " << unit;
-        fail(key, os.str(), e);
+        os << "= " << *v << " is out of range [" << lo << ", " << hi << "] " << unit;
+        fail(ek.c_str(), os.str(), e);
       }
       out.push_back(*v);
     }
@@ -108,15 +124,21 @@ class Table {
     const toml::array* a = n->as_array();
     if (!a || a->empty()) fail(key, "must be a non-empty array of strings", *n);
     std::vector<std::string> out;
-    for (const auto& e : *a) {
-      auto v = e.value<std::string>();
+    std::string list;
+    for (const char* s : allowed) list += std::string(list.empty() ? "" : ", ") + '"' + s + '"';
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const toml::node& e = *a->get(k);
+      const std::string ek = std::string(key) + "[" + std::to_string(k) + "]";
+      const auto v = e.value<std::string>();
+      if (!e.is_string()) fail(ek.c_str(), "must be a string, not " + type_name(e) + "; allowed: " + list, e);
       bool ok = false;
-      for (const char* s : allowed) ok = ok || (v && *v == s);
-      if (!ok) fail(key, "has an element that is not one of the allowed values", e);
+      for (const char* s : allowed) ok = ok || *v == s;
+      if (!ok) fail(ek.c_str(), "= \"" + *v + "\"; allowed: " + list, e);
       out.push_back(*v);
     }
     return out;
   }
+
   Table sub(const char* key) {
     const toml::node* n = find(key);
     if (n && !n->is_table()) fail(key, "must be a table", *n);
@@ -375,6 +397,11 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     throw ScenarioError(origin + ":" + std::to_string(s.line) + ":" + std::to_string(s.column) + ": " +
                         std::string(e.description()));
   }
+  // Every key is optional, but a file with none (empty, or comments only) is
+  // a mistake more often than a wish for the paper's campaign.
+  if (root.empty())
+    throw ScenarioError(origin + ": sets no key (an empty scenario); `breccia run` without a file runs the "
+                        "embedded paper campaign");
   Scenario sc;
   Table r(&root, "", origin);
   sc.name = r.path_name("name", sc.name);
@@ -413,7 +440,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
 }
 
 std::string read_scenario_text(const std::string& path) {
-  const std::vector<std::uint8_t> b = read_file(path, kMaxScenarioBytes);
+  const std::vector<std::uint8_t> b = read_file(path, kMaxScenarioBytes, "scenario");
   return std::string(b.begin(), b.end());
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "format/file_io.hpp"
 #include "format/safe_write.hpp"
 
 namespace breccia {
@@ -186,8 +187,13 @@ std::map<std::pair<std::string, double>, Cell> cells(const std::vector<Table3Row
 
 std::vector<Table3Row> read_table3(const std::string& dir) {
   const std::string path = dir + "/table3.csv";
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open (run the campaign into " + dir + " first)");
+  std::string text;
+  try {
+    text = read_text_file(path, kMaxTableBytes, "Table 3");
+  } catch (const FileError& e) {
+    throw std::runtime_error(std::string(e.what()) + " (run the campaign into " + dir + " first)");
+  }
+  std::istringstream f(text);
   std::string line;
   std::getline(f, line);
   const auto head = split_csv(line);

@@ -92,7 +92,7 @@ void save_tracker(const std::string& path, const TestTracker& t0) {
 }
 
 TestTracker load_tracker(const std::string& path) {
-  const auto bytes = read_file(path);
+  const auto bytes = read_file(path, kMaxJsonBytes, "test tracker");
   TestTracker t;
   try {
     const auto j = nlohmann::json::parse(bytes.begin(), bytes.end());

@@ -2,10 +2,8 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
-#include <nlohmann/json.hpp>
-
+#include "app/json_file.hpp"
 #include "format/file_io.hpp"
 #include "format/safe_write.hpp"
 #include "app/test_lock.hpp"
@@ -33,7 +31,7 @@ TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int th
   if (ctl.resume_from.empty() && record_path.empty() && !fs::exists(dir + "/summary.json", ec) &&
       fs::exists(ck, ec) && fs::exists(tracker_path(ck), ec) && fs::exists(dir + "/spec.json", ec)) {
     try {
-      const auto old = read_file(dir + "/spec.json");
+      const auto old = read_file(dir + "/spec.json", kMaxJsonBytes, "test spec");
       if (std::string(old.begin(), old.end()) == spec) ctl.resume_from = ck;
     } catch (const std::exception&) {
       // (an unreadable spec.json: run afresh)
@@ -92,9 +90,13 @@ UnitStatus unit_status(const PlannedTest& t, const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return {UnitState::missing, "not run (no folder " + dir + ")"};
   if (fs::exists(dir + "/error.txt", ec)) {
-    std::ifstream f(dir + "/error.txt");
     std::string why;
-    std::getline(f, why);
+    try {
+      why = read_text_file(dir + "/error.txt", kMaxJsonBytes, "error file");
+      why = why.substr(0, why.find('\n'));
+    } catch (const FileError& e) {
+      why = e.what();
+    }
     return {UnitState::missing, "failed: " + why};
   }
   if (!fs::exists(dir + "/summary.json", ec))
@@ -114,20 +116,24 @@ UnitStatus unit_status(const PlannedTest& t, const std::string& dir) {
   } else {
     return {UnitState::foreign, "no spec.json: not run from a plan of this build"};
   }
-  nlohmann::json j;
+  // Which build ran it: a summary without those fields, each a string, is
+  // unreadable (missing: run it again), not another build's.
+  std::string layout, version, name;
   try {
-    std::ifstream f(dir + "/summary.json");
-    j = nlohmann::json::parse(f);
-  } catch (const std::exception&) {
-    return {UnitState::missing, "incomplete: summary.json is not valid JSON"};
+    const OrderedJson j = read_json_file(dir + "/summary.json", "summary");
+    const JsonFields f(j, dir + "/summary.json");
+    layout = f.string("layout_hash");
+    version = f.string("breccia_version");
+    name = f.string("name");
+  } catch (const std::exception& e) {
+    return {UnitState::missing, std::string("incomplete: unreadable summary: ") + e.what()};
   }
-  const std::string layout = j.value("layout_hash", ""), version = j.value("breccia_version", "");
   if (layout != t.layout_hash)
-    return {UnitState::foreign, "run by a build with another state layout (layout hash " +
-                                    (layout.empty() ? std::string("none") : layout) + ", the plan's " + t.layout_hash + ")"};
+    return {UnitState::foreign, "run by a build with another state layout (layout hash " + layout + ", the plan's " +
+                                    t.layout_hash + ")"};
   if (version != t.version)
     return {UnitState::foreign, "run by breccia " + version + ", the plan is of breccia " + t.version};
-  if (j.value("name", "") != t.name) return {UnitState::foreign, "summary.json is of test " + j.value("name", "")};
+  if (name != t.name) return {UnitState::foreign, "summary.json is of test " + name};
   return {UnitState::complete, {}};
 }
 

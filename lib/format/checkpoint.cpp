@@ -200,26 +200,14 @@ std::vector<std::uint8_t> encode_checkpoint(const World& w, std::string_view pro
   return out;
 }
 
-CheckpointInfo read_checkpoint_info(std::span<const std::uint8_t> bytes, std::uint64_t base, const DecodeOptions& opt) {
+CheckpointInfo read_checkpoint_header(std::span<const std::uint8_t> bytes, std::uint64_t base,
+                                      const DecodeOptions& opt) {
   CheckpointInfo info;
-  info.format_version = check_file_prefix(bytes, kCheckpointMagic, "checkpoint", kCheckpointFormatVersion, base);
+  // Magic, endianness, the header hash (when the header is there), version, header size.
+  info.format_version = check_file_prefix(bytes, kCheckpointMagic, "checkpoint", kCheckpointFormatVersion,
+                                          kCheckpointHeaderSize, base, opt.verify_checksums);
   ByteReader r(bytes, base);
-  r.skip(20, "prefix");
-  const std::uint32_t hsize = r.u32("header size");
-  if (hsize != kCheckpointHeaderSize)
-    throw FileError("bad header size " + std::to_string(hsize) + " (version 1 headers are " +
-                        std::to_string(kCheckpointHeaderSize) + " bytes)",
-                    base + 20);
-  if (bytes.size() < kCheckpointHeaderSize)
-    throw FileError("truncated: " + std::to_string(bytes.size()) + " bytes is shorter than the " +
-                        std::to_string(kCheckpointHeaderSize) + "-byte header",
-                    base + bytes.size());
-  // The header checksum first: every later field is then known to be as written.
-  std::uint64_t stored_hh = 0;
-  for (int k = 0; k < 8; ++k) stored_hh |= std::uint64_t{bytes[kCheckpointHeaderSize - 8 + k]} << (8 * k);
-  if (opt.verify_checksums && xxh3(bytes.first(kCheckpointHeaderSize - 8)) != stored_hh)
-    throw FileError("header checksum mismatch (the header is corrupt)", base + kCheckpointHeaderSize - 8);
-
+  r.skip(24, "prefix");
   const auto ver = r.bytes(kLibVersionBytes, "library version");
   std::size_t len = 0;
   while (len < ver.size() && ver[len] != 0) {
@@ -254,14 +242,23 @@ CheckpointInfo read_checkpoint_info(std::span<const std::uint8_t> bytes, std::ui
     throw FileError("compressed size " + std::to_string(info.compressed_size) + " outside (0, " +
                         std::to_string(kMaxCheckpointCompressed) + "]",
                     base + 72);
-  const std::uint64_t have = bytes.size() - kCheckpointHeaderSize;
+  return info;
+}
+
+void check_checkpoint_extent(const CheckpointInfo& info, std::uint64_t file_size, std::uint64_t base) {
+  const std::uint64_t have = file_size - kCheckpointHeaderSize;
   if (info.compressed_size > have)
     throw FileError("truncated: the header announces a " + std::to_string(info.compressed_size) +
                         "-byte payload, only " + std::to_string(have) + " bytes follow",
-                    base + bytes.size());
+                    base + file_size);
   if (info.compressed_size < have)
     throw FileError(std::to_string(have - info.compressed_size) + " unexpected bytes after the payload",
                     base + kCheckpointHeaderSize + info.compressed_size);
+}
+
+CheckpointInfo read_checkpoint_info(std::span<const std::uint8_t> bytes, std::uint64_t base, const DecodeOptions& opt) {
+  CheckpointInfo info = read_checkpoint_header(bytes, base, opt);
+  check_checkpoint_extent(info, bytes.size(), base);
   return info;
 }
 
@@ -334,13 +331,31 @@ void save_checkpoint(const std::string& path, const World& w, std::string_view p
   write_file_atomic(path, bytes);
 }
 
-LoadedCheckpoint load_checkpoint(const std::string& path) {
-  const auto bytes = read_file(path, kCheckpointHeaderSize + kMaxCheckpointCompressed);
+std::vector<std::uint8_t> read_checkpoint_file(const InputFile& f) {
+  try {
+    // The header first: a file that is not a checkpoint is refused after at
+    // most kHeaderReadBytes, and only the size the header announces is read.
+    std::vector<std::uint8_t> bytes = f.head(kHeaderReadBytes);
+    const CheckpointInfo info = read_checkpoint_header(bytes);
+    check_checkpoint_extent(info, f.size(), 0);
+    bytes.clear();
+    f.read_append(bytes, 0, info.file_size());
+    return bytes;
+  } catch (const FileError& e) {
+    if (e.detail().rfind(f.path() + ": ", 0) == 0) throw;
+    throw e.with_prefix(f.path() + ": ");
+  }
+}
+
+LoadedCheckpoint load_checkpoint(const InputFile& f) {
+  const auto bytes = read_checkpoint_file(f);
   try {
     return decode_checkpoint(bytes);
   } catch (const FileError& e) {
-    throw e.with_prefix(path + ": ");
+    throw e.with_prefix(f.path() + ": ");
   }
 }
+
+LoadedCheckpoint load_checkpoint(const std::string& path) { return load_checkpoint(InputFile(path)); }
 
 }  // namespace breccia

@@ -59,9 +59,16 @@ std::uint64_t layout_hash();
 /// The checkpoint image of `w` and `protocol_blob` (the bytes of a .brc file).
 std::vector<std::uint8_t> encode_checkpoint(const World& w, std::string_view protocol_blob = {});
 
-/// Parses and validates the fixed header only (magic, endianness, version,
-/// header checksum, layout, sizes against `bytes.size()`). `base_offset` is
-/// the image's offset in its file, for error messages.
+/// Parses and validates the fixed header only (magic, endianness, header
+/// checksum, version, layout, sizes against their limits), from `bytes`
+/// holding at least the header. `base_offset` is the image's offset in its
+/// file, for error messages.
+CheckpointInfo read_checkpoint_header(std::span<const std::uint8_t> bytes, std::uint64_t base_offset = 0,
+                                      const DecodeOptions& opt = {});
+/// FileError unless an image of `image_size` bytes is exactly what `info`
+/// announces (shorter: truncated; longer: bytes after the payload).
+void check_checkpoint_extent(const CheckpointInfo& info, std::uint64_t image_size, std::uint64_t base_offset = 0);
+/// Both, on a whole image.
 CheckpointInfo read_checkpoint_info(std::span<const std::uint8_t> bytes, std::uint64_t base_offset = 0,
                                     const DecodeOptions& opt = {});
 
@@ -75,7 +82,12 @@ LoadedCheckpoint decode_checkpoint(std::span<const std::uint8_t> bytes, std::uin
 /// Writes a checkpoint crash-safely (temporary file, fsync, rename, fsync dir).
 void save_checkpoint(const std::string& path, const World& w, std::string_view protocol_blob = {});
 
+/// The image of a checkpoint file, read bounded: its header first (checked),
+/// then exactly the bytes that header announces. FileError messages start
+/// with the path.
+std::vector<std::uint8_t> read_checkpoint_file(const InputFile& f);
 /// Reads and decodes a checkpoint file; FileError messages start with the path.
+LoadedCheckpoint load_checkpoint(const InputFile& f);
 LoadedCheckpoint load_checkpoint(const std::string& path);
 
 /// Empty when `w` is structurally valid (array lengths agree, every index is in

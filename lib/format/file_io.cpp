@@ -77,32 +77,96 @@ std::string ByteReader::string(std::uint64_t n, const char* what) {
   return std::string(reinterpret_cast<const char*>(s.data()), s.size());
 }
 
-std::vector<std::uint8_t> read_file(const std::string& path, std::uint64_t max_bytes) {
-  // O_NONBLOCK: opening a fifo must not wait for a writer (it is refused below).
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) throw FileError(path + ": cannot open: " + errno_text());
+const char* file_type_name(unsigned mode) {
+  const auto m = static_cast<mode_t>(mode);
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISFIFO(m)) return "a fifo";
+  if (S_ISSOCK(m)) return "a socket";
+  return "not a regular file";
+}
+
+InputFile::InputFile(const std::string& path) : path_(path) {
+  auto refuse = [&](const struct stat& st) {
+    throw FileError(path + ": is " + file_type_name(st.st_mode) + ", not a regular file: refusing to read it");
+  };
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw FileError(path + ": not a regular file");
+  if (::stat(path.c_str(), &st) != 0) throw FileError(path + ": cannot open: " + errno_text());
+  if (!S_ISREG(st.st_mode)) refuse(st);
+  // O_NONBLOCK: a fifo put in its place since the stat must not wait for a writer.
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+  if (fd_ < 0) throw FileError(path + ": cannot open: " + errno_text());
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    refuse(st);
   }
-  const auto size = static_cast<std::uint64_t>(st.st_size);
-  if (size > max_bytes) {
-    ::close(fd);
-    throw FileError(path + ": file of " + std::to_string(size) + " bytes exceeds the limit of " +
-                    std::to_string(max_bytes));
-  }
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(size));
-  std::size_t got = 0;
-  while (got < out.size()) {
-    const ssize_t r = ::read(fd, out.data() + got, out.size() - got);
-    if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) break;  // the file shrank while being read: keep what is there
-    got += static_cast<std::size_t>(r);
-  }
-  ::close(fd);
-  out.resize(got);
+  size_ = static_cast<std::uint64_t>(st.st_size);
+}
+
+InputFile::~InputFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::vector<std::uint8_t> InputFile::head(std::uint64_t n) const {
+  std::vector<std::uint8_t> out;
+  read_append(out, 0, n < size_ ? n : size_);
   return out;
+}
+
+void InputFile::read_append(std::vector<std::uint8_t>& out, std::uint64_t offset, std::uint64_t n) const {
+  if (offset > size_ || n > size_ - offset)
+    throw FileError(path_ + ": cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) +
+                    " of a " + std::to_string(size_) + "-byte file");
+  const std::size_t at = out.size();
+  out.resize(at + static_cast<std::size_t>(n));
+  std::uint64_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd_, out.data() + at + got, static_cast<std::size_t>(n - got),
+                              static_cast<off_t>(offset + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw FileError(path_ + ": read failed: " + errno_text(), offset + got);
+    if (r == 0) throw FileError(path_ + ": the file shrank while it was read", offset + got);
+    got += static_cast<std::uint64_t>(r);
+  }
+}
+
+std::vector<std::uint8_t> InputFile::all(std::uint64_t max_bytes, const char* what) const {
+  if (size_ > max_bytes)
+    throw FileError(path_ + ": " + what + " of " + std::to_string(size_) + " bytes exceeds the limit of " +
+                    std::to_string(max_bytes) + " bytes: refusing to read it");
+  return head(size_);
+}
+
+std::uint64_t InputFile::hash() const {
+  XXH3_state_t* st = XXH3_createState();
+  XXH3_64bits_reset(st);
+  std::vector<std::uint8_t> block;
+  try {
+    for (std::uint64_t at = 0; at < size_;) {
+      const std::uint64_t n = size_ - at < (std::uint64_t{1} << 20) ? size_ - at : (std::uint64_t{1} << 20);
+      block.clear();
+      read_append(block, at, n);
+      XXH3_64bits_update(st, block.data(), block.size());
+      at += n;
+    }
+  } catch (...) {
+    XXH3_freeState(st);
+    throw;
+  }
+  const std::uint64_t h = XXH3_64bits_digest(st);
+  XXH3_freeState(st);
+  return h;
+}
+
+std::vector<std::uint8_t> read_file(const std::string& path, std::uint64_t max_bytes, const char* what) {
+  return InputFile(path).all(max_bytes, what);
+}
+
+std::string read_text_file(const std::string& path, std::uint64_t max_bytes, const char* what) {
+  const auto b = read_file(path, max_bytes, what);
+  return std::string(b.begin(), b.end());
 }
 
 void fsync_parent_dir(const std::string& path) {
@@ -129,8 +193,28 @@ void write_file_prefix(ByteWriter& h, const char (&magic)[12], std::uint32_t ver
   h.fixed_string(BRECCIA_VERSION_STRING, kLibVersionBytes);
 }
 
+namespace {
+
+std::uint64_t u64_at(std::span<const std::uint8_t> b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int k = 0; k < 8; ++k) v |= std::uint64_t{b[at + k]} << (8 * k);
+  return v;
+}
+
+/// Whether the n-byte header at the start of `b` ends with the XXH3 of its
+/// other bytes (false when `b` is shorter).
+bool sealed(std::span<const std::uint8_t> b, std::uint64_t n) {
+  return n >= 32 && n <= b.size() && xxh3(b.first(static_cast<std::size_t>(n - 8))) == u64_at(b, n - 8);
+}
+
+/// Largest header size believed when looking for a newer version's header hash.
+constexpr std::uint32_t kMaxHeaderSize = 4096;
+
+}  // namespace
+
 std::uint32_t check_file_prefix(std::span<const std::uint8_t> bytes, const char (&magic)[12], const char* kind,
-                                std::uint32_t max_version, std::uint64_t base) {
+                                std::uint32_t max_version, std::uint32_t header_size, std::uint64_t base,
+                                bool verify) {
   const std::string k(kind);
   if (bytes.size() < 24)
     throw FileError("truncated: " + std::to_string(bytes.size()) + " bytes is too short for a " + k + " header",
@@ -148,8 +232,15 @@ std::uint32_t check_file_prefix(std::span<const std::uint8_t> bytes, const char 
   if (endian == kEndianMarkerSwapped)
     throw FileError(k + " was written in big-endian byte order; this library reads little-endian files only",
                     base + 12);
-  if (endian != kEndianMarker) throw FileError("bad endianness marker " + hex64(endian), base + 12);
   const std::uint32_t version = r.u32("format version");
+  const std::uint32_t hsize = r.u32("header size");
+  // The header hash covers the version and size fields: a flipped bit there
+  // is a damaged header, not a newer format. A newer format is one whose
+  // header, of the size it announces, carries its own valid hash.
+  if (verify && bytes.size() >= header_size && !sealed(bytes, header_size) &&
+      !(version > max_version && hsize != header_size && hsize <= kMaxHeaderSize && sealed(bytes, hsize)))
+    throw FileError(k + " header checksum mismatch (the header is damaged)", base + header_size - 8);
+  if (endian != kEndianMarker) throw FileError("bad endianness marker " + hex64(endian), base + 12);
   if (version == 0) throw FileError("bad format version 0", base + 16);
   if (version > max_version) {
     std::string writer;
@@ -162,6 +253,15 @@ std::uint32_t check_file_prefix(std::span<const std::uint8_t> bytes, const char 
                         " reads versions 1 to " + std::to_string(max_version),
                     base + 16);
   }
+  if (hsize != header_size)
+    throw FileError("bad " + k + " header size " + std::to_string(hsize) + " (format version " +
+                        std::to_string(version) + " " + k + " headers are " + std::to_string(header_size) +
+                        " bytes)",
+                    base + 20);
+  if (bytes.size() < header_size)
+    throw FileError("truncated: " + std::to_string(bytes.size()) + " bytes is shorter than the " +
+                        std::to_string(header_size) + "-byte " + k + " header",
+                    base + bytes.size());
   return version;
 }
 

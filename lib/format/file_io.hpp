@@ -80,9 +80,55 @@ class ByteReader {
   std::size_t p_ = 0;
 };
 
-/// Reads a whole file. Refuses files larger than max_bytes (the size comes
-/// from the file system, never from the file's contents).
-std::vector<std::uint8_t> read_file(const std::string& path, std::uint64_t max_bytes = std::uint64_t{1} << 36);
+/// "a directory", "a fifo", "a character device"...: what a non-regular file is.
+const char* file_type_name(unsigned mode);
+
+/// The one way breccia reads a file: a regular file opened for bounded reads.
+/// The path (through its links) is stat'ed first and anything else (a
+/// directory, a device such as /dev/zero, a fifo, a socket) is refused
+/// unopened, naming what it is; the open itself is non-blocking and fstat'ed
+/// again, so a fifo swapped in between cannot block it either. Reads never go
+/// past size() (the size when opened): a reader checks a header read with
+/// head() before it reads the rest. Every FileError starts with the path.
+class InputFile {
+ public:
+  explicit InputFile(const std::string& path);
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
+  ~InputFile();
+  const std::string& path() const { return path_; }
+  std::uint64_t size() const { return size_; }
+  /// The first min(size(), n) bytes.
+  std::vector<std::uint8_t> head(std::uint64_t n) const;
+  /// Appends bytes [offset, offset + n) to `out`; FileError if they are not
+  /// all within size() or the file shrank meanwhile.
+  void read_append(std::vector<std::uint8_t>& out, std::uint64_t offset, std::uint64_t n) const;
+  /// The whole file; refused unread when it is larger than max_bytes (`what`
+  /// names the kind of file in that message).
+  std::vector<std::uint8_t> all(std::uint64_t max_bytes, const char* what = "file") const;
+  /// XXH3-64 of the whole file, read in blocks (memory does not grow with it).
+  std::uint64_t hash() const;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
+
+/// Caps on files read whole, checked against the file's size before reading:
+/// JSON written by breccia (plans, specs, summaries, trackers, calibration
+/// caches) and CSV tables read back (table3.csv).
+inline constexpr std::uint64_t kMaxJsonBytes = std::uint64_t{16} << 20;
+inline constexpr std::uint64_t kMaxTableBytes = std::uint64_t{16} << 20;
+/// Bytes read to check a binary file's header (its prefix and whole header),
+/// before anything it announces is read.
+inline constexpr std::uint64_t kHeaderReadBytes = 4096;
+
+/// Reads a whole regular file (InputFile::all): refused when larger than
+/// max_bytes (the size comes from the file system, never from its contents).
+std::vector<std::uint8_t> read_file(const std::string& path, std::uint64_t max_bytes, const char* what = "file");
+/// The same as text.
+std::string read_text_file(const std::string& path, std::uint64_t max_bytes, const char* what = "file");
 
 /// Crash-safe replace (AtomicFile, format/safe_write.hpp): `bytes` go to a temporary
 /// beside the regular file `path` names (through symlinks), fsync, rename over
@@ -112,11 +158,16 @@ enum class FileKind { unknown, checkpoint, record };
 FileKind file_kind(std::span<const std::uint8_t> bytes);
 
 /// Validates the frozen 24-byte prefix shared by every file kind and every
-/// format version: magic, endianness marker, format version (1..max_version;
-/// a newer one names both versions and the writer's library version, read
-/// from bytes 24..55 when present), header size. Returns the format version.
+/// format version, and the header hash that ends every header: magic,
+/// endianness marker, then (when `bytes` hold the header) the header hash,
+/// so that a damaged version or size field is reported as a damaged header,
+/// then the format version (1..max_version; a newer one, whose own header
+/// hash matches, names both versions and the writer's library version) and
+/// the header size (`header_size`, that of every version this library reads).
+/// `verify` false skips the hash (fuzz targets only). Returns the version.
 std::uint32_t check_file_prefix(std::span<const std::uint8_t> bytes, const char (&magic)[12], const char* kind,
-                                std::uint32_t max_version, std::uint64_t base_offset);
+                                std::uint32_t max_version, std::uint32_t header_size, std::uint64_t base_offset,
+                                bool verify = true);
 
 /// The writer's library version after the prefix: BRECCIA_VERSION_STRING, NUL-padded.
 inline constexpr std::size_t kLibVersionBytes = 32;

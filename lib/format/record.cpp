@@ -1,5 +1,6 @@
 #include "format/record.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <xxhash.h>
@@ -195,34 +196,90 @@ void RecordWriter::close(const World& w) {
 
 // ---- reader -------------------------------------------------------------------
 
-RecordReader::RecordReader(const std::string& path) : RecordReader(read_file(path), path) {}
+RecordReader::RecordReader(const std::string& path) : RecordReader(InputFile(path)) {}
+
+RecordReader::RecordReader(const InputFile& f) : name_(f.path()), size_(f.size()) {
+  try {
+    scan(&f);
+  } catch (const FileError& e) {
+    if (e.detail().rfind(name_ + ": ", 0) == 0) throw;
+    throw e.with_prefix(name_ + ": ");
+  }
+}
 
 RecordReader::RecordReader(std::vector<std::uint8_t> bytes, std::string name)
-    : name_(std::move(name)), bytes_(std::move(bytes)) {
+    : name_(std::move(name)), bytes_(std::move(bytes)), size_(bytes_.size()) {
   try {
-    scan();
+    scan(nullptr);
   } catch (const FileError& e) {
     throw e.with_prefix(name_ + ": ");
   }
 }
 
-void RecordReader::scan() {
-  const std::span<const std::uint8_t> all(bytes_);
-  header_.format_version = check_file_prefix(all, kRecordMagic, "run record", kRecordFormatVersion, 0);
-  ByteReader r(all);
-  r.skip(20, "prefix");
-  const std::uint32_t hsize = r.u32("header size");
-  if (hsize != kRecordHeaderSize)
-    throw FileError("bad record header size " + std::to_string(hsize) + " (expected " +
-                        std::to_string(kRecordHeaderSize) + ")",
-                    20);
-  if (all.size() < kRecordHeaderSize)
-    throw FileError("truncated: the record header needs " + std::to_string(kRecordHeaderSize) + " bytes",
-                    all.size());
-  std::uint64_t stored = 0;
-  for (int k = 0; k < 8; ++k) stored |= std::uint64_t{all[kRecordHeaderSize - 8 + k]} << (8 * k);
-  if (xxh3(all.first(kRecordHeaderSize - 8)) != stored)
-    throw FileError("record header checksum mismatch (the header is corrupt)", kRecordHeaderSize - 8);
+namespace {
+
+/// Bytes of a payload that say how long it is: a checkpoint's header, a
+/// call's name and argument lengths, a hash chunk's array count.
+std::uint64_t payload_head(ChunkType t) {
+  switch (t) {
+    case ChunkType::checkpoint: return kCheckpointHeaderSize;
+    case ChunkType::call: return 2 + kMaxCallNameBytes + 8;
+    case ChunkType::hash: return 20;
+    case ChunkType::end: return 20;
+  }
+  return 0;
+}
+
+/// A chunk whose header is contradicted by its payload's first bytes is read
+/// whole (to tell a forgery from damage by its checksum) only up to this size.
+constexpr std::uint64_t kSmallChunkBytes = std::uint64_t{1} << 20;
+
+/// Empty when a payload of `len` bytes is as long as its first bytes `head`
+/// say, else why not: so that a damaged length is refused before the bytes
+/// it announces are read.
+std::string length_error(ChunkType t, std::span<const std::uint8_t> head, std::uint64_t len) {
+  std::uint64_t want = 0;
+  if (t == ChunkType::checkpoint) {
+    try {
+      want = read_checkpoint_header(head).file_size();
+    } catch (const FileError& e) {
+      return std::string("embedded checkpoint: ") + e.what();
+    }
+  } else if (t == ChunkType::call && head.size() >= 2) {
+    const std::uint64_t n = head[0] | (std::uint64_t{head[1]} << 8);
+    if (head.size() < 2 + n + 8) return {};  // too short to say: the checksum decides
+    std::uint64_t na = 0;
+    for (int k = 0; k < 8; ++k) na |= std::uint64_t{head[2 + n + k]} << (8 * k);
+    if (na > len)
+      return "call chunk of " + std::to_string(len) + " bytes whose arguments alone have " + std::to_string(na);
+    want = 2 + n + 8 + na;
+  } else if ((t == ChunkType::hash || (t == ChunkType::end && len > 0)) && head.size() >= 20) {
+    // (a version 3 end chunk holds the final hash in a hash chunk's payload)
+    std::uint64_t n = 0;
+    for (int k = 0; k < 4; ++k) n |= std::uint64_t{head[16 + k]} << (8 * k);
+    want = 20 + 8 * n;
+  } else {
+    want = t == ChunkType::end ? 0 : len;
+  }
+  if (want == len) return {};
+  return std::string(chunk_type_name(t)) + " chunk of " + std::to_string(len) + " bytes whose payload says " +
+         std::to_string(want) + " bytes";
+}
+
+}  // namespace
+
+void RecordReader::fetch(const InputFile* f, std::uint64_t end) {
+  if (f && end > bytes_.size()) f->read_append(bytes_, bytes_.size(), end - bytes_.size());
+}
+
+void RecordReader::scan(const InputFile* f) {
+  // bytes_ holds the file's first bytes_.size() bytes; from `f`, only what
+  // the header, then each chunk's header, says comes next is read.
+  fetch(f, size_ < kHeaderReadBytes ? size_ : kHeaderReadBytes);
+  header_.format_version = check_file_prefix(bytes_, kRecordMagic, "run record", kRecordFormatVersion,
+                                             kRecordHeaderSize, 0);
+  ByteReader r(bytes_);
+  r.skip(24, "prefix");
   const auto ver = r.bytes(kLibVersionBytes, "library version");
   for (std::size_t k = 0; k < ver.size() && ver[k] != 0; ++k) header_.library_version.push_back(char(ver[k]));
   header_.hash_every = r.i64("hash_every");
@@ -230,72 +287,73 @@ void RecordReader::scan() {
   if (header_.hash_every < 0 || header_.checkpoint_every < 0)
     throw FileError("negative hash/checkpoint interval in the record header", 56);
 
-  std::uint64_t off = kRecordHeaderSize;
-  valid_end_ = off;
-  std::int64_t last_step = -1;
-  auto bad = [&](const std::string& why) {
-    tail_error_ = why + " (at byte " + std::to_string(off) + ")";
+  valid_end_ = kRecordHeaderSize;
+  while (valid_end_ < size_) {
+    const std::string why = complete_ ? std::to_string(size_ - valid_end_) + " bytes after the end chunk"
+                                      : scan_chunk(f, valid_end_);
+    if (!why.empty()) {
+      tail_error_ = why + " (at byte " + std::to_string(valid_end_) + ")";
+      return;
+    }
+  }
+}
+
+std::string RecordReader::scan_chunk(const InputFile* f, std::uint64_t off) {
+  const std::uint64_t left = size_ - off;
+  if (left < kChunkHeaderSize)
+    return "truncated chunk header: " + std::to_string(left) + " of " + std::to_string(kChunkHeaderSize) + " bytes";
+  fetch(f, off + kChunkHeaderSize);
+  ByteReader c(std::span<const std::uint8_t>(bytes_).subspan(off, kChunkHeaderSize), off);
+  const std::uint32_t type = c.u32("chunk type");
+  const std::uint32_t reserved = c.u32("chunk reserved");
+  const std::int64_t step = c.i64("chunk step");
+  const std::uint64_t len = c.u64("chunk length");
+  const std::uint64_t hash = c.u64("chunk hash");
+  // Either a cut-off write or a corrupt length; the checksum cannot tell
+  // which without the bytes, and nothing beyond can be trusted anyway.
+  if (len > left - kChunkHeaderSize)
+    return "truncated or corrupt chunk: length " + std::to_string(len) + " but only " +
+           std::to_string(left - kChunkHeaderSize) + " bytes follow the chunk header";
+  auto checksum_ok = [&] {
+    const std::span<const std::uint8_t> all(bytes_);
+    return chunk_hash(all.subspan(off, 24), all.subspan(off + kChunkHeaderSize, len)) == hash;
   };
   // A whole chunk whose checksum matches but that breaks a rule: no crash
   // writes one, so the record is corrupt (or forged), not merely cut off.
   auto corrupt = [&](const std::string& why) {
-    bad(why);
     tail_corrupt_ = true;
+    return why;
   };
-  const bool final_hash = header_.format_version >= kRecordFinalHashVersion;
-  while (off < all.size()) {
-    if (complete_) {
-      bad(std::to_string(all.size() - off) + " bytes after the end chunk");
-      return;
-    }
-    const std::uint64_t left = all.size() - off;
-    if (left < kChunkHeaderSize) {
-      bad("truncated chunk header: " + std::to_string(left) + " of " + std::to_string(kChunkHeaderSize) + " bytes");
-      return;
-    }
-    ByteReader c(all.subspan(off, kChunkHeaderSize), off);
-    const std::uint32_t type = c.u32("chunk type");
-    const std::uint32_t reserved = c.u32("chunk reserved");
-    const std::int64_t step = c.i64("chunk step");
-    const std::uint64_t len = c.u64("chunk length");
-    const std::uint64_t hash = c.u64("chunk hash");
-    if (len > left - kChunkHeaderSize) {
-      // Either a cut-off write or a corrupt length; the checksum cannot tell
-      // which without the bytes, and nothing beyond can be trusted anyway.
-      bad("truncated or corrupt chunk: length " + std::to_string(len) + " but only " +
-          std::to_string(left - kChunkHeaderSize) + " bytes follow the chunk header");
-      return;
-    }
-    const auto payload = all.subspan(off + kChunkHeaderSize, len);
-    if (chunk_hash(all.subspan(off, 24), payload) != hash) {
-      bad("chunk checksum mismatch");
-      return;
-    }
-    if (!known_type(type) || reserved != 0) {
-      corrupt("unknown chunk type " + std::to_string(type));
-      return;
-    }
-    if (step < 0 || step < last_step) {
-      corrupt("chunk step " + std::to_string(step) + " goes backwards");
-      return;
-    }
-    if (chunks_.empty() && static_cast<ChunkType>(type) != ChunkType::checkpoint) {
-      corrupt("the first chunk is not the initial checkpoint");
-      return;
-    }
-    if (static_cast<ChunkType>(type) == ChunkType::end && (len > 0) != final_hash) {
-      corrupt(final_hash ? "the end chunk carries no final state hash (a version " +
-                               std::to_string(header_.format_version) + " record's must)"
-                         : "the end chunk of a version " + std::to_string(header_.format_version) +
-                               " record is not empty");
-      return;
-    }
-    chunks_.push_back({static_cast<ChunkType>(type), step, off, off + kChunkHeaderSize, len});
-    last_step = step;
-    if (static_cast<ChunkType>(type) == ChunkType::end) complete_ = true;
-    off += kChunkHeaderSize + len;
-    valid_end_ = off;
+  // A chunk header whose type or length its payload contradicts is refused
+  // before the bytes it announces are read; they are read (to tell a damaged
+  // chunk from a forged one) only when they are few.
+  const auto ct = static_cast<ChunkType>(type);
+  std::string why = !known_type(type) || reserved != 0 ? "unknown chunk type " + std::to_string(type) : "";
+  if (why.empty()) {
+    const std::uint64_t head_len = std::min(len, payload_head(ct));
+    fetch(f, off + kChunkHeaderSize + head_len);
+    why = length_error(ct, std::span<const std::uint8_t>(bytes_).subspan(off + kChunkHeaderSize, head_len), len);
   }
+  if (!why.empty()) {
+    if (len > kSmallChunkBytes) return why + " (a damaged chunk header)";
+    fetch(f, off + kChunkHeaderSize + len);
+    return checksum_ok() ? corrupt(why) : "chunk checksum mismatch";
+  }
+  fetch(f, off + kChunkHeaderSize + len);
+  if (!checksum_ok()) return "chunk checksum mismatch";
+  const std::int64_t last_step = chunks_.empty() ? -1 : chunks_.back().step;
+  if (step < 0 || step < last_step) return corrupt("chunk step " + std::to_string(step) + " goes backwards");
+  if (chunks_.empty() && ct != ChunkType::checkpoint) return corrupt("the first chunk is not the initial checkpoint");
+  const bool final_hash = header_.format_version >= kRecordFinalHashVersion;
+  if (ct == ChunkType::end && (len > 0) != final_hash)
+    return corrupt(final_hash ? "the end chunk carries no final state hash (a version " +
+                                    std::to_string(header_.format_version) + " record's must)"
+                              : "the end chunk of a version " + std::to_string(header_.format_version) +
+                                    " record is not empty");
+  chunks_.push_back({ct, step, off, off + kChunkHeaderSize, len});
+  if (ct == ChunkType::end) complete_ = true;
+  valid_end_ = off + kChunkHeaderSize + len;
+  return {};
 }
 
 std::vector<std::size_t> RecordReader::checkpoint_chunks() const {
@@ -373,18 +431,14 @@ LoadedCheckpoint RecordReader::checkpoint(const ChunkRef& c) const {
 }
 
 LoadedCheckpoint load_any_state(const std::string& path) {
-  auto bytes = read_file(path);
-  if (file_kind(bytes) == FileKind::record) {
-    const RecordReader r(std::move(bytes), path);
+  const InputFile f(path);
+  if (file_kind(f.head(12)) == FileKind::record) {
+    const RecordReader r(f);
     const auto ck = r.checkpoint_chunks();
     if (ck.empty()) throw FileError(path + ": record holds no complete checkpoint");
     return r.checkpoint(r.chunks()[ck.back()]);
   }
-  try {
-    return decode_checkpoint(bytes);
-  } catch (const FileError& e) {
-    throw e.with_prefix(path + ": ");
-  }
+  return load_checkpoint(f);
 }
 
 }  // namespace breccia

@@ -125,7 +125,10 @@ class RecordWriter {
 /// reason are reported, every chunk before it is available.
 class RecordReader {
  public:
+  /// From a file: its header is read and checked first, then each chunk's
+  /// header before its payload (InputFile: regular files only).
   explicit RecordReader(const std::string& path);
+  explicit RecordReader(const InputFile& f);
   explicit RecordReader(std::vector<std::uint8_t> bytes, std::string name = "record");
 
   const std::string& name() const { return name_; }
@@ -145,7 +148,7 @@ class RecordReader {
   const std::string& tail_error() const { return tail_error_; }
   /// Offset where the valid part ends (the start of a bad tail, or the file size).
   std::uint64_t valid_end() const { return valid_end_; }
-  std::uint64_t file_size() const { return bytes_.size(); }
+  std::uint64_t file_size() const { return size_; }
 
   std::span<const std::uint8_t> payload(const ChunkRef& c) const;
   CallChunk call(const ChunkRef& c) const;
@@ -155,9 +158,14 @@ class RecordReader {
   LoadedCheckpoint checkpoint(const ChunkRef& c) const;
 
  private:
-  void scan();
+  void scan(const InputFile* f);
+  /// The chunk at `off`: appended (empty result), or why it ends the valid part.
+  std::string scan_chunk(const InputFile* f, std::uint64_t off);
+  /// Makes bytes_ hold the file's first `end` bytes (from `f`, if any).
+  void fetch(const InputFile* f, std::uint64_t end);
   std::string name_;
-  std::vector<std::uint8_t> bytes_;
+  std::vector<std::uint8_t> bytes_;  ///< the file's first bytes: those scanned
+  std::uint64_t size_ = 0;           ///< of the file
   RecordHeader header_;
   std::vector<ChunkRef> chunks_;
   bool complete_ = false;

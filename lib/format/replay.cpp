@@ -134,11 +134,11 @@ ReplayResult replay_record(const RecordReader& rec, int from_checkpoint, const A
     return r;
   }
   if (!rec.tail_error().empty())
-    r.record_warning = "record has a bad tail: " + rec.tail_error() + "; verified the " +
+    r.record_warning = rec.name() + ": record has a bad tail: " + rec.tail_error() + "; verified the " +
                        std::to_string(rec.chunks().size()) + " complete chunks before it";
   const auto cks = rec.checkpoint_chunks();
   if (cks.empty()) {
-    r.error = "record holds no complete initial checkpoint";
+    r.error = rec.name() + ": record holds no complete initial checkpoint";
     return r;
   }
   if (from_checkpoint < 0 || static_cast<std::size_t>(from_checkpoint) >= cks.size()) {
