@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <sys/stat.h>
@@ -74,9 +75,6 @@ TEST_CASE("bad scenarios are rejected with a message naming file, key and range"
   CHECK(e.find("campaign.sigma3_mpa[1] = 2e+09 is out of range [1e-06, 10000] MPa") != std::string::npos);
   e = error_of("[campaign]\nseries = [\"A\", \"C\"]\n");
   CHECK(e.find("campaign.series[1] = \"C\"; allowed: \"A\", \"B\", \"B-inf\"") != std::string::npos);
-  // A file that sets nothing is refused (the embedded campaign needs no file).
-  CHECK(error_of("").find("t.toml: sets no key (an empty scenario)") != std::string::npos);
-  CHECK(error_of("# only a comment\n\n").find("sets no key") != std::string::npos);
   e = error_of("[campaign]\nseries = [1]\n");
   CHECK(e.find("campaign.series[0] must be a string, not an integer") != std::string::npos);
 }
@@ -127,6 +125,13 @@ TEST_CASE("scenario reads are bounded: devices, fifos, directories and huge file
     std::fclose(f);
   }
   CHECK_THROWS_WITH_AS(load_scenario(big), doctest::Contains("exceeds the limit of 1048576"), ScenarioError);
+  // A file that sets nothing is refused (the embedded campaign needs no file).
+  for (const char* text : {"", "\n  \n", "# only a comment\n\t# and another\n"}) {
+    const std::string empty = dir + "/empty.toml";
+    std::ofstream(empty) << text;
+    CHECK_THROWS_WITH_AS(load_scenario(empty), doctest::Contains((empty + ": sets no key (an empty scenario)").c_str()),
+                         ScenarioError);
+  }
   std::filesystem::remove_all(dir);
 }
 
@@ -218,7 +223,7 @@ TEST_CASE("the bond strength law, many cells and the derived time step: keys rea
   CHECK(names("[series.B]\nweibull_modulus = 5.0\n", "series.B.weibull_modulus needs weibull_reference_diameter_m"));
   CHECK(names("[series.B]\n" + d0, "series.B.weibull_reference_diameter_m needs weibull_modulus"));
   CHECK(names("[series.A]\nweibull_modulus = 5.0\n" + d0, "series.A.weibull_modulus needs breakage = true"));
-  CHECK(names("[series.B]\nsubparticles = [2, 65]\n", "series.B.subparticles has an element out of range [1, 64]"));
+  CHECK(names("[series.B]\nsubparticles = [2, 65]\n", "series.B.subparticles[1] = 65 is out of range [1, 64]"));
   CHECK(error_of("[series.B]\nsubparticles = [64, 64]\n") == "accepted");
   CHECK(names("[series.B]\ndt_critical_fraction = 0.0\n", "series.B.dt_critical_fraction = 0 is out of range"));
   CHECK(error_of("[series.B]\ndt = 1e-4\ndt_critical_fraction = 0.5\n")

@@ -15,6 +15,26 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace breccia {
+namespace {
+
+// The hashes of a complete test's result files: one that cannot be read (not
+// a regular file) refuses the merge.
+json file_hashes(const TestResult& r, const std::string& dir) {
+  json files = json::object();
+  std::error_code ec;
+  for (const char* f : {"curves.csv", "breaks.csv", "final.brc", "peak.brc"}) {
+    if (!fs::exists(r.dir + "/" + f, ec)) continue;
+    try {
+      files[f] = hex64(InputFile(r.dir + "/" + f).hash());
+    } catch (const FileError& e) {
+      throw MergeError(std::string("refusing to merge ") + dir + ": " + e.what());
+    }
+  }
+  return files;
+}
+
+}  // namespace
+
 TestResult read_summary(const std::string& path) {
   const OrderedJson j = read_json_file(path, "summary");
   const JsonFields f(j, path);
@@ -108,24 +128,13 @@ MergeReport merge_campaign(const std::string& dir) {
     r.seed = t.seed;
     rep.results.push_back(std::move(r));
   }
-  // Each complete test's file hashes, before anything is written: a file
-  // that cannot be read (not a regular file) refuses the merge.
-  json tests = json::array();
-  for (const auto& r : rep.results) {
-    json files = json::object();
-    for (const char* f : {"curves.csv", "breaks.csv", "final.brc", "peak.brc"}) {
-      if (!fs::exists(r.dir + "/" + f, ec)) continue;
-      try {
-        files[f] = hex64(InputFile(r.dir + "/" + f).hash());
-      } catch (const FileError& e) {
-        throw MergeError(std::string("refusing to merge ") + dir + ": " + e.what());
-      }
-    }
-    tests.push_back({{"name", r.name}, {"state_hash", r.state_hash}, {"steps", r.steps}, {"files", files}});
-  }
   if (!foreign.empty())
     throw MergeError("refusing to merge " + dir + ": these test folders hold runs of another scenario or build" +
                      foreign + "\n(re-run those tests, or merge each campaign in its own folder)");
+  // Each complete test's file hashes, before anything is written.
+  json tests = json::array();
+  for (const auto& r : rep.results)
+    tests.push_back({{"name", r.name}, {"state_hash", r.state_hash}, {"steps", r.steps}, {"files", file_hashes(r, dir)}});
   std::string note;
   if (!rep.missing.empty()) {
     note = "> **incomplete campaign**: " + std::to_string(rep.missing.size()) + " of " +

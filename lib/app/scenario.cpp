@@ -138,7 +138,6 @@ class Table {
     }
     return out;
   }
-
   Table sub(const char* key) {
     const toml::node* n = find(key);
     if (n && !n->is_table()) fail(key, "must be a table", *n);
@@ -397,11 +396,6 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     throw ScenarioError(origin + ":" + std::to_string(s.line) + ":" + std::to_string(s.column) + ": " +
                         std::string(e.description()));
   }
-  // Every key is optional, but a file with none (empty, or comments only) is
-  // a mistake more often than a wish for the paper's campaign.
-  if (root.empty())
-    throw ScenarioError(origin + ": sets no key (an empty scenario); `breccia run` without a file runs the "
-                        "embedded paper campaign");
   Scenario sc;
   Table r(&root, "", origin);
   sc.name = r.path_name("name", sc.name);
@@ -441,7 +435,19 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
 
 std::string read_scenario_text(const std::string& path) {
   const std::vector<std::uint8_t> b = read_file(path, kMaxScenarioBytes, "scenario");
-  return std::string(b.begin(), b.end());
+  std::string text(b.begin(), b.end());
+  // Every key is optional, but a file with none (empty, or blank lines and
+  // comments only) is a mistake more often than a wish for the paper's campaign.
+  std::istringstream lines(text);
+  bool any = false;
+  for (std::string l; !any && std::getline(lines, l);) {
+    const auto at = l.find_first_not_of(" \t\r");
+    any = at != std::string::npos && l[at] != '#';
+  }
+  if (!any)
+    throw FileError(path + ": sets no key (an empty scenario); `breccia run` without a file runs the embedded "
+                    "paper campaign");
+  return text;
 }
 
 Scenario load_scenario(const std::string& path) {
