@@ -278,6 +278,7 @@ def do_resume(a):
     check(json.load(open(os.path.join(out, "B_1MPa", "checkpoint.json")))["step"] == step0 + 700,
           "the checkpoint and its tracker moved on by 700 steps")
     check(not os.path.exists(os.path.join(out, "B_1MPa", "summary.json")), "no summary before the end")
+    old_ck = (open(ck, "rb").read(), open(os.path.join(out, "B_1MPa", "checkpoint.json"), "rb").read())
     r = run([a.breccia, "resume", ck, "--out", os.path.join(a.work, "elsewhere")])
     check(r.returncode != 0 and "own folder" in r.stderr, "--out is refused for a campaign test")
     # A checkpoint in a test's folder without its tracker cannot go on with
@@ -319,16 +320,23 @@ def do_resume(a):
               f"resume {' '.join(extra)} of a finished test is refused, saying why")
     r = run([a.breccia, "resume", ck])
     check(r.returncode != 0 and "finished" in r.stderr, "resuming an old checkpoint of a finished test is refused")
-    # Each step quoted is its own: the summary's end, and the checkpoint's.
-    end = json.load(open(os.path.join(out, "B_1MPa", "summary.json")))["steps"]
-    ck_step = json.loads(run([a.breccia, "inspect", "--json", ck]).stdout)["step"]
-    check(f"summary.json written at step {end}; this checkpoint is of step {ck_step}" in r.stderr,
-          "the refusal quotes the summary's step and the checkpoint's, each as its own")
     # peak.brc of a finished test (no tracker beside it): refused too.
     r = run([a.breccia, "resume", os.path.join(out, "B_1MPa", "peak.brc")], cwd=a.work)
     check(r.returncode != 0 and "finished" in r.stderr, "resuming a finished test's peak.brc is refused")
     check(sorted(os.listdir(os.path.join(out, "B_1MPa"))) == before and
           not os.path.exists(os.path.join(a.work, "final.brc")), "the refusals wrote nothing")
+    # A checkpoint of the test from before its end, kept with its tracker:
+    # each step quoted is its own, the summary's end and the checkpoint's.
+    kept = os.path.join(out, "B_1MPa", "kept.brc")
+    for path, data in zip([kept, os.path.join(out, "B_1MPa", "kept.json")], old_ck):
+        with open(path, "wb") as f:
+            f.write(data)
+    r = run([a.breccia, "resume", kept], cwd=a.work)
+    end = json.load(open(os.path.join(out, "B_1MPa", "summary.json")))["steps"]
+    check(r.returncode != 0 and f"summary.json written at step {end}; this checkpoint is of step {step0 + 700}"
+          in r.stderr, "the refusal quotes the summary's step and the checkpoint's, each as its own")
+    for path in [kept, os.path.join(out, "B_1MPa", "kept.json")]:
+        os.remove(path)
     # The README's line: a test run to its end (no --checkpoint-every) leaves
     # a checkpoint.brc, which resume refuses as finished.
     r = run([a.breccia, "resume", os.path.join(ref, "B_1MPa", "checkpoint.brc")], cwd=a.work)
