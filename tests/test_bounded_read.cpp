@@ -177,4 +177,5 @@ TEST_CASE("a 2 GiB sparse file is refused after its first bytes, in little memor
   // table3.csv over its cap.
   extend(d + "/table3.csv", kMaxTableBytes + 1);
   check_refused("table3", [&] { read_table3(d); }, "exceeds the limit of");
+  fs::remove_all(d);  // no 2 GiB files (sparse as they are) left in the build folder
 }
