@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "format/checkpoint.hpp"
+#include "format/crush_blob.hpp"
 #include "format/protocol_blob.hpp"
 #include "format/record.hpp"
 #include "format/state_hash.hpp"
@@ -90,6 +91,11 @@ void print_strengths(const Strengths& s) {
 std::string protocol_stage(const std::string& blob) {
   if (blob.empty()) return {};
   try {
+    if (is_crush_blob(blob)) {
+      const CrushImage c = decode_crush(blob);
+      return c.state.stage == CrushStage::done ? std::string("crush done (") + crush_end_name(c.state.end) + ")"
+                                               : std::string("crush loading");
+    }
     return stage_name(decode_protocol(blob).state.stage);
   } catch (const std::exception&) {
     return {};

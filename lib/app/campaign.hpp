@@ -68,6 +68,13 @@ struct TestResult {
   /// TestControl::stop_at_step): the checkpoint to resume it from.
   std::string paused_at;
   std::string warning;  ///< e.g. a time step above the safe fraction
+  /// A single-grain crush (app/crush_run.hpp) rather than a biaxial test:
+  /// which grain, its diameter (m), peak force (N/m per metre of thickness),
+  /// characteristic stress F / d (Pa) and fragments at the end.
+  bool crush = false;
+  int size_index = 0;
+  double diameter = 0.0, peak_force = 0.0, crush_sigma = 0.0;
+  int fragments = 0;
 };
 
 /// A run warns when a row's max_overlap_rel (contact depth over the smaller

@@ -17,9 +17,9 @@ constexpr std::size_t kMaxRowBytes = std::size_t{1} << 16;
 constexpr std::uint64_t kBlockBytes = std::uint64_t{1} << 20;
 }  // namespace
 
-void truncate_curves(const std::string& path, std::int64_t step) {
+void truncate_curves(const std::string& path, std::int64_t step, const std::string& file_header) {
   std::string text;
-  const std::string header = sample_csv_header();
+  const std::string header = file_header.empty() ? sample_csv_header() : file_header;
   std::unique_ptr<InputFile> f;
   std::uint64_t read = 0;  // bytes of the file in `text`
   try {

@@ -14,6 +14,7 @@ namespace breccia {
 /// its step says. Throws naming the file when it is missing, has another
 /// header, a complete row with another number of fields, or steps that do not
 /// increase (the caller then runs the test from step 0).
-void truncate_curves(const std::string& path, std::int64_t step);
+/// `header`: the file's header row ("": curves.csv's, measure/sample.hpp).
+void truncate_curves(const std::string& path, std::int64_t step, const std::string& header = {});
 
 }  // namespace breccia

@@ -6,6 +6,7 @@
 #include <cereal/archives/portable_binary.hpp>
 #include <cereal/types/string.hpp>
 
+#include "format/crush_blob.hpp"
 #include "format/file_io.hpp"
 #include "format/state_hash.hpp"
 
@@ -131,7 +132,7 @@ std::uint64_t protocol_hash(std::string_view blob) {
   if (blob.empty()) return 0;
   std::string canon;
   try {
-    canon = encode_protocol(canonical(decode_protocol(blob)));
+    canon = is_crush_blob(blob) ? canonical_crush_blob(blob) : encode_protocol(canonical(decode_protocol(blob)));
   } catch (const FileError&) {
     canon = std::string(blob);
   }
