@@ -13,6 +13,14 @@ Scenario campaign_scenario(const CampaignChoice& c) {
               : c.literal           ? paper_literal_scenario()
                                     : paper_scenario();
   if (c.quick) sc = quick_scenario(sc);
+  if (sc.test == TestKind::crush) {
+    // A crush campaign's grains are its [crush] keys: the biaxial test's choices do not apply.
+    const char* given = !c.series.empty() ? "--series" : !c.sigma3.empty() ? "--sigma3"
+                      : c.seeds > 0       ? "--seeds"  : c.first_seed > 0  ? "--first-seed" : nullptr;
+    if (given)
+      throw CLI::ValidationError(given, std::string("does not apply to a crush campaign (test = \"crush\"): set "
+                                                    "crush.diameters_m and crush.grains in ") + c.scenario);
+  }
   if (!c.series.empty()) {
     sc.series.clear();
     for (const auto& s : c.series) sc.series.push_back(series_code(s));

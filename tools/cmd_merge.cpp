@@ -1,6 +1,7 @@
 // breccia merge DIR: Table 3 and the manifest of hashes from the complete
 // tests of a plan folder; names the missing ones (lib/app/merge.hpp).
 #include <cstdio>
+#include <string>
 
 #include "commands.hpp"
 #include "app/merge.hpp"
@@ -21,8 +22,10 @@ void add_merge(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    std::printf("merge: %zu of %zu tests complete; %s/table3.csv, %s/table3.md, %s/manifest.json\n",
-                rep.results.size(), rep.plan.tests.size(), dir->c_str(), dir->c_str(), dir->c_str());
+    // A crush campaign's tables are crush.csv and crush.md (app/crush_merge.hpp).
+    const std::string stem = !rep.plan.tests.empty() && rep.plan.tests.front().is_crush ? "crush" : "table3";
+    std::printf("merge: %zu of %zu tests complete; %s/%s.csv, %s/%s.md, %s/manifest.json\n", rep.results.size(),
+                rep.plan.tests.size(), dir->c_str(), stem.c_str(), dir->c_str(), stem.c_str(), dir->c_str());
     for (const auto& [name, why] : rep.missing) std::fprintf(stderr, "breccia: missing %s: %s\n", name.c_str(), why.c_str());
     // Missing tests are an outcome a workflow can act on (run them again), not an error.
     exit_code = rep.missing.empty() ? 0 : 3;

@@ -18,6 +18,8 @@
 
 #include "commands.hpp"
 #include "app/campaign.hpp"
+#include "app/crush_run.hpp"
+#include "format/crush_blob.hpp"
 #include "format/checkpoint.hpp"
 #include "app/interrupt.hpp"
 #include "app/json_file.hpp"
@@ -188,8 +190,63 @@ void advance(World& w, std::string& protocol_blob, const ResumeOptions& o, const
   }
 }
 
+/// A crush's checkpoint (format/crush_blob.hpp): a campaign grain goes on in
+/// its folder, as a biaxial campaign test does; any other crush runs to its
+/// end (or --steps more) into OUT/final.brc.
+int resume_crush(const ResumeOptions& o, LoadedCheckpoint& c) {
+  const CrushImage img = decode_crush(c.protocol_blob);
+  const fs::path dir = fs::path(o.checkpoint).parent_path();
+  std::error_code ec;
+  const bool tracked = fs::exists(tracker_path(o.checkpoint), ec);
+  if (img.state.stage == CrushStage::done || (tracked && fs::exists(dir / "summary.json", ec)))
+    throw std::invalid_argument(o.checkpoint + ": the crush " + img.spec.base.name + " is finished (" +
+                                crush_end_name(img.state.end) + " at step " + std::to_string(c.world.step) +
+                                "): there is nothing to resume");
+  if (!o.until_stage.empty()) throw std::invalid_argument("--until-stage: not for a crush (use --steps N)");
+  if (tracked) {
+    if (o.out_given)
+      throw std::invalid_argument("--out: " + o.checkpoint + " is a campaign grain's checkpoint; it goes on in its "
+                                  "own folder");
+    TestControl ctl;
+    ctl.resume_from = o.checkpoint;
+    if (o.steps_given) ctl.stop_at_step = c.world.step + o.steps;
+    install_stop_handlers();
+    const TestResult r = run_crush_test(img.spec, dir.empty() ? "." : dir.string(),
+                                        o.threads > 0 ? o.threads : c.world.config.threads, o.checkpoint_every, {},
+                                        {}, kRecordCheckpointEvery, ctl);
+    if (!r.paused_at.empty()) {
+      std::printf("%s: stopped at step %lld; to go on:\n  breccia resume %s\nstate_hash=%s\n", r.name.c_str(),
+                  static_cast<long long>(r.steps), r.paused_at.c_str(), r.state_hash.c_str());
+      return stop_exit_code();
+    }
+    print_crush_result(r);
+    std::printf("state_hash=%s\n", r.state_hash.c_str());
+    const std::string campaign = fs::path(r.dir).parent_path().string();
+    if (!campaign.empty() && !fs::exists(campaign + "/crush.csv") && complete_table3(campaign))
+      std::printf("every grain of %s is crushed: %s/crush.md, %s/crush.csv\n", campaign.c_str(), campaign.c_str(),
+                  campaign.c_str());
+    return 0;
+  }
+  if (o.threads > 0) c.world.config.threads = o.threads;
+  CrushTest t(img.spec, std::move(c.world), img.state);
+  const std::int64_t end = o.steps_given ? t.world().step + o.steps : INT64_MAX;
+  auto blob = [&] { return encode_crush({t.spec(), t.state()}); };
+  fs::create_directories(o.out);
+  while (!t.done() && t.world().step < end) {
+    t.step();
+    if (o.checkpoint_every > 0 && t.world().step % o.checkpoint_every == 0)
+      save_checkpoint(o.out + "/checkpoint.brc", t.world(), blob());
+  }
+  save_checkpoint(o.out + "/final.brc", t.world(), blob());
+  std::printf("crush %s: %s, peak %.6g N/m, now step %lld: %s/final.brc\nstate_hash=%s\n", t.spec().base.name.c_str(),
+              t.done() ? crush_end_name(t.state().end) : "loading", t.state().peak_force,
+              static_cast<long long>(t.world().step), o.out.c_str(), hash_hex(state_hash(t.world())).c_str());
+  return 0;
+}
+
 int run_resume(const ResumeOptions& o) {
   LoadedCheckpoint c = load_checkpoint(o.checkpoint);
+  if (is_crush_blob(c.protocol_blob)) return resume_crush(o, c);
   if (c.protocol_blob.rfind("BIAX", 0) == 0) {
     const ProtocolImage p = decode_protocol(c.protocol_blob);
     refuse_finished(o, c, p);

@@ -95,6 +95,10 @@ void add_run(CLI::App& app, int& exit_code) {
       exit_code = stop_exit_code();
       return;
     }
+    if (sc.test == TestKind::crush) {
+      exit_code = finish_crush_run(res, o->out);
+      return;
+    }
     for (const auto& r : res) {
       if (!r.error.empty()) {
         std::fprintf(stderr, "breccia: test %s failed: %s\n", r.name.c_str(), r.error.c_str());

@@ -46,6 +46,11 @@ int run_test_spec(const CLI::App& cmd, const std::string& spec_path, const std::
     return 1;
   }
   if (!r.warning.empty()) std::fprintf(stderr, "breccia: warning: %s\n", r.warning.c_str());
+  if (r.crush) {
+    print_crush_result(r);
+    std::printf("results: %s\nstate_hash=%s\n", dir.c_str(), r.state_hash.c_str());
+    return 0;
+  }
   std::printf("%s: %s, bonds broken %.2f %%, %lld steps, %.1f s, state_hash=%s\n", r.name.c_str(),
               peak_text(r).c_str(), r.bonds_broken_pct,
               static_cast<long long>(r.steps), r.wall_seconds, r.state_hash.c_str());

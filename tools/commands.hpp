@@ -4,6 +4,10 @@
 
 #include "app/scenario.hpp"
 
+namespace breccia {
+struct TestResult;
+}
+
 namespace breccia::cli {
 
 // Each adds its subcommand to `app`; the callback runs it and sets `exit_code`.
@@ -24,6 +28,11 @@ void add_merge(CLI::App& app, int& exit_code);     // cmd_merge.cpp
 /// `checkpoint_every` < 0: the planned interval.
 int run_test_spec(const CLI::App& run_cmd, const std::string& spec, const std::string& out, int threads, bool force,
                   const std::string& record, std::int64_t checkpoint_every);
+
+// cmd_run_crush.cpp: a crush campaign's lines, tables and figures at the end
+// of `breccia run` (the exit code), and one grain's line.
+int finish_crush_run(const std::vector<TestResult>& results, const std::string& out);
+void print_crush_result(const TestResult& r);
 
 // cli_conventions.cpp: option checks with readable messages, the command
 // closest to a mistyped one ("" if none is within 2 edits), the --version text.

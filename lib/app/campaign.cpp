@@ -423,6 +423,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     std::atomic<int> stage{-1};
     std::atomic<double> progress{0.0};
     std::atomic<std::int64_t> compaction_done{0};
+    bool crush = false;  ///< a single-grain crush (its progress is its platens' travel)
   };
   std::vector<std::unique_ptr<Job>> jobs;
   for (const auto& t : plan.tests) {
@@ -436,6 +437,13 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     j->limits.compaction_max = std::max<std::int64_t>(1, sp.compaction.max_steps);
     j->limits.shear_steps = t.shear ? std::llround(sp.shear.final_strain / (sp.shear.strain_rate * sp.step.dt)) : 0;
     j->limits.step_cost = sp.generation.count * expected_bodies_per_grain(sp);
+    if (t.is_crush) {
+      // A crush's length is not known before its grain splits: each counts
+      // alike, by its platen travel.
+      j->crush = true;
+      j->limits = TestProgress{};
+      j->limits.shear_steps = 1000;
+    }
     jobs.push_back(std::move(j));
   }
   std::vector<TestResult> results(jobs.size());
@@ -539,7 +547,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
           std::snprintf(b, sizeof b, " %s:compact step %lld", j->name.c_str(),
                         static_cast<long long>(t.compaction_done));
         else
-          std::snprintf(b, sizeof b, " %s:shear %.0f%%", j->name.c_str(), 100.0 * t.shear_fraction);
+          std::snprintf(b, sizeof b, " %s:%s %.0f%%", j->name.c_str(), j->crush ? "crush" : "shear",
+                        100.0 * t.shear_fraction);
         line += b;
       }
     }
@@ -590,7 +599,9 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   if (sc.shear) merge_campaign(opt.out_dir);
   log_line("finished in " + std::to_string(static_cast<long long>(std::llround(
                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()))) +
-           " s" + (sc.shear ? ": " + opt.out_dir + "/table3.md" : std::string()));
+           " s" + (sc.test == TestKind::crush ? ": " + opt.out_dir + "/crush.md"
+                   : sc.shear                  ? ": " + opt.out_dir + "/table3.md"
+                                               : std::string()));
   return results;
 }
 

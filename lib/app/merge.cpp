@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/crush_merge.hpp"
 #include "app/json_file.hpp"
 #include "format/file_io.hpp"
 #include "app/path_name.hpp"
@@ -101,6 +102,8 @@ MergeReport merge_campaign(const std::string& dir) {
   } catch (const std::exception& e) {
     throw MergeError(e.what());
   }
+  // A crush campaign has its own tables (app/crush_merge.hpp).
+  if (!rep.plan.tests.empty() && rep.plan.tests.front().is_crush) return merge_crush_campaign(dir, std::move(rep.plan));
   std::string foreign;
   for (const auto& t : rep.plan.tests) {
     const std::string tdir = path_in(dir, t.name, "test name");

@@ -5,9 +5,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/crush_plan.hpp"
 #include "app/json_file.hpp"
 #include "app/path_name.hpp"
 #include "format/checkpoint.hpp"
+#include "format/crush_blob.hpp"
 #include "format/file_io.hpp"
 #include "format/protocol_blob.hpp"
 
@@ -124,10 +126,14 @@ std::string scenario_hash(const Scenario& sc) {
   std::string all = sc.shear ? "shear;" : "compaction;";
   all += sc.quick ? "quick;" : "full;";
   for (const BiaxialSpec* s : {&sc.series_a, &sc.series_b, &sc.series_binf}) all += physics_blob(*s, sc.shear);
+  // A crush campaign: its settings too (not its sizes or grain count, as a
+  // biaxial campaign's hash leaves out its pressures and seeds).
+  if (sc.test == TestKind::crush) all += "crush;" + crush_settings_bytes(sc.crush.settings);
   return hash_of(all);
 }
 
 Plan make_plan(const Scenario& sc) {
+  if (sc.test == TestKind::crush) return make_crush_plan(sc);
   Plan p;
   p.scenario_name = sc.name;
   p.quick = sc.quick;
@@ -184,6 +190,7 @@ std::string test_spec_json(const PlannedTest& t) {
   j["scenario"] = {{"name", t.scenario_name}, {"quick", t.quick}, {"hash", t.scenario_hash}};
   j["build"] = {{"layout_hash", t.layout_hash}, {"breccia_version", t.version}};
   j["spec_hash"] = t.spec_hash;
+  if (t.is_crush) add_crush_spec_json(j, t);
   j["resolved"] = readable(t.spec);
   j["resolved_note"] = "for reading: the test runs protocol_blob, the same spec bit for bit";
   j["protocol_blob"] = to_hex(t.blob);
@@ -246,9 +253,17 @@ PlannedTest read_test_spec(const std::string& path) {
                              " (the file was changed or damaged: plan again)");
   bool shear = false;
   try {
-    const ProtocolImage img = decode_protocol(t.blob);
-    t.spec = img.spec;
-    shear = img.shear;
+    if (is_crush_blob(t.blob)) {
+      t.is_crush = true;
+      t.crush = decode_crush(t.blob).spec;
+      t.spec = t.crush.base;
+      shear = t.shear;  // (a crush has no stages: its blob holds no such flag)
+      check_crush_spec_fields(f, t);
+    } else {
+      const ProtocolImage img = decode_protocol(t.blob);
+      t.spec = img.spec;
+      shear = img.shear;
+    }
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": protocol_blob: " + e.what());
   }
@@ -306,6 +321,7 @@ void write_plan(const Plan& plan, const std::string& dir, bool force) {
   j["scenario_hash"] = plan.scenario_hash;
   j["layout_hash"] = plan.layout_hash;
   j["breccia_version"] = plan.version;
+  if (!plan.tests.empty() && plan.tests.front().is_crush) j["test"] = "crush";
   j["tests"] = tests;
   write_text_atomic(manifest, j.dump(2) + "\n");
 }

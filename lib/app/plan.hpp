@@ -35,6 +35,11 @@ struct PlannedTest {
   std::string scenario_hash;
   std::string layout_hash;         ///< the state layout of the planning build (lib/format/checkpoint.hpp)
   std::string version;             ///< breccia version of the planning build
+  /// A single-grain crush (app/crush_plan.hpp) rather than a biaxial test:
+  /// `crush` is what it runs, `blob` its crush blob (format/crush_blob.hpp),
+  /// `spec` is crush.base and `seed_index` its grain index.
+  bool is_crush = false;
+  CrushSpec crush;
 };
 
 struct Plan {

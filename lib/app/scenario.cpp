@@ -299,6 +299,50 @@ void read_common(Table& root, BiaxialSpec& s, bool& scale_bonds) {
   o.finish();
 }
 
+// test = "crush": the [crush] table. The biaxial test's own keys do not
+// apply, so a file that gives them is refused rather than half obeyed.
+void read_crush(Table& root, Table& camp, Scenario& sc) {
+  for (const char* k : {"series", "sigma3_mpa", "stages", "seeds"})
+    if (camp.has(k)) camp.invalid({k}, "does not apply to test = \"crush\" (the grains are [crush] keys)");
+  for (const char* k : {"compaction", "shear", "boundary", "output"})
+    if (root.has(k)) root.invalid({k}, "does not apply to test = \"crush\" (the platens are [crush] keys)");
+  Table c = root.sub("crush");
+  CrushCampaign& cc = sc.crush;
+  const std::string ser = c.choice("series", "B", {"A", "B", "B-inf"});
+  if (ser != "B")
+    c.invalid({"series"}, "= \"" + ser + "\": " +
+                              (ser == "A" ? "series A has no breakage" : "the bonds of B-inf never break") +
+                              ": a crush needs breakable bonds (\"B\")");
+  cc.diameters = c.numbers("diameters_m", cc.diameters, 1, 16, 1e-4, 1e3, "m");
+  for (std::size_t k = 1; k < cc.diameters.size(); ++k)
+    if (!(cc.diameters[k] > cc.diameters[k - 1]))
+      c.invalid({"diameters_m"}, "must increase (one size each, the smallest first)");
+  cc.grains = static_cast<int>(c.integer("grains", cc.grains, 1, 10000));
+  CrushSettings& st = cc.settings;
+  st.platen_speed = c.number("platen_speed_m_s", st.platen_speed, 0.0, 1e3, "m/s (0: the quasi-static rule)");
+  st.speed_fraction = c.number("speed_fraction", st.speed_fraction, 1e-6, 1.0, "(impact stress / sigma_t)");
+  st.platen_friction = c.number("platen_friction", st.platen_friction, 0.0, 10.0, "");
+  st.force_drop = c.number("force_drop", st.force_drop, 0.01, 0.99, "(fraction of the peak force)");
+  st.split_fraction = c.number("split_fraction", st.split_fraction, 0.01, 1.0, "(of the grain's area)");
+  st.max_displacement = c.number("max_displacement", st.max_displacement, 1e-4, 0.9, "(fraction of d)");
+  st.dt_fraction = c.number("dt_fraction", st.dt_fraction, 1e-3, 1.0, "(of the critical step)");
+  st.sample_every = c.integer("sample_every", st.sample_every, 0, INT64_MAX / 2);
+  st.random_orientation = c.choice("orientation", st.random_orientation ? "random" : "rest", {"rest", "random"}) ==
+                          "random";
+  c.finish();
+}
+
+// A crush campaign's grains must be able to split: breakage on, two cells or more.
+void check_crush_series(Table b, const BiaxialSpec& s) {
+  if (b.has("dt"))
+    b.invalid({"dt"}, "does not apply to a crush: crush.dt_fraction sets dt from the grain's critical step");
+  if (!s.breakage.enabled)
+    b.invalid({"breakage"}, "= false: a crush campaign needs breakage (its grains must be able to split)");
+  if (s.breakage.k_min < 2)
+    b.invalid({"subparticles"}, "= [" + std::to_string(s.breakage.k_min) + ", " + std::to_string(s.breakage.k_max) +
+                                    "]: a crush needs at least 2 cells per grain (one cell cannot split)");
+}
+
 }  // namespace
 
 const BiaxialSpec& Scenario::series_spec(char which) const {
@@ -399,7 +443,11 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   Scenario sc;
   Table r(&root, "", origin);
   sc.name = r.path_name("name", sc.name);
-  read_campaign(r.sub("campaign"), sc);
+  sc.test = r.choice("test", "biaxial", {"biaxial", "crush"}) == "crush" ? TestKind::crush : TestKind::biaxial;
+  Table camp = r.sub("campaign");
+  if (sc.test == TestKind::crush) read_crush(r, camp, sc);
+  else if (r.has("crush")) r.invalid({"crush"}, "applies only to test = \"crush\"");
+  read_campaign(camp, sc);
   BiaxialSpec base;
   read_common(r, base, sc.scale_bonds);
   sc.series_a = base;
@@ -421,6 +469,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   sc.series_binf = sc.series_b;
   read_series(series.sub("B-inf"), sc.series_binf);
   make_unbreakable(sc.series_binf);
+  if (sc.test == TestKind::crush) check_crush_series(series.sub("B"), sc.series_b);
   series.finish();
   r.finish();
   // The stiffness scale acts on the values as tabled (dt and damping of each
@@ -468,6 +517,12 @@ Scenario paper_literal_scenario() {
 Scenario quick_scenario(const Scenario& full) {
   Scenario q = full;
   q.name = full.name + "-quick";
+  if (q.test == TestKind::crush) {
+    // The same grains, fewer of each size: crushing breaks bonds by itself.
+    q.crush.grains = std::min(q.crush.grains, 8);
+    q.quick = true;
+    return q;
+  }
   for (BiaxialSpec* s : {&q.series_a, &q.series_b, &q.series_binf}) {
     s->generation.count = std::min(s->generation.count, 60);
     s->shear.strain_rate *= 4.0;  // still slow against the sample's ~1 s relaxation

@@ -9,12 +9,25 @@
 #include <string_view>
 #include <vector>
 
+#include "protocol/crush.hpp"
 #include "protocol/spec.hpp"
 
 namespace breccia {
 
 struct ScenarioError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+/// What each test of a campaign is: the biaxial test, or a single-grain crush.
+enum class TestKind : std::uint8_t { biaxial = 0, crush = 1 };
+
+/// A crush campaign (`test = "crush"`, the [crush] keys): grains of each
+/// diameter, made of one series' material, crushed one by one.
+struct CrushCampaign {
+  char series = 'B';                          ///< the series the grains are made of
+  std::vector<double> diameters{0.1, 0.2, 0.4};  ///< m, one size each, increasing
+  int grains = 50;                            ///< grains per size
+  CrushSettings settings;
 };
 
 struct Scenario {
@@ -30,6 +43,8 @@ struct Scenario {
   bool scale_bonds = true;         ///< material.scale_bond_stiffness: bonds follow s_k
   std::int64_t checkpoint_every = 0;  ///< steps between checkpoints (0: only at the end)
   bool quick = false;                 ///< made by quick_scenario (a smoke test)
+  TestKind test = TestKind::biaxial;  ///< `test`: what each unit of the campaign runs
+  CrushCampaign crush;                ///< [crush], for test = "crush"
 
   /// The spec of one test: series code, sigma3 and seed index (0-based),
   /// with its dt derived from its assembly when dt_critical_fraction is set.
@@ -45,7 +60,8 @@ Scenario paper_scenario();
 /// examples/paper_literal.toml.
 Scenario paper_literal_scenario();
 /// The same campaign made small and short for a first look and for tests:
-/// at most 60 grains, 4x the strain rate, 5 % strain, bond strengths x 0.05.
+/// at most 60 grains, 4x the strain rate, 5 % strain, bond strengths x 0.05;
+/// a crush campaign: at most 8 grains of each size, nothing else changed.
 Scenario quick_scenario(const Scenario& full);
 
 /// "1MPa", "0.5MPa": a confining pressure as a test's name spells it (%g).

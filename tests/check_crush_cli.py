@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""End-to-end checks of a crush campaign (test = "crush") through the CLI,
+registered by tests/crush.cmake, one ctest per check.
+
+    check_crush_cli.py CHECK --breccia EXE --work DIR --source SRC
+
+quick:   `breccia run examples/crushing.toml --quick` in under a minute: every
+         table, every CSV and JSON file parsed.
+units:   the same campaign as plan units: `breccia plan`, `run --test` for
+         each, `merge` (missing units named, exit 3, then the quick run's
+         tables); a grain resumed from its checkpoint by `breccia resume`.
+refuse:  bad crush scenarios and options are refused naming the key, and
+         nothing is written.
+Exit 0 pass, 1 fail.
+"""
+import argparse
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_cli  # noqa: E402
+from check_cli import check, check_csv_file, check_json_file, fresh, run, strict_json  # noqa: E402
+
+check_cli.TEXT_COLUMNS.update({"name", "end"})
+
+
+def crushing(a):
+    return os.path.join(a.source, "examples", "crushing.toml")
+
+
+def do_quick(a):
+    d = fresh(a.work, "crush-quick")
+    out = os.path.join(d, "out")
+    t0 = time.monotonic()
+    r = run([a.breccia, "run", crushing(a), "--quick", "--out", out])
+    wall = time.monotonic() - t0
+    check(r.returncode == 0, "breccia run examples/crushing.toml --quick exits 0")
+    check(wall < 60.0, f"the quick crush campaign takes under a minute ({wall:.1f} s)")
+    lines = [l for l in r.stdout.splitlines() if "F_peak=" in l]
+    check(len(lines) == 24, f"one line per grain: 3 sizes x 8 grains ({len(lines)})")
+    for f in ["crush.csv", "crush_sizes.csv", "crush_fit.json", "crush.md", "manifest.json", "plan.json",
+              "breccia.log"]:
+        check(os.path.isfile(os.path.join(out, f)), f"{f} written")
+    jsons, csvs = [], []
+    for root, _, files in os.walk(out):
+        for f in files:
+            p = os.path.join(root, f)
+            (jsons if f.endswith(".json") else csvs if f.endswith(".csv") else []).append(p)
+    check(len(csvs) == 2 * 24 + 2, f"curve.csv and breaks.csv per grain, crush.csv, crush_sizes.csv ({len(csvs)})")
+    for p in sorted(csvs):
+        check_csv_file(p)
+    docs = {}
+    for p in sorted(jsons):
+        docs[p] = check_json_file(p)
+    grains = check_csv_file(os.path.join(out, "crush.csv"))
+    check(len(grains) == 24, "crush.csv: 24 grains")
+    check(all(float(g["sigma_pa"]) > 0 and 0 < float(g["survival_probability"]) < 1 for g in grains),
+          "crush.csv: every sigma > 0 and P_s in (0, 1)")
+    sizes = check_csv_file(os.path.join(out, "crush_sizes.csv"))
+    check(len(sizes) == 3 and all(float(z["weibull_m"]) > 0 and float(z["weibull_m_lo"]) < float(z["weibull_m"])
+                                  < float(z["weibull_m_hi"]) for z in sizes),
+          "crush_sizes.csv: three sizes, each with m inside its interval")
+    fit = docs.get(os.path.join(out, "crush_fit.json")) or {}
+    check(fit.get("size_effect", {}).get("sizes") == 3 and
+          fit["size_effect"].get("slope_ln_sigma0_ln_d") is not None, "crush_fit.json: the size effect over 3 sizes")
+    summ = docs.get(os.path.join(out, "B_d0.2m_g1", "summary.json")) or {}
+    check(summ.get("test") == "crush" and summ.get("diameter_m") == 0.2 and summ.get("fragments", 0) >= 1,
+          "a grain's summary.json says what it is")
+    r = run([a.breccia, "inspect", "--json", os.path.join(out, "B_d0.2m_g1", "final.brc")])
+    try:
+        check(strict_json(r.stdout)["stage"].startswith("crush done"), "inspect: a crush's checkpoint says so")
+    except (ValueError, KeyError) as e:
+        check(False, f"inspect --json of a crush is JSON with its stage ({e})")
+
+
+def do_units(a):
+    d = fresh(a.work, "crush-units")
+    ref = os.path.join(d, "ref")
+    r = run([a.breccia, "run", crushing(a), "--quick", "--out", ref])
+    check(r.returncode == 0, "the reference quick run exits 0")
+    plan = os.path.join(d, "plan")
+    r = run([a.breccia, "plan", crushing(a), "--quick", "--out", plan, "--checkpoint-every", "3000"])
+    check(r.returncode == 0 and "24 tests" in r.stdout, "breccia plan: 24 units")
+    specs = open(os.path.join(plan, "tests.txt")).read().split()
+    check(len(specs) == 24, "tests.txt lists 24 spec files")
+    for s in specs[:-1]:
+        r = run([a.breccia, "run", "--test", os.path.join(plan, s)])
+        if not check(r.returncode == 0 and "state_hash=" in r.stdout, f"run --test {s}"):
+            break
+    r = run([a.breccia, "merge", plan])
+    check(r.returncode == 3 and "missing B_d0.4m_g8" in r.stderr, "merge with a unit missing: exit 3, named")
+    md = open(os.path.join(plan, "crush.md")).read()
+    check("incomplete campaign" in md and "B_d0.4m_g8" in md, "crush.md says the campaign is incomplete")
+    r = run([a.breccia, "run", "--test", os.path.join(plan, specs[-1])])
+    check(r.returncode == 0, "run --test of the last unit")
+    r = run([a.breccia, "merge", plan])
+    check(r.returncode == 0 and "crush.csv" in r.stdout, "merge of the complete plan exits 0")
+    same = open(os.path.join(plan, "crush.csv")).read() == open(os.path.join(ref, "crush.csv")).read()
+    check(same, "the units' crush.csv is the campaign's, byte for byte (same hashes, same strengths)")
+    # A grain whose run was cut after a checkpoint: `breccia resume` finishes it
+    # in its folder with the uninterrupted run's hash and rows.
+    g = os.path.join(plan, "B_d0.2m_g3")
+    want = strict_json(open(os.path.join(g, "summary.json")).read())["state_hash"]
+    curve = open(os.path.join(g, "curve.csv")).read()
+    check(os.path.isfile(os.path.join(g, "checkpoint.brc")), "a periodic checkpoint of the grain")
+    for f in [os.path.join(g, "summary.json"), os.path.join(g, "final.brc"), os.path.join(plan, "crush.csv")]:
+        os.remove(f)
+    r = run([a.breccia, "resume", os.path.join(g, "checkpoint.brc")])
+    check(r.returncode == 0 and f"state_hash={want}" in r.stdout, "resume finishes the grain with its hash")
+    check(open(os.path.join(g, "curve.csv")).read() == curve, "the resumed grain's curve.csv is the same")
+    check("every grain" in r.stdout and os.path.isfile(os.path.join(plan, "crush.csv")) and
+          open(os.path.join(plan, "crush.csv")).read() == open(os.path.join(ref, "crush.csv")).read(),
+          "the last grain resumed to its end writes the campaign's crush.csv again")
+    r = run([a.breccia, "resume", os.path.join(g, "final.brc")])
+    check(r.returncode != 0 and "finished" in r.stderr, "resuming a finished crush is refused, saying why")
+
+
+def do_refuse(a):
+    d = fresh(a.work, "crush-refuse")
+    base = open(crushing(a)).read()
+    cases = [
+        ("breakage = false", base.replace("[series.B]\n", "[series.B]\nbreakage = false\n"), "series.B.breakage"),
+        ("B-inf", base.replace('series = "B"', 'series = "B-inf"'), "crush.series"),
+        ("diameter 0", base.replace("diameters_m = [0.1, 0.2, 0.4]", "diameters_m = [0.0, 0.2]"),
+         "crush.diameters_m"),
+        ("decreasing sizes", base.replace("diameters_m = [0.1, 0.2, 0.4]", "diameters_m = [0.4, 0.2]"),
+         "crush.diameters_m"),
+        ("one cell", base.replace("subparticles = [12, 12]", "subparticles = [1, 1]"), "series.B.subparticles"),
+        ("sigma3", base.replace("[crush]\n", "[campaign]\nsigma3_mpa = [1.0]\n\n[crush]\n"), "campaign.sigma3_mpa"),
+    ]
+    for what, text, key in cases:
+        p = os.path.join(d, "bad.toml")
+        with open(p, "w") as f:
+            f.write(text)
+        out = os.path.join(d, "out")
+        r = run([a.breccia, "run", p, "--out", out])
+        check(r.returncode != 0 and key in r.stderr and not os.path.exists(out),
+              f"{what}: refused naming {key}, nothing written")
+    out = os.path.join(d, "out")
+    r = run([a.breccia, "run", crushing(a), "--sigma3", "1", "--out", out])
+    check(r.returncode != 0 and "--sigma3" in r.stderr and not os.path.exists(out), "--sigma3 is refused for a crush")
+
+
+CHECKS = {"quick": do_quick, "units": do_units, "refuse": do_refuse}
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("check", choices=sorted(CHECKS))
+    p.add_argument("--breccia", required=True)
+    p.add_argument("--work", required=True)
+    p.add_argument("--source", required=True)
+    a = p.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    CHECKS[a.check](a)
+    print(f"{len(check_cli.failures)} failure(s)")
+    return 1 if check_cli.failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
