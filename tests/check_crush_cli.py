@@ -5,7 +5,7 @@ registered by tests/crush.cmake, one ctest per check.
     check_crush_cli.py CHECK --breccia EXE --work DIR --source SRC
 
 quick:   `breccia run examples/crushing.toml --quick` in under a minute: every
-         table, every CSV and JSON file parsed.
+         table and figure, every CSV and JSON file parsed.
 units:   the same campaign as plan units: `breccia plan`, `run --test` for
          each, `merge` (missing units named, exit 3, then the quick run's
          tables); a grain resumed from its checkpoint by `breccia resume`.
@@ -14,6 +14,7 @@ refuse:  bad crush scenarios and options are refused naming the key, and
 Exit 0 pass, 1 fail.
 """
 import argparse
+import glob
 import os
 import sys
 import time
@@ -67,6 +68,14 @@ def do_quick(a):
     summ = docs.get(os.path.join(out, "B_d0.2m_g1", "summary.json")) or {}
     check(summ.get("test") == "crush" and summ.get("diameter_m") == 0.2 and summ.get("fragments", 0) >= 1,
           "a grain's summary.json says what it is")
+    figs = sorted(os.path.basename(p) for p in glob.glob(os.path.join(out, "figures", "*.png")))
+    for f in ["crush_weibull.png", "crush_size_effect.png", "crush_force_displacement.png",
+              "crush_snapshot_d0.1m.png"]:
+        check(f in figs, f"figure {f}")
+    fig2 = os.path.join(d, "fig2")
+    r = run([a.breccia, "plot", out, "--out", fig2, "--no-snapshots"])
+    check(r.returncode == 0 and len(glob.glob(os.path.join(fig2, "crush_*.png"))) == 3,
+          "breccia plot of a crush folder draws its three figures")
     r = run([a.breccia, "inspect", "--json", os.path.join(out, "B_d0.2m_g1", "final.brc")])
     try:
         check(strict_json(r.stdout)["stage"].startswith("crush done"), "inspect: a crush's checkpoint says so")

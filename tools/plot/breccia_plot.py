@@ -2,6 +2,7 @@
 """Figures of breccia's outputs (docs/figures.md).
 
     breccia_plot.py campaign DIR [--out FIGDIR] [--breccia EXE] [--no-snapshots]
+    breccia_plot.py crush DIR [--out FIGDIR] [--breccia EXE] [--no-snapshots]
     breccia_plot.py snapshot STATE.json -o OUT.png [--color base|fragment]
 
 Normally called by `breccia plot DIR` and `breccia snapshot FILE -o OUT.png`.
@@ -45,6 +46,11 @@ def main(argv):
     c.add_argument("--breccia", default=os.environ.get("BRECCIA_EXE", ""),
                    help="the breccia program (reads the checkpoints for roses, grading and snapshots)")
     c.add_argument("--no-snapshots", action="store_true")
+    k = sub.add_parser("crush", help="every figure of a crush campaign's folder (test = \"crush\")")
+    k.add_argument("dir")
+    k.add_argument("--out", help="figure folder (default DIR/figures)")
+    k.add_argument("--breccia", default=os.environ.get("BRECCIA_EXE", ""))
+    k.add_argument("--no-snapshots", action="store_true")
     s = sub.add_parser("snapshot", help="a picture of one state from `breccia snapshot --json`")
     s.add_argument("json")
     s.add_argument("-o", "--out", required=True)
@@ -52,9 +58,12 @@ def main(argv):
     s.add_argument("--title", default="")
     s.add_argument("--no-forces", action="store_true")
     a = p.parse_args(argv)
-    who = "plot" if a.what == "campaign" else "snapshot"
+    who = "snapshot" if a.what == "snapshot" else "plot"
     require_packages(who)
     sys.path.insert(0, HERE)
+    if a.what == "crush" or (a.what == "campaign" and os.path.isfile(os.path.join(a.dir, "crush.csv"))):
+        import crush_figures
+        return crush_figures.run(a.dir, a.out, a.breccia, snapshots=not a.no_snapshots)
     if a.what == "campaign":
         import campaign_figures
         return campaign_figures.run(a.dir, a.out, a.breccia, snapshots=not a.no_snapshots)
