@@ -9,6 +9,7 @@ import sys
 import tempfile
 
 import numpy as np
+from matplotlib.ticker import NullFormatter, ScalarFormatter
 
 import plot_style as ps
 import snapshot_figure
@@ -101,6 +102,12 @@ def fig_size_effect(sizes, fit, out):
             ax.plot(x, ref, "--", color="#d62728", label=f"weakest link in 2D: slope -2/m = {-2.0 / mm:.3f}")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    # Plain numbers at the sizes, not powers of ten.
+    ax.set_xticks(d[ok])
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.yaxis.set_major_formatter(ScalarFormatter())
+    ax.yaxis.set_minor_formatter(ScalarFormatter())
     ax.set_xlabel("grain diameter d (m)")
     ax.set_ylabel(r"$\sigma_0$ (MPa)")
     ax.grid(alpha=0.3, which="both")
