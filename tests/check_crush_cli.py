@@ -5,7 +5,8 @@ registered by tests/crush.cmake, one ctest per check.
     check_crush_cli.py CHECK --breccia EXE --work DIR --source SRC
 
 quick:   `breccia run examples/crushing.toml --quick` in under a minute: every
-         table and figure, every CSV and JSON file parsed.
+         table and figure, every CSV and JSON file parsed, docs/outputs.md
+         naming every column and key.
 units:   the same campaign as plan units: `breccia plan`, `run --test` for
          each, `merge` (missing units named, exit 3, then the quick run's
          tables); a grain resumed from its checkpoint by `breccia resume`.
@@ -16,6 +17,7 @@ Exit 0 pass, 1 fail.
 import argparse
 import glob
 import os
+import re
 import sys
 import time
 
@@ -76,6 +78,17 @@ def do_quick(a):
     r = run([a.breccia, "plot", out, "--out", fig2, "--no-snapshots"])
     check(r.returncode == 0 and len(glob.glob(os.path.join(fig2, "crush_*.png"))) == 3,
           "breccia plot of a crush folder draws its three figures")
+    # docs/outputs.md names every column and key of the crush files.
+    doc = open(os.path.join(a.source, "docs", "outputs.md")).read()
+    named = set(re.findall(r"`([a-z0-9_]+)`", doc))
+    for f in ["crush.csv", "crush_sizes.csv", "B_d0.2m_g1/curve.csv"]:
+        cols = open(os.path.join(out, f)).readline().strip().split(",")
+        missing = [c for c in cols if c not in named]
+        check(not missing, f"docs/outputs.md names every column of {f} (missing {missing})")
+    for f in ["B_d0.2m_g1/summary.json", "crush_fit.json"]:
+        keys = list(strict_json(open(os.path.join(out, f)).read()))
+        missing = [k for k in keys if k not in named]
+        check(not missing, f"docs/outputs.md names every key of {f} (missing {missing})")
     r = run([a.breccia, "inspect", "--json", os.path.join(out, "B_d0.2m_g1", "final.brc")])
     try:
         check(strict_json(r.stdout)["stage"].startswith("crush done"), "inspect: a crush's checkpoint says so")
