@@ -1,7 +1,7 @@
 // Single-grain crushing (protocol/crush.hpp): a two-cell grain whose bond
 // fails in tension at the force computed by hand from the bond law; a
-// generated grain splits and ends on its force drop; the same bits on 1 and
-// 2 threads and after a restart in the middle of the crush.
+// generated grain splits; the speed rule is quasi-static; the same bits on 1
+// and 2 threads, at the scalar SIMD level and after a restart mid-crush.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -149,7 +149,7 @@ TEST_CASE("the speed rule is quasi-static: three times slower, the same strength
   }
 }
 
-TEST_CASE("a crush gives the same bits on 1 and 2 threads and after a restart in its middle") {
+TEST_CASE("a crush gives the same bits on 1 and 2 threads, at the scalar level, and after a restart in its middle") {
   const CrushSpec spec = generated_spec(1);
   CrushTest ref(spec);
   const std::uint64_t want = crush_to_end(ref);
@@ -160,6 +160,11 @@ TEST_CASE("a crush gives the same bits on 1 and 2 threads and after a restart in
     two.base.step.threads = 2;
     CrushTest t(two);
     CHECK(crush_to_end(t) == want);
+    // The scalar kernels too (the reference ran at the machine's best level).
+    two.base.step.threads = 1;
+    two.base.step.simd = SimdLevel::scalar;
+    CrushTest u(two);
+    CHECK(crush_to_end(u) == want);
   }
   const std::string path = fresh_test_dir("crush", "restart") + "/ckpt.brc";
   // Before the first break, at it (mid-split) and between it and the end.

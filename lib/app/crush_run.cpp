@@ -141,6 +141,20 @@ std::unique_ptr<CrushTest> start(const CrushSpec& s, const std::string& dir, int
   return t;
 }
 
+// Which grain a result is of.
+TestResult first_result(const CrushSpec& spec, const std::string& dir) {
+  TestResult r;
+  r.crush = true;
+  r.dir = dir;
+  r.name = spec.base.name;
+  r.series = spec.base.breakage.unbreakable ? 'I' : 'B';
+  r.seed_index = spec.grain_index;
+  r.seed = spec.base.generation.seed;
+  r.size_index = spec.size_index;
+  r.diameter = spec.diameter;
+  return r;
+}
+
 }  // namespace
 
 const char* crush_curve_header() {
@@ -152,15 +166,7 @@ TestResult run_crush_test(const CrushSpec& spec, const std::string& dir, int thr
                           const std::function<void(Stage, double)>& on_progress, const std::string& record_path,
                           std::int64_t record_checkpoint_every, const TestControl& ctl) {
   const auto t_start = std::chrono::steady_clock::now();
-  TestResult r;
-  r.crush = true;
-  r.dir = dir;
-  r.name = spec.base.name;
-  r.series = spec.base.breakage.unbreakable ? 'I' : 'B';
-  r.seed_index = spec.grain_index;
-  r.seed = spec.base.generation.seed;
-  r.size_index = spec.size_index;
-  r.diameter = spec.diameter;
+  TestResult r = first_result(spec, dir);
   fs::create_directories(dir);
   CrushSpec s = spec;
   if (threads > 0) s.base.step.threads = threads;
@@ -220,6 +226,7 @@ TestResult run_crush_test(const CrushSpec& spec, const std::string& dir, int thr
     if (rec) journal_protocol_step(*rec, w, false);
   }
   curve << curve_row(t) << "\n";
+  // (appended to on resume, so not through the atomic writer: checked here)
   curve.close();
   if (!curve) throw std::runtime_error(dir + "/curve.csv: write failed (disk full?)");
   r.steps = w.step;
