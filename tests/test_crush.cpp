@@ -4,6 +4,7 @@
 // and 2 threads, at the scalar SIMD level and after a restart mid-crush.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,6 +13,7 @@
 #include "format/state_hash.hpp"
 #include "measure/sample.hpp"
 #include "protocol/crush.hpp"
+#include "step/weibull_strength.hpp"
 #include "test_dir.hpp"
 
 using namespace breccia;
@@ -149,6 +151,31 @@ TEST_CASE("the speed rule is quasi-static: three times slower, the same strength
   }
 }
 
+TEST_CASE("with uniform strengths a grain twice the size is the same grain: sigma = F / d does not change") {
+  // Every stiffness and strength is per unit thickness, so a grain scaled by
+  // 2 (its shape, cells and platens) has forces x 2, masses x 4 and a time
+  // step x 2; with the damping rates halved (c dt, the damping per step, kept)
+  // it is the same crush to rounding: sigma = F / d and the strain at the
+  // peak as for the small one. Damping at a fixed rate is what is not
+  // scale-free (docs/validation.md section 6).
+  for (const int grain : {4, 5}) {
+    CrushSpec s = generated_spec(grain);
+    CrushTest a(s);
+    crush_to_end(a);
+    s.diameter *= 2.0;
+    s.base.step.damp_t /= 2.0;
+    s.base.step.damp_r /= 2.0;
+    CrushTest b(s);
+    crush_to_end(b);
+    INFO("grain " << grain << ": sigma " << a.stress() << " and " << b.stress());
+    CHECK(b.state().peak_force / b.spec().diameter ==
+          doctest::Approx(a.state().peak_force / a.spec().diameter).epsilon(1e-9));
+    CHECK(b.state().peak_displacement / b.spec().diameter ==
+          doctest::Approx(a.state().peak_displacement / a.spec().diameter).epsilon(1e-9));
+    CHECK(b.state().steps == a.state().steps);
+  }
+}
+
 TEST_CASE("a crush gives the same bits on 1 and 2 threads, at the scalar level, and after a restart in its middle") {
   const CrushSpec spec = generated_spec(1);
   CrushTest ref(spec);
@@ -180,6 +207,24 @@ TEST_CASE("a crush gives the same bits on 1 and 2 threads, at the scalar level, 
     CHECK(b.state().peak_force == ref.state().peak_force);
     CHECK(b.state().steps == ref.state().steps);
   }
+}
+
+TEST_CASE("a bond strength law is applied to the grain as built, with factors of the grain's own stream") {
+  CrushSpec s = generated_spec(0);
+  CrushTest plain(s);
+  CHECK_FALSE(per_bond_strengths(plain.world()));
+  s.base.breakage.weibull.modulus = 5.0;
+  s.base.breakage.weibull.reference_diameter = 0.1;
+  const CrushTest a(s), again(s);
+  REQUIRE(per_bond_strengths(a.world()));
+  const std::vector<double> f = strength_factors(a.world());
+  CHECK(f.size() == a.world().bonds.size());
+  CHECK(*std::min_element(f.begin(), f.end()) < *std::max_element(f.begin(), f.end()));
+  CHECK(strength_factors(again.world()) == f);
+  // Grain 1 of the same size: the same law, other factors.
+  s.grain_index = 1;
+  const CrushTest other(s);
+  CHECK(strength_factors(other.world()) != f);
 }
 
 TEST_CASE("a crush is refused with breakage off, bonds that never break or one cell, naming what is wrong") {

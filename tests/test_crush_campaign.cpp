@@ -4,6 +4,8 @@
 // checkpoint to the uninterrupted run's hash.
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -168,4 +170,32 @@ TEST_CASE("a small crush campaign writes its tables, and a stopped grain goes on
   merge_campaign(out);
   std::ifstream c2(out + "/crush.csv");
   CHECK(std::string((std::istreambuf_iterator<char>(c2)), {}) == before);
+}
+
+TEST_CASE("the summary ranks each size's grains, fits them and gives the size effect beside the law's -k") {
+  std::vector<CrushRow> rows;
+  // Two sizes whose strengths are the same numbers scaled by d^-0.4.
+  const double sig[] = {3e6, 5e6, 4e6, 6e6, 7e6};
+  for (int size = 0; size < 2; ++size)
+    for (int k = 0; k < 5; ++k) {
+      CrushRow r;
+      char name[16];
+      std::snprintf(name, sizeof name, "g%d%d", size, k);
+      r.name = name;
+      r.size_index = size;
+      r.diameter = size ? 0.2 : 0.1;
+      r.sigma = sig[k] * std::pow(r.diameter / 0.1, -0.4);
+      r.law_exponent = 0.4;
+      rows.push_back(r);
+    }
+  CrushSummary s = summarise_crush(rows);
+  REQUIRE(s.sizes.size() == 2);
+  CHECK(s.rows[0].sigma == 3e6);
+  CHECK(s.rows[0].survival == doctest::Approx(0.9));
+  CHECK(s.rows[4].survival == doctest::Approx(0.1));
+  CHECK(s.sizes[0].fit.m == doctest::Approx(s.sizes[1].fit.m));
+  CHECK(s.size_effect.slope == doctest::Approx(-0.4));
+  CHECK(s.law_exponent == doctest::Approx(0.4));
+  rows[3].law_exponent = -1.0;  // one grain without the law: no one k
+  CHECK(summarise_crush(rows).law_exponent < 0.0);
 }

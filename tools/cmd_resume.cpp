@@ -190,57 +190,75 @@ void advance(World& w, std::string& protocol_blob, const ResumeOptions& o, const
   }
 }
 
-/// A crush's checkpoint (format/crush_blob.hpp): a campaign grain goes on in
-/// its folder, as a biaxial campaign test does; any other crush runs to its
-/// end (or --steps more) into OUT/final.brc.
+/// A campaign grain's checkpoint (with its tracker): the crush goes on in its
+/// own folder, as a biaxial campaign test does.
+int resume_crush_grain(const ResumeOptions& o, const LoadedCheckpoint& c, const CrushImage& img) {
+  if (o.out_given)
+    throw std::invalid_argument("--out: " + o.checkpoint + " is a campaign grain's checkpoint; it goes on in its "
+                                "own folder");
+  const std::string dir = folder_of(o.checkpoint);
+  const TestFolderLock lock(dir);
+  TestControl ctl;
+  ctl.resume_from = o.checkpoint;
+  if (o.steps_given) ctl.stop_at_step = c.world.step + o.steps;
+  install_stop_handlers();
+  const TestResult r = run_crush_test(img.spec, dir, o.threads > 0 ? o.threads : c.world.config.threads,
+                                      o.checkpoint_every, {}, {}, kRecordCheckpointEvery, ctl);
+  if (!r.paused_at.empty()) {
+    std::printf("%s: stopped at step %lld; to go on:\n  breccia resume %s\nstate_hash=%s\n", r.name.c_str(),
+                static_cast<long long>(r.steps), r.paused_at.c_str(), r.state_hash.c_str());
+    return stop_exit_code();
+  }
+  print_crush_result(r);
+  std::printf("state_hash=%s\n", r.state_hash.c_str());
+  // The last grain of a stopped campaign to finish completes its tables.
+  const std::string campaign = fs::path(r.dir).parent_path().string();
+  if (!campaign.empty() && !fs::exists(campaign + "/crush.csv") && complete_table3(campaign))
+    std::printf("every grain of %s is crushed: %s/crush.md, %s/crush.csv\n", campaign.c_str(), campaign.c_str(),
+                campaign.c_str());
+  return 0;
+}
+
+/// A crush's checkpoint (format/crush_blob.hpp): a finished crush is refused,
+/// a campaign grain goes on in its folder, a grain's checkpoint without its
+/// tracker is refused (its summary would lack what was tracked), and any
+/// other crush runs to its end (or --steps more) into final.brc beside it
+/// (or in --out), over nothing unasked.
 int resume_crush(const ResumeOptions& o, LoadedCheckpoint& c) {
   const CrushImage img = decode_crush(c.protocol_blob);
-  const fs::path dir = fs::path(o.checkpoint).parent_path();
+  const std::string dir = folder_of(o.checkpoint);
   std::error_code ec;
   const bool tracked = fs::exists(tracker_path(o.checkpoint), ec);
-  if (img.state.stage == CrushStage::done || (tracked && fs::exists(dir / "summary.json", ec)))
+  if (img.state.stage == CrushStage::done || fs::exists(dir + "/summary.json", ec))
     throw std::invalid_argument(o.checkpoint + ": the crush " + img.spec.base.name + " is finished (" +
-                                crush_end_name(img.state.end) + " at step " + std::to_string(c.world.step) +
-                                "): there is nothing to resume");
+                                (img.state.stage == CrushStage::done ? crush_end_name(img.state.end)
+                                                                     : "summary.json written") +
+                                " at step " + std::to_string(c.world.step) + "): there is nothing to resume");
   if (!o.until_stage.empty()) throw std::invalid_argument("--until-stage: not for a crush (use --steps N)");
-  if (tracked) {
-    if (o.out_given)
-      throw std::invalid_argument("--out: " + o.checkpoint + " is a campaign grain's checkpoint; it goes on in its "
-                                  "own folder");
-    TestControl ctl;
-    ctl.resume_from = o.checkpoint;
-    if (o.steps_given) ctl.stop_at_step = c.world.step + o.steps;
-    install_stop_handlers();
-    const TestResult r = run_crush_test(img.spec, dir.empty() ? "." : dir.string(),
-                                        o.threads > 0 ? o.threads : c.world.config.threads, o.checkpoint_every, {},
-                                        {}, kRecordCheckpointEvery, ctl);
-    if (!r.paused_at.empty()) {
-      std::printf("%s: stopped at step %lld; to go on:\n  breccia resume %s\nstate_hash=%s\n", r.name.c_str(),
-                  static_cast<long long>(r.steps), r.paused_at.c_str(), r.state_hash.c_str());
-      return stop_exit_code();
-    }
-    print_crush_result(r);
-    std::printf("state_hash=%s\n", r.state_hash.c_str());
-    const std::string campaign = fs::path(r.dir).parent_path().string();
-    if (!campaign.empty() && !fs::exists(campaign + "/crush.csv") && complete_table3(campaign))
-      std::printf("every grain of %s is crushed: %s/crush.md, %s/crush.csv\n", campaign.c_str(), campaign.c_str(),
-                  campaign.c_str());
-    return 0;
-  }
+  if (tracked) return resume_crush_grain(o, c, img);
+  if (fs::exists(dir + "/curve.csv", ec) || fs::exists(dir + "/spec.json", ec))
+    throw std::invalid_argument(o.checkpoint + ": a checkpoint in the folder of the grain " + img.spec.base.name +
+                                " without its tracker " + tracker_path(o.checkpoint) +
+                                ": run the grain again (breccia run --test SPEC), or copy the state out of its folder");
+  const std::string out = o.out_given ? o.out : dir;
+  for (const std::string& f : {out + "/final.brc", out + "/checkpoint.brc"})
+    if (!o.force && fs::exists(f, ec) && (f.ends_with("final.brc") || o.checkpoint_every > 0))
+      throw std::invalid_argument(f + " exists: add --force to write over it, or choose another --out");
   if (o.threads > 0) c.world.config.threads = o.threads;
   CrushTest t(img.spec, std::move(c.world), img.state);
   const std::int64_t end = o.steps_given ? t.world().step + o.steps : INT64_MAX;
   auto blob = [&] { return encode_crush({t.spec(), t.state()}); };
-  fs::create_directories(o.out);
+  fs::create_directories(out);
   while (!t.done() && t.world().step < end) {
     t.step();
     if (o.checkpoint_every > 0 && t.world().step % o.checkpoint_every == 0)
-      save_checkpoint(o.out + "/checkpoint.brc", t.world(), blob());
+      save_checkpoint(out + "/checkpoint.brc", t.world(), blob());
   }
-  save_checkpoint(o.out + "/final.brc", t.world(), blob());
-  std::printf("crush %s: %s, peak %.6g N/m, now step %lld: %s/final.brc\nstate_hash=%s\n", t.spec().base.name.c_str(),
-              t.done() ? crush_end_name(t.state().end) : "loading", t.state().peak_force,
-              static_cast<long long>(t.world().step), o.out.c_str(), hash_hex(state_hash(t.world())).c_str());
+  save_checkpoint(out + "/final.brc", t.world(), blob());
+  std::printf("crush %s: %s, peak %.6g N/m, now step %lld: %s/final.brc\nstate_hash=%s\n",
+              t.spec().base.name.c_str(), t.done() ? crush_end_name(t.state().end) : "loading",
+              t.state().peak_force, static_cast<long long>(t.world().step), out.c_str(),
+              hash_hex(state_hash(t.world())).c_str());
   return 0;
 }
 

@@ -94,6 +94,7 @@ CrushRow read_crush_summary(const std::string& path) {
   r.steps = f.integer("steps", 0, INT64_MAX);
   r.wall_seconds = f.number("wall_seconds", true);
   r.state_hash = f.string("state_hash");
+  if (f.has("strength_law")) r.law_exponent = f.sub("strength_law").number("size_exponent", 0.0, 1e3);
   return r;
 }
 
@@ -121,6 +122,12 @@ CrushSummary summarise_crush(std::vector<CrushRow> rows) {
     a = b;
   }
   if (fitted) s.m_mean /= fitted;
+  // The strength law's k, when every grain has the same one.
+  if (!rows.empty()) {
+    s.law_exponent = rows.front().law_exponent;
+    for (const CrushRow& r : rows)
+      if (r.law_exponent != s.law_exponent) s.law_exponent = -1.0;
+  }
   s.size_effect = fit_line(lnd, lns);
   s.rows = std::move(rows);
   return s;
@@ -180,6 +187,7 @@ std::string fit_json(const CrushSummary& s, bool quick) {
                       {"slope_se", l.ok && l.n >= 3 ? jnum(l.se_slope) : nullptr},
                       {"sizes", l.n},
                       {"weakest_link_slope", s.m_mean > 0.0 ? jnum(-2.0 / s.m_mean) : nullptr},
+                      {"strength_law_slope", s.law_exponent >= 0.0 ? jnum(-s.law_exponent) : nullptr},
                       {"m_mean", s.m_mean > 0.0 ? jnum(s.m_mean) : nullptr}};
   return j.dump(2) + "\n";
 }
@@ -212,7 +220,11 @@ std::string crush_md(const CrushSummary& s, bool quick, const std::string& note)
     md << "slope of ln sigma_0 against ln d = " << g(l.slope, "%.3f")
        << (l.n >= 3 ? " +- " + g(l.se_slope, "%.3f") : std::string()) << " over " << l.n
        << " sizes; the 2D weakest link with the mean m = " << g(s.m_mean, "%.2f") << " predicts -2/m = "
-       << g(-2.0 / s.m_mean, "%.3f") << ".\n";
+       << g(-2.0 / s.m_mean, "%.3f")
+       << (s.law_exponent >= 0.0 ? "; the bonds' strength law scales their median as d^-k, -k = " +
+                                       g(-s.law_exponent, "%.3f")
+                                 : std::string("; the bonds' strengths are uniform (no law)"))
+       << ".\n";
   else
     md << "needs Weibull fits at two sizes or more.\n";
   return md.str();

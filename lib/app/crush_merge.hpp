@@ -22,6 +22,7 @@ struct CrushRow {
   double largest_fraction = 0.0, wall_seconds = 0.0;
   std::int64_t steps = 0;
   double survival = 0.0;  ///< P_s of its sigma among the grains of its size
+  double law_exponent = -1.0;  ///< k of the bonds' strength law (< 0: no law)
 };
 
 /// Throws std::runtime_error naming the file when it is not a crush's summary.
@@ -41,6 +42,7 @@ struct CrushSummary {
   std::vector<CrushSize> sizes;  ///< sizes with at least one grain
   LineFit size_effect;           ///< ln sigma_0 against ln d over the fitted sizes
   double m_mean = 0.0;           ///< mean m over the fitted sizes
+  double law_exponent = -1.0;    ///< k of the grains' bond strength law (< 0: none, or not one k for all)
 };
 
 /// Ranks, fits and the size effect from the grains' rows.

@@ -21,6 +21,7 @@
 #include "format/state_hash.hpp"
 #include "measure/fragments.hpp"
 #include "measure/sample.hpp"
+#include "step/weibull_strength.hpp"
 
 namespace fs = std::filesystem;
 
@@ -110,6 +111,12 @@ void write_crush_summary(const TestResult& r, const CrushTest& t, const std::str
   j["force_drop"] = num(s.settings.force_drop);
   j["split_fraction"] = num(s.settings.split_fraction);
   j["dt_s"] = num(t.world().config.dt);
+  // Only when set, as in a biaxial test's summary.
+  const WeibullStrength& law = s.base.breakage.weibull;
+  if (law.on())
+    j["strength_law"] = {{"weibull_modulus", num(law.modulus)},
+                         {"weibull_reference_diameter_m", num(law.reference_diameter)},
+                         {"size_exponent", num(law.exponent())}};
   j["steps"] = r.steps;
   j["wall_seconds"] = num(r.wall_seconds);
   j["state_hash"] = r.state_hash;

@@ -334,8 +334,8 @@ void read_crush(Table& root, Table& camp, Scenario& sc) {
 
 // A crush campaign's grains must be able to split: breakage on, two cells or more.
 void check_crush_series(Table b, const BiaxialSpec& s) {
-  if (b.has("dt"))
-    b.invalid({"dt"}, "does not apply to a crush: crush.dt_fraction sets dt from the grain's critical step");
+  for (const char* k : {"dt", "dt_critical_fraction"})
+    if (b.has(k)) b.invalid({k}, "does not apply to a crush: crush.dt_fraction sets dt from the grain's critical step");
   if (!s.breakage.enabled)
     b.invalid({"breakage"}, "= false: a crush campaign needs breakage (its grains must be able to split)");
   if (s.breakage.k_min < 2)

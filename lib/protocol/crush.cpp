@@ -14,6 +14,7 @@
 #include "protocol/assembly.hpp"
 #include "step/build.hpp"
 #include "step/critical_dt.hpp"
+#include "step/weibull_strength.hpp"
 
 namespace breccia {
 namespace {
@@ -136,11 +137,15 @@ void CrushTest::build(const std::vector<std::vector<Vec2>>& cells) {
   bs.min_edge_fraction = b.breakage.min_edge_fraction;
   bs.width = b.breakage.width;
   add_base_particle(w, cells, mat, bs);
-  // STRENGTH LAW. The material's bond strength law is applied here, once the
-  // grain is built and before anything reads a strength: with strengths that
-  // scatter and depend on size, each bond's sigma_t, sigma_c and c get their
-  // factor, drawn for (seed, bond id) with the grain's diameter
-  // spec_.diameter. Uniform strengths (the default) leave the bonds as built.
+  // The material's bond strength law, applied once the grain is built and
+  // before anything reads a strength: each bond's sigma_t, sigma_c and c get
+  // a Weibull factor whose median follows the grain's diameter, drawn from
+  // the grain's own stream, so that no two grains share their factors.
+  // Uniform strengths (the law off) leave the bonds as built.
+  const WeibullStrength& law = b.breakage.weibull;
+  if (law.on())
+    apply_weibull_strengths(w, base_diameters(w), law,
+                            weibull_stream(crush_seed(b.generation.seed, spec_.size_index, spec_.grain_index)));
   if (w.bonds.size() == 0)
     throw std::invalid_argument("the grain has no bonds: its cells share no edge longer than "
                                 "min_bond_edge_fraction of its size");
@@ -168,8 +173,7 @@ void CrushTest::build(const std::vector<std::vector<Vec2>>& cells) {
   }
   // dt from the grain's own critical step: a small grain of many cells needs
   // a far smaller step than the series' dt, made for the biaxial sizes.
-  const TimeStepCheck c = check_time_step(w);
-  w.config.dt = spec_.settings.dt_fraction * c.dt_critical;
+  w.config.dt = derived_time_step(w, spec_.settings.dt_fraction);
   spec_.base.step.dt = w.config.dt;
   const TimeStepCheck again = check_time_step(w);
   if (again.warn) warning_ = spec_.base.name + ": " + again.message;

@@ -100,6 +100,11 @@ def fig_size_effect(sizes, fit, out):
         if mm:
             ref = math.exp(np.mean(np.log(s0[ok]))) * (x / math.exp(np.mean(np.log(d[ok])))) ** (-2.0 / mm)
             ax.plot(x, ref, "--", color="#d62728", label=f"weakest link in 2D: slope -2/m = {-2.0 / mm:.3f}")
+    law = se.get("strength_law_slope")
+    if law is not None and ok.sum() >= 2:
+        x = np.geomspace(d[ok].min(), d[ok].max(), 20)
+        ref = math.exp(np.mean(np.log(s0[ok]))) * (x / math.exp(np.mean(np.log(d[ok])))) ** law
+        ax.plot(x, ref, ":", color="#2ca02c", lw=2, label=f"the bonds' strength law: slope -k = {law:.3f}")
     ax.set_xscale("log")
     ax.set_yscale("log")
     # Plain numbers at the sizes, not powers of ten.
