@@ -160,8 +160,10 @@ def do_refuse(a):
         check(r.returncode != 0 and key in r.stderr and not os.path.exists(out),
               f"{what}: refused naming {key}, nothing written")
     out = os.path.join(d, "out")
-    r = run([a.breccia, "run", crushing(a), "--sigma3", "1", "--out", out])
-    check(r.returncode != 0 and "--sigma3" in r.stderr and not os.path.exists(out), "--sigma3 is refused for a crush")
+    for opt in (["--sigma3", "1"], ["--dump-every", "100"]):
+        r = run([a.breccia, "run", crushing(a)] + opt + ["--out", out])
+        check(r.returncode != 0 and opt[0] in r.stderr and not os.path.exists(out),
+              f"{opt[0]} is refused for a crush, nothing written")
 
 
 CHECKS = {"quick": do_quick, "units": do_units, "refuse": do_refuse}

@@ -235,6 +235,8 @@ int resume_crush(const ResumeOptions& o, LoadedCheckpoint& c) {
                                                                      : "summary.json written") +
                                 " at step " + std::to_string(c.world.step) + "): there is nothing to resume");
   if (!o.until_stage.empty()) throw std::invalid_argument("--until-stage: not for a crush (use --steps N)");
+  if (o.dump_every > 0)
+    throw std::invalid_argument("--dump-every: not for a crush (export its state: breccia export FILE --vtk DIR)");
   if (tracked) return resume_crush_grain(o, c, img);
   if (fs::exists(dir + "/curve.csv", ec) || fs::exists(dir + "/spec.json", ec))
     throw std::invalid_argument(o.checkpoint + ": a checkpoint in the folder of the grain " + img.spec.base.name +

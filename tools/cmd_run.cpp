@@ -62,6 +62,9 @@ void add_run(CLI::App& app, int& exit_code) {
     }
     Scenario sc = campaign_scenario({o->scenario, o->literal, o->quick, o->series, o->seeds, o->first_seed,
                                      o->sigma3, o->simd});
+    if (sc.test == TestKind::crush && o->dump_every > 0)
+      throw CLI::ValidationError("--dump-every", "is not for a crush campaign: export a grain's state with "
+                                                 "breccia export OUT/<grain>/final.brc --vtk DIR");
     // Each scenario gets its own folder, so that one run never overwrites another's.
     if (o->out.empty()) o->out = path_in("results", sc.name, "the scenario's name");
     require_parent_folder(o->record, "--record", o->out);
