@@ -750,6 +750,17 @@ def do_lock(a):
         check(p.poll() is None, "the first is still running when the second starts")
         return p
 
+    def lock_held(test):
+        """Whether a process holds the test folder's lock, read from /proc/locks
+        without touching it (the file exists a moment before it is locked)."""
+        try:
+            ino = os.stat(os.path.join(test, ".breccia.lock")).st_ino
+            with open("/proc/locks") as f:
+                rows = [l.split() for l in f]
+        except OSError:
+            return False
+        return any(len(r) > 5 and r[1] == "FLOCK" and r[5].split(":")[-1] == str(ino) for r in rows)
+
     def second_refused(first_cmd, test):
         before = tree(test)
         spec = os.path.join(os.path.dirname(test), "specs", "B_2MPa.json")
@@ -760,7 +771,7 @@ def do_lock(a):
         check(tree(test) == before, "the second touched nothing in the test's folder")
 
     first = [a.breccia, "run", "--test", spec]
-    p = start(first, lambda: os.path.isfile(os.path.join(test, "spec.json")))
+    p = start(first, lambda: lock_held(test))
     second_refused(first, test)
     p.send_signal(signal.SIGCONT)
     so, se = p.communicate(timeout=120)
@@ -779,7 +790,7 @@ def do_lock(a):
     check(p.returncode == 130, f"the campaign stopped by SIGINT (exit {p.returncode})")
     ck = os.path.join(test, "checkpoint.brc")
     first = [a.breccia, "resume", ck]
-    p = start(first, lambda: os.path.isfile(os.path.join(test, ".breccia.lock")))
+    p = start(first, lambda: lock_held(test))
     second_refused(first, test)
     p.send_signal(signal.SIGCONT)
     so, se = p.communicate(timeout=120)

@@ -140,7 +140,7 @@ def fig_curves(folder, grains, sizes, out, per_size=12):
         ax.set_title(f"d = {fnum(z['diameter_m']):g} m ({min(per_size, len(rows))} of {len(rows)} grains)")
         ax.set_xlabel("platen displacement / d (%)")
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("platen force F (kN per m of thickness)")
+    axes[0][0].set_ylabel("platen force F per m of thickness (kN/m)")
     fig.suptitle("Force against platen displacement of single grains", fontsize=13)
     ps.note(fig, "curve.csv of each grain: the mean force of the two platens; each curve ends at the major "
                  "split (the force fallen by crush.force_drop from its peak, or no piece left with "
