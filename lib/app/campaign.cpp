@@ -75,6 +75,15 @@ std::string peak_text(const TestResult& r) {
   return b;
 }
 
+void note_paused(TestResult& r, const World& w, const std::string& dir, const std::string& checkpoint,
+                 double wall_seconds) {
+  write_breaks_csv(w, dir + "/breaks.csv");
+  r.steps = w.step;
+  r.state_hash = hash_hex(state_hash(w));
+  r.paused_at = checkpoint;
+  r.wall_seconds = wall_seconds;
+}
+
 void write_summary(const TestResult& r, const std::string& path) {
   nlohmann::json j;
   j["name"] = r.name;
@@ -325,11 +334,7 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
       save_point(ck);
       if (rec) rec->close(w);  // the record ends at the stop, with its final hash
       curves.close();
-      write_breaks_csv(w, dir + "/breaks.csv");
-      r.steps = w.step;
-      r.state_hash = hash_hex(state_hash(w));
-      r.paused_at = ck;
-      r.wall_seconds = tk.wall_seconds;
+      note_paused(r, w, dir, ck, tk.wall_seconds);
       return r;
     }
     if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0) save_point(dir + "/checkpoint.brc");

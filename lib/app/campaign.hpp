@@ -121,6 +121,12 @@ const char* peak_remark(const TestResult& r);
 /// (...)" for a test without a peak (a compaction-only run).
 std::string peak_text(const TestResult& r);
 
+/// A test paused at `checkpoint` (saved, its record and curves closed): its
+/// breaks.csv written beside it in `dir`, and `r` says where it stopped and
+/// in which state. The same for every test kind.
+void note_paused(TestResult& r, const World& w, const std::string& dir, const std::string& checkpoint,
+                 double wall_seconds);
+
 /// Writes a test's summary.json (atomically: it marks the folder complete).
 void write_summary(const TestResult& r, const std::string& path);
 

@@ -245,16 +245,8 @@ MergeReport merge_crush_campaign(const std::string& dir, Plan plan) {
   std::string foreign;
   std::vector<CrushRow> rows;
   for (const auto& t : rep.plan.tests) {
-    const std::string tdir = dir + "/" + t.name;
-    const UnitStatus st = unit_status(t, tdir);
-    if (st.state == UnitState::foreign) {
-      foreign += "\n  " + t.name + ": " + st.reason;
-      continue;
-    }
-    if (st.state == UnitState::missing) {
-      rep.missing.emplace_back(t.name, st.reason);
-      continue;
-    }
+    const std::string tdir = complete_unit_dir(dir, t, rep, foreign);
+    if (tdir.empty()) continue;
     try {
       rows.push_back(read_crush_summary(tdir + "/summary.json"));
     } catch (const std::exception& e) {

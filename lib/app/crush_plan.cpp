@@ -50,12 +50,7 @@ Plan make_crush_plan(const Scenario& sc) {
       t.seed = spec.base.generation.seed;
       t.sigma3_mpa = spec.base.compaction.sigma3 / 1e6;
       t.checkpoint_every = sc.checkpoint_every;
-      t.spec_hash = hex64(xxh3({reinterpret_cast<const std::uint8_t*>(t.blob.data()), t.blob.size()}));
-      t.scenario_name = p.scenario_name;
-      t.quick = p.quick;
-      t.scenario_hash = p.scenario_hash;
-      t.layout_hash = p.layout_hash;
-      t.version = p.version;
+      stamp_plan_identity(t, p);
       p.tests.push_back(std::move(t));
     }
   return p;

@@ -221,11 +221,7 @@ TestResult run_crush_test(const CrushSpec& spec, const std::string& dir, int thr
       save_point(ck);
       if (rec) rec->close(w);  // the record ends at the stop, with its final hash
       curve.close();
-      write_breaks_csv(w, dir + "/breaks.csv");
-      r.steps = w.step;
-      r.state_hash = hash_hex(state_hash(w));
-      r.paused_at = ck;
-      r.wall_seconds = tk.wall_seconds;
+      note_paused(r, w, dir, ck, tk.wall_seconds);
       return r;
     }
     if (checkpoint_every > 0 && w.step > 0 && w.step % checkpoint_every == 0) save_point(dir + "/checkpoint.brc");

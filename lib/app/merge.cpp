@@ -92,6 +92,14 @@ TestResult read_summary(const std::string& path) {
   return r;
 }
 
+std::string complete_unit_dir(const std::string& dir, const PlannedTest& t, MergeReport& rep, std::string& foreign) {
+  std::string tdir = path_in(dir, t.name, "test name");
+  const UnitStatus st = unit_status(t, tdir);
+  if (st.state == UnitState::foreign) foreign += "\n  " + t.name + ": " + st.reason;
+  if (st.state == UnitState::missing) rep.missing.emplace_back(t.name, st.reason);
+  return st.state == UnitState::complete ? tdir : std::string();
+}
+
 MergeReport merge_campaign(const std::string& dir) {
   MergeReport rep;
   std::error_code ec;
@@ -106,16 +114,8 @@ MergeReport merge_campaign(const std::string& dir) {
   if (!rep.plan.tests.empty() && rep.plan.tests.front().is_crush) return merge_crush_campaign(dir, std::move(rep.plan));
   std::string foreign;
   for (const auto& t : rep.plan.tests) {
-    const std::string tdir = path_in(dir, t.name, "test name");
-    const UnitStatus st = unit_status(t, tdir);
-    if (st.state == UnitState::foreign) {
-      foreign += "\n  " + t.name + ": " + st.reason;
-      continue;
-    }
-    if (st.state == UnitState::missing) {
-      rep.missing.emplace_back(t.name, st.reason);
-      continue;
-    }
+    const std::string tdir = complete_unit_dir(dir, t, rep, foreign);
+    if (tdir.empty()) continue;
     TestResult r;
     try {
       r = read_summary(tdir + "/summary.json");

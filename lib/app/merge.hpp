@@ -32,4 +32,10 @@ TestResult read_summary(const std::string& path);
 /// folder holds a run of another scenario or build, or when DIR has no plan.
 MergeReport merge_campaign(const std::string& dir);
 
+/// The folder of planned test `t` under the campaign folder `dir` (the name
+/// rule applied) when it holds a complete run of it; otherwise "" with the
+/// test recorded as missing in `rep`, or, a run of another scenario or build,
+/// appended to `foreign` ("\n  NAME: reason"). Every test kind's merge uses it.
+std::string complete_unit_dir(const std::string& dir, const PlannedTest& t, MergeReport& rep, std::string& foreign);
+
 }  // namespace breccia

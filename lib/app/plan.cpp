@@ -132,6 +132,15 @@ std::string scenario_hash(const Scenario& sc) {
   return hash_of(all);
 }
 
+void stamp_plan_identity(PlannedTest& t, const Plan& p) {
+  t.spec_hash = hash_of(t.blob);
+  t.scenario_name = p.scenario_name;
+  t.quick = p.quick;
+  t.scenario_hash = p.scenario_hash;
+  t.layout_hash = p.layout_hash;
+  t.version = p.version;
+}
+
 Plan make_plan(const Scenario& sc) {
   if (sc.test == TestKind::crush) return make_crush_plan(sc);
   Plan p;
@@ -165,12 +174,7 @@ Plan make_plan(const Scenario& sc) {
         t.blob = encode_protocol({spec, BiaxialState{}, sc.shear});
         // Both paths (a campaign's thread, a spec file) run the decoded spec.
         t.spec = decode_protocol(t.blob).spec;
-        t.spec_hash = hash_of(t.blob);
-        t.scenario_name = p.scenario_name;
-        t.quick = p.quick;
-        t.scenario_hash = p.scenario_hash;
-        t.layout_hash = p.layout_hash;
-        t.version = p.version;
+        stamp_plan_identity(t, p);
         p.tests.push_back(std::move(t));
       }
   return p;

@@ -58,6 +58,11 @@ std::string scenario_hash(const Scenario& sc);
 /// The tests of a scenario, in the order `run_campaign` runs them.
 Plan make_plan(const Scenario& sc);
 
+/// Stamps a planned test with its plan's identity (scenario, quick flag,
+/// scenario and layout hashes, version) and the hash of its blob: what a spec
+/// file and a merge check it by, the same for every test kind.
+void stamp_plan_identity(PlannedTest& t, const Plan& p);
+
 /// Writes DIR/specs/NAME.json for each test, DIR/tests.txt and DIR/plan.json
 /// (each file replaced atomically). Refuses a DIR whose plan.json is of
 /// another scenario or build unless `force`.
