@@ -27,7 +27,7 @@ struct Call {
   Call& array(const T* p, std::int64_t n) { args.array(p, n); return *this; }
 };
 
-/// An open run record (files.cpp). Deleting it closes the file.
+/// An open run record (opened by record_api.cpp). Deleting it closes the file.
 struct Recorder;
 struct RecorderDeleter {
   void operator()(Recorder* r) const;

@@ -795,6 +795,20 @@ def do_lock(a):
     p.send_signal(signal.SIGCONT)
     so, se = p.communicate(timeout=120)
     check(p.returncode == 0 and "finished" in so, "the first resume ran the test to its end")
+    # A second campaign into a running campaign's folder, even with --force,
+    # is refused before it writes plan.json or truncates the log.
+    camp = os.path.join(d, "campaign2")
+    first = [a.breccia, "run", scen, "--out", camp]
+    p = start(first, lambda: lock_held(camp))
+    before = tree(camp)
+    r = run(first + ["--force"])
+    check(r.returncode == 2 and f"{camp}: already running" in r.stderr,
+          f"a second `run --force` into a running campaign's folder says \"already running\", exit {r.returncode}")
+    check(tree(camp) == before, "and touched nothing in it (plan.json, breccia.log)")
+    p.send_signal(signal.SIGCONT)
+    so, se = p.communicate(timeout=120)
+    check(p.returncode == 0 and os.path.isfile(os.path.join(camp, "table3.csv")), "the first campaign ran to its end")
+    check(not os.path.exists(os.path.join(camp, ".breccia.lock")), "and removed its lock file")
 
 
 CHECKS = {"names": do_names, "lock": do_lock, "small_example": do_small_example, "strength_law": do_strength_law, "scenario_options": do_scenario_options, "outputs": do_outputs, "dumps": do_dumps, "install": do_install, "conventions": do_conventions, "progress": do_progress, "interrupt": do_interrupt, "resume": do_resume}

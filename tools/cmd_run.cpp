@@ -10,6 +10,7 @@
 #include "app/campaign.hpp"
 #include "app/path_name.hpp"
 #include "app/scenario.hpp"
+#include "app/test_lock.hpp"
 
 namespace breccia::cli {
 
@@ -68,6 +69,11 @@ void add_run(CLI::App& app, int& exit_code) {
     // Each scenario gets its own folder, so that one run never overwrites another's.
     if (o->out.empty()) o->out = path_in("results", sc.name, "the scenario's name");
     require_parent_folder(o->record, "--record", o->out);
+    // One campaign at a time in OUT, held to the last table and figure: a
+    // second `run --force` while one runs is refused before it writes
+    // plan.json or the log (the tests' own folders have their own locks).
+    std::filesystem::create_directories(o->out);
+    const TestFolderLock campaign_lock(o->out);
     std::error_code ec;
     for (const char* f : {"table3.csv", "breccia.log"})
       if (!o->force && std::filesystem::exists(o->out + "/" + f, ec))

@@ -172,7 +172,8 @@ std::vector<CalibrationStage> default_calibration_stages() {
   sk.hi = 128.0;
   // The study (docs/validation.md) found B's weakening controlled by the
   // grains' stiffness (lambda), not by how many bonds break: lambda is the
-  // second fitted number.
+  // candidate second fit, tried and not adopted (no defensible value reaches
+  // the target), so the calibrated campaign keeps one fitted number.
   CalibrationStage al;
   al.parameter = "lambda";
   al.table = "series.B";

@@ -66,7 +66,7 @@ struct KernelStats {
 };
 
 /// Classification of each pair by the edges of B, exact for the clip that
-/// follows (docs/performance.md, "Early-outs"): with S the largest coordinate
+/// follows (docs/performance-history.md, "The SIMD narrow phase"): with S the largest coordinate
 /// magnitude of the pair and T = (|e.x| + |e.y|) S 2^-30, an edge with every
 /// dc(a_k) > T keeps every vertex of every working polygon (their rounding
 /// errors are ~1e-15 S), so clipping by it changes nothing and is skipped; an

@@ -26,7 +26,7 @@ struct NarrowOutput {
 /// classified again. This changes no bit: the classification only decides
 /// which clips are skipped, skipping is exact for an edge that keeps every
 /// vertex of A, and clipping by more edges than needed is the reference
-/// itself (docs/performance.md, "Classification reuse").
+/// itself (docs/performance-history.md, "Between steps").
 ///
 /// The bound: with p = conj(q_B) (a - x_B) a vertex of A in B's frame,
 /// |dp| <= |dx_A| + |dq_A| r_A + |dx_B| + |dq_B| (2 r_A + r_B) between two

@@ -1,6 +1,6 @@
 // Rigid walls: lines that bodies touch through the contact law. A wall is the
 // half-plane dot(p, n) <= offset, n pointing into the domain. Its offset moves
-// at `velocity` (m/s along n), set by a controller (boundary/servo_walls).
+// at `velocity` (m/s along n), set by a controller (step/walls.hpp: the stress servo).
 #pragma once
 #include <cstdint>
 #include <vector>
