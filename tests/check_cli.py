@@ -777,6 +777,23 @@ def do_lock(a):
     so, se = p.communicate(timeout=120)
     check(p.returncode == 0 and os.path.isfile(os.path.join(test, "summary.json")), "the first ran to its end")
     check(not os.path.exists(os.path.join(test, ".breccia.lock")), "and removed its lock file")
+    want = json.load(open(os.path.join(test, "summary.json")))["state_hash"]
+    # SIGTERM (a SLURM job's end) stops a `run --test` with a checkpoint, and
+    # the same command goes on from it to the uninterrupted run's bits.
+    ckj = os.path.join(test, "checkpoint.json")
+    old = os.stat(ckj).st_mtime_ns  # (the finished run's end)
+    p = subprocess.Popen(first + ["--force"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.time()
+    while time.time() - t0 < 60 and p.poll() is None and (not os.path.isfile(ckj) or os.stat(ckj).st_mtime_ns == old):
+        time.sleep(0.002)
+    p.send_signal(signal.SIGTERM)
+    so, se = p.communicate(timeout=120)
+    check(p.returncode == 143 and "stopped at step" in so and "breccia resume" in so,
+          f"SIGTERM stops `run --test` with a checkpoint and says how to go on (exit {p.returncode})")
+    check(not os.path.exists(os.path.join(test, "summary.json")), "no summary of the stopped test")
+    r = run(first)
+    check(r.returncode == 0 and "going on from" in r.stdout and f"state_hash={want}" in r.stdout,
+          "the same `run --test` goes on from the checkpoint to the uninterrupted run's state hash")
     # A stopped test resumed twice at once.
     camp = os.path.join(d, "campaign")
     test = os.path.join(camp, "B_2MPa")

@@ -40,7 +40,17 @@ int run_test_spec(const CLI::App& cmd, const std::string& spec_path, const std::
   }
   if (!force && st.state == UnitState::foreign)
     throw std::runtime_error(dir + " holds " + st.reason + ": choose another --out, or add --force to replace it");
+  // SIGINT or SIGTERM (a SLURM job's end: scancel, or its time limit) stops
+  // the test at its next step with a checkpoint, which the same `run --test`
+  // goes on from.
+  install_stop_handlers();
   const TestResult r = run_planned_test(t, dir, threads, checkpoint_every, {}, record);
+  if (!r.paused_at.empty()) {
+    std::printf("%s: stopped at step %lld; to go on, run the same command again, or:\n  breccia resume %s\n"
+                "state_hash=%s\n",
+                r.name.c_str(), static_cast<long long>(r.steps), r.paused_at.c_str(), r.state_hash.c_str());
+    return stop_exit_code();
+  }
   if (!r.error.empty()) {
     std::fprintf(stderr, "breccia: test %s failed: %s\n", r.name.c_str(), r.error.c_str());
     return 1;
