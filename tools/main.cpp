@@ -6,24 +6,6 @@
 
 #include "commands.hpp"
 
-// Subcommands not yet built are weak so the CLI links while they are written.
-namespace breccia::cli {
-#define BRECCIA_WEAK_CMD(name) \
-  __attribute__((weak)) void name(CLI::App&, int&);
-BRECCIA_WEAK_CMD(add_resume)
-BRECCIA_WEAK_CMD(add_inspect)
-BRECCIA_WEAK_CMD(add_replay)
-BRECCIA_WEAK_CMD(add_diff)
-BRECCIA_WEAK_CMD(add_export)
-BRECCIA_WEAK_CMD(add_plot)
-BRECCIA_WEAK_CMD(add_snapshot)
-BRECCIA_WEAK_CMD(add_calibrate)
-BRECCIA_WEAK_CMD(add_table3)
-BRECCIA_WEAK_CMD(add_plan)
-BRECCIA_WEAK_CMD(add_merge)
-#undef BRECCIA_WEAK_CMD
-}  // namespace breccia::cli
-
 int main(int argc, char** argv) {
   namespace c = breccia::cli;
   CLI::App app{"breccia: 2D DEM of breakable convex polygon particles"};
@@ -33,10 +15,11 @@ int main(int argc, char** argv) {
                        "the version and the build (compiler, SIMD, OpenMP, C API ABI)");
   app.footer("`breccia help COMMAND` (or `breccia COMMAND --help`) describes a command.");
   int code = 0;
-  c::add_run(app, code);
-  for (auto* f : {&c::add_resume, &c::add_inspect, &c::add_replay, &c::add_diff, &c::add_export, &c::add_plot,
-                  &c::add_snapshot, &c::add_calibrate, &c::add_table3, &c::add_plan, &c::add_merge})
-    if (*f) (*f)(app, code);
+  // Every command, registered by name: a command file missing from the build
+  // is a link error, not a command silently gone.
+  for (auto* add : {&c::add_run, &c::add_resume, &c::add_inspect, &c::add_replay, &c::add_diff, &c::add_export,
+                    &c::add_plot, &c::add_snapshot, &c::add_calibrate, &c::add_table3, &c::add_plan, &c::add_merge})
+    add(app, code);
   // `breccia help [COMMAND]`, and a mistyped command: what git and cargo do.
   const std::string first = argc > 1 ? argv[1] : "";
   auto unknown = [&](const std::string& word) {
