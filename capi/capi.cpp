@@ -226,6 +226,29 @@ const char* brc_status_name(brc_status s) {
   return "BRC_UNKNOWN_STATUS";
 }
 
+brc_status brc_struct_size(const char* name, int32_t* out_size) {
+  const char* const api = __func__;
+  return guarded(api, [&] {
+    need(name, "name");
+    need(out_size, "out_size");
+#define BRC_SIZE(s) {#s, static_cast<int32_t>(sizeof(s))}
+    static const std::pair<const char*, int32_t> sizes[] = {
+        BRC_SIZE(brc_build_info_t), BRC_SIZE(brc_config),         BRC_SIZE(brc_world_def),
+        BRC_SIZE(brc_material_def), BRC_SIZE(brc_bond_strength_def), BRC_SIZE(brc_base_particle_def),
+        BRC_SIZE(brc_counts),       BRC_SIZE(brc_step_stats),     BRC_SIZE(brc_time_step_check),
+        BRC_SIZE(brc_break_event),  BRC_SIZE(brc_wall_state),     BRC_SIZE(brc_record_def),
+        BRC_SIZE(brc_replay_result), BRC_SIZE(brc_scenario_info), BRC_SIZE(brc_protocol_status),
+        BRC_SIZE(brc_sample),       BRC_SIZE(brc_crush_def),      BRC_SIZE(brc_crush_status)};
+#undef BRC_SIZE
+    for (const auto& [n, size] : sizes)
+      if (std::strcmp(n, name) == 0) {
+        *out_size = size;
+        return;
+      }
+    fail(BRC_OUT_OF_RANGE, "no struct named \"" + std::string(name, strnlen(name, 64)) + "\" in breccia.h");
+  });
+}
+
 brc_status brc_build_info(brc_build_info_t* out) {
   const char* const api = __func__;
   return guarded(api, [&] {

@@ -1,9 +1,11 @@
 // C API: checkpoints to files and to memory.
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include "internal.hpp"
 #include "format/checkpoint.hpp"
+#include "format/crush_blob.hpp"
 #include "format/protocol_blob.hpp"
 #include "protocol/assembly.hpp"
 
@@ -38,17 +40,52 @@ void install(brc_world* h, LoadedCheckpoint&& lc, const std::vector<std::uint8_t
 namespace breccia::capi {
 
 std::string protocol_blob(const brc_world* h) {
+  if (h->crush) return encode_crush({h->crush->spec(), h->crush->state()});
   if (!h->test) return {};
   return encode_protocol({h->test->spec(), h->test->state(), h->shear});
 }
+
+namespace {
+
+// The tag of a blob this API cannot drive, printable.
+std::string blob_tag(const std::string& blob) {
+  std::string t;
+  for (std::size_t k = 0; k < 4 && k < blob.size(); ++k) {
+    const auto c = static_cast<unsigned char>(blob[k]);
+    char e[8];
+    std::snprintf(e, sizeof e, c >= 0x20 && c < 0x7f ? "%c" : "\\x%02x", c);
+    t += e;
+  }
+  return t;
+}
+
+// A crush's blob and the world it comes with; throws FileError (nothing
+// changed) for one whose spec or state does not fit (CrushTest checks them).
+void install_crush_blob(brc_world* h, World&& w, const std::string& blob) {
+  const CrushImage c = decode_crush(blob);
+  std::unique_ptr<CrushTest> t;
+  try {
+    t = std::make_unique<CrushTest>(c.spec, std::move(w), c.state);
+  } catch (const std::invalid_argument& e) {
+    throw FileError(std::string("crush blob: ") + e.what());
+  }
+  install_crush(h, std::move(t));
+}
+
+}  // namespace
 
 void install_world(brc_world* h, World&& w, const std::string& blob) {
   if (blob.empty()) {
     h->w = std::move(w);
     h->test.reset();
+    h->crush.reset();
     h->failed.clear();
     return;
   }
+  if (is_crush_blob(blob)) return install_crush_blob(h, std::move(w), blob);
+  if (blob.compare(0, 4, "BIAX") != 0)
+    throw FileError("protocol blob: the state of a test tagged '" + blob_tag(blob) +
+                    "', which this library's C API cannot drive (it drives biaxial tests and crushes)");
   ProtocolImage p = decode_protocol(blob);  // throws FileError before anything changes
   // The blob's indices must fit the world it comes with: a crafted file must
   // not make the controllers read out of bounds.
@@ -69,6 +106,7 @@ void install_world(brc_world* h, World&& w, const std::string& blob) {
   if (p.spec.boundary.kind == BoundaryKind::walls && w.walls.size() < 4)
     throw FileError("protocol blob: a walls boundary without its four walls");
   h->test = std::make_unique<BiaxialTest>(p.spec, std::move(w), p.state);
+  h->crush.reset();
   h->shear = p.shear;
   h->w = World{};
   h->dt_checked = false;

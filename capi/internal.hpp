@@ -10,11 +10,13 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "breccia/breccia.h"
 #include "journal.hpp"
 #include "format/record.hpp"
 #include "protocol/biaxial.hpp"
+#include "protocol/crush.hpp"
 #include "step/world.hpp"
 
 /// The world behind a handle. Callers never hold its address: they hold a
@@ -27,6 +29,13 @@ struct brc_world {
   // A protocol world (brc_world_create_test, or a checkpoint with a protocol
   // blob): the test owns the world and drives its boundary every step.
   std::unique_ptr<breccia::BiaxialTest> test;
+  // A crush world (brc_world_create_crush, or a checkpoint with a crush
+  // blob), and the curve of the steps this handle ran (crush_api.cpp).
+  std::unique_ptr<breccia::CrushTest> crush;
+  struct CrushCurve {
+    std::vector<double> displacement, force;
+    std::int64_t every = 1;  // steps between points, as curve.csv's
+  } curve;
   bool shear = true;  // the test goes on past compaction
   bool refuse_unsafe_dt = true;
   bool dt_checked = false;  // reset by every change that can lower the critical step
@@ -37,11 +46,15 @@ struct brc_world {
   // can be read but not stepped or saved, until a checkpoint replaces it.
   std::string failed;
 
-  bool is_protocol() const { return test != nullptr; }
+  bool is_protocol() const { return test != nullptr || crush != nullptr; }
   std::string recorder_path() const;
-  breccia::World& world() { return test ? test->world() : w; }
-  const breccia::World& world() const { return test ? test->world() : w; }
+  breccia::World& world() { return test ? test->world() : crush ? crush->world() : w; }
+  const breccia::World& world() const { return test ? test->world() : crush ? crush->world() : w; }
 };
+
+namespace breccia {
+struct Scenario;
+}
 
 namespace breccia::capi {
 
@@ -111,6 +124,11 @@ inline constexpr std::int32_t kCookieMaterial = 0x62726303;
 inline constexpr std::int32_t kCookieBondStrength = 0x62726304;
 inline constexpr std::int32_t kCookieBaseParticle = 0x62726305;
 inline constexpr std::int32_t kCookieRecord = 0x62726306;
+inline constexpr std::int32_t kCookieCrush = 0x62726307;
+
+/// The scenario behind a caller's token (protocol_api.cpp), or
+/// ApiError(BRC_INVALID_HANDLE).
+const breccia::Scenario& scenario_of(const brc_scenario* token);
 
 /// Called after every successful state-changing call: appends it to the open
 /// run record, if any, and marks the time step for re-checking when asked.
@@ -123,6 +141,11 @@ void start_record(brc_world* h, const std::string& path, std::int64_t hash_every
 std::string protocol_blob(const brc_world* h);
 /// Makes h hold `w`, as a protocol world when `blob` is not empty.
 void install_world(brc_world* h, breccia::World&& w, const std::string& blob);
+
+/// Makes h a crush world running `t` (crush_api.cpp), with a new curve.
+void install_crush(brc_world* h, std::unique_ptr<breccia::CrushTest> t);
+/// One step of a crush world, with its curve points as curve.csv has them.
+void crush_step(brc_world* h);
 
 /// Closes a record with the hash of `w`, its final state, reporting a write
 /// error as FileError.

@@ -6,6 +6,7 @@
 // replay C API records, CLI records and protocol records alike.
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "boundary/advance.hpp"
@@ -75,7 +76,10 @@ void step_or_mark_failed(brc_world* h, const std::function<void()>& body) {
 std::int64_t step_recorded(brc_world* h, std::int64_t steps, bool one_stage) {
   World& w = h->world();
   const bool recording = h->recorder && !h->replaying;
-  if (recording) write_or_stop(h, [&](RecordWriter& r) { r.record_call(w.step, kCallStep, encode_step_args(steps)); });
+  // The count as far as a step number can go: "run to the end" (INT64_MAX
+  // from a later step) would read as a corrupt record's step past the end.
+  const std::int64_t most = std::min(steps, std::numeric_limits<std::int64_t>::max() - w.step);
+  if (recording) write_or_stop(h, [&](RecordWriter& r) { r.record_call(w.step, kCallStep, encode_step_args(most)); });
   if (h->test) {
     BiaxialTest& t = *h->test;
     const Stage first = t.state().stage;
@@ -87,6 +91,16 @@ std::int64_t step_recorded(brc_world* h, std::int64_t steps, bool one_stage) {
       t.step();
       // What the protocol changes outside the recorded step, journalled as the CLI does.
       if (recording) write_or_stop(h, [&](RecordWriter& r) { journal_protocol_step(r, w, t.state().stage != s); });
+    }
+    return k;
+  }
+  if (h->crush) {
+    // A crush changes nothing outside the step (its platens move in it), as
+    // run_crush_test records it: the step's hash and checkpoint chunks only.
+    std::int64_t k = 0;
+    for (; k < steps && !h->crush->done(); ++k) {
+      crush_step(h);
+      if (recording) write_or_stop(h, [&](RecordWriter& r) { journal_protocol_step(r, w, false); });
     }
     return k;
   }

@@ -54,6 +54,8 @@ Scenario parse_or_fail(const std::string& text, const std::string& origin) {
 }
 
 std::int64_t test_count(const Scenario& sc) {
+  if (sc.test == TestKind::crush)
+    return static_cast<std::int64_t>(sc.crush.diameters.size()) * sc.crush.grains;
   return static_cast<std::int64_t>(sc.series.size()) * static_cast<std::int64_t>(sc.sigma3_mpa.size()) * sc.seeds;
 }
 
@@ -68,7 +70,17 @@ TestIndex test_index(const Scenario& sc, std::int32_t index) {
   return {sc.series[k / (ns * nk)], sc.sigma3_mpa[(k / nk) % ns], static_cast<int>(k % nk)};
 }
 
+// A crush scenario's tests are grains, made by brc_world_create_crush.
+void biaxial_scenario(const Scenario& sc) {
+  if (sc.test == TestKind::crush)
+    fail(BRC_STATE_ERROR, "a crush scenario (test = \"crush\"): its grains are made by brc_world_create_crush "
+                          "from brc_scenario_get_crush_def");
+}
+
 BiaxialTest& protocol(const brc_world* h) {
+  if (h->crush)
+    fail(BRC_STATE_ERROR, "a crush world: its state is read with brc_world_get_crush_status and "
+                          "brc_world_get_crush_curve");
   if (!h->test)
     fail(BRC_STATE_ERROR, "not a protocol world (make one with brc_world_create_test, or load a checkpoint "
                           "that holds a test)");
@@ -87,6 +99,12 @@ void copy_line(const std::string& s, char* buffer, std::int32_t capacity, std::i
 }
 
 }  // namespace
+
+namespace breccia::capi {
+
+const Scenario& scenario_of(const brc_scenario* token) { return live_scenario(token)->sc; }
+
+}  // namespace breccia::capi
 
 extern "C" {
 
@@ -163,6 +181,7 @@ brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t index, in
   const char* const api = __func__;
   return guarded(api, [&] {
     const brc_scenario* p = live_scenario(scenario);
+    biaxial_scenario(p->sc);
     id_ok(index, test_count(p->sc), "test index");
     const TestIndex t = test_index(p->sc, index);
     if (out_series) *out_series = t.series;
@@ -178,6 +197,7 @@ brc_status brc_world_create_test_abi(int32_t abi_version, const brc_scenario* sc
     *out_world = nullptr;
     abi_ok(abi_version);
     const brc_scenario* p = live_scenario(scenario);
+    biaxial_scenario(p->sc);
     id_ok(index, test_count(p->sc), "test index");
     if (threads < 1 || threads > 1024)
       fail(BRC_INVALID_ARGUMENT, "threads must be in 1..1024 (got " + std::to_string(threads) + ")");
@@ -220,17 +240,17 @@ brc_status brc_world_run_stage(brc_world* world, int64_t max_steps, int64_t* out
   const char* const api = __func__;
   return guarded(api, [&] {
     brc_world* h = live(world);
-    BiaxialTest& t = protocol(h);
+    if (!h->crush) protocol(h);  // a crush has one stage, to its end
     if (max_steps < 0) fail(BRC_INVALID_ARGUMENT, "max_steps must be >= 0 (got " + std::to_string(max_steps) + ")");
     if (h->refuse_unsafe_dt && !h->dt_checked) {
-      const TimeStepCheck c = check_time_step(t.world());
+      const TimeStepCheck c = check_time_step(h->world());
       if (c.unsafe) fail(BRC_STATE_ERROR, c.message);
       h->dt_checked = true;
     }
     std::int64_t n = 0;
     refuse_if_failed(h, "step");
     step_or_mark_failed(h, [&] {
-      if (h->shear || t.state().stage == Stage::compaction) n = step_recorded(h, max_steps, true);
+      if (h->crush || h->shear || h->test->state().stage == Stage::compaction) n = step_recorded(h, max_steps, true);
     });
     if (out_steps) *out_steps = n;
   });

@@ -58,8 +58,12 @@ module breccia
   integer(c_int), parameter, public :: BRC_SPLIT_NONE = 0
   integer(c_int), parameter, public :: BRC_SPLIT_VORONOI = 1
   integer(c_int), parameter, public :: BRC_SPLIT_CHORDS = 2
+  integer(c_int), parameter, public :: BRC_CRUSH_END_NONE = 0
+  integer(c_int), parameter, public :: BRC_CRUSH_END_FORCE_DROP = 1
+  integer(c_int), parameter, public :: BRC_CRUSH_END_MAX_DISPLACEMENT = 2
+  integer(c_int), parameter, public :: BRC_CRUSH_END_SPLIT = 3
   integer(c_int), parameter, public :: BRC_VERSION_MAJOR = 0
-  integer(c_int), parameter, public :: BRC_VERSION_MINOR = 1
+  integer(c_int), parameter, public :: BRC_VERSION_MINOR = 2
   integer(c_int), parameter, public :: BRC_VERSION_PATCH = 0
   integer(c_int), parameter, public :: BRECCIA_ABI_VERSION = 2
 
@@ -310,6 +314,54 @@ module breccia
     real(c_double) :: unbalanced
   end type brc_sample
 
+  type, bind(c), public :: brc_crush_def
+    real(c_double) :: diameter
+    real(c_double) :: platen_speed
+    real(c_double) :: speed_fraction
+    real(c_double) :: platen_friction
+    real(c_double) :: force_drop
+    real(c_double) :: split_fraction
+    real(c_double) :: max_displacement
+    real(c_double) :: dt_fraction
+    integer(c_int64_t) :: sample_every
+    integer(c_int32_t) :: size_index
+    integer(c_int32_t) :: grain_index
+    integer(c_int32_t) :: series
+    integer(c_int32_t) :: random_orientation
+    integer(c_int32_t) :: cookie
+    integer(c_int32_t) :: reserved
+  end type brc_crush_def
+
+  type, bind(c), public :: brc_crush_status
+    integer(c_int32_t) :: done
+    integer(c_int32_t) :: end_reason
+    integer(c_int32_t) :: size_index
+    integer(c_int32_t) :: grain_index
+    integer(c_int32_t) :: series
+    integer(c_int32_t) :: fragments
+    integer(c_int32_t) :: breaks_tension
+    integer(c_int32_t) :: breaks_compression
+    integer(c_int32_t) :: breaks_shear
+    integer(c_int32_t) :: bonds
+    integer(c_int64_t) :: steps
+    integer(c_int64_t) :: peak_step
+    integer(c_int64_t) :: first_break_step
+    real(c_double) :: diameter
+    real(c_double) :: platen_speed
+    real(c_double) :: dt
+    real(c_double) :: gap0
+    real(c_double) :: force
+    real(c_double) :: stress
+    real(c_double) :: displacement
+    real(c_double) :: progress
+    real(c_double) :: peak_force
+    real(c_double) :: peak_stress
+    real(c_double) :: peak_displacement
+    real(c_double) :: first_break_force
+    real(c_double) :: first_break_displacement
+    real(c_double) :: largest_fragment
+  end type brc_crush_status
+
   ! One interface per C function, named as in C: the whole API, callable as is.
   interface
     function brc_abi_version() bind(c, name="brc_abi_version") result(r)
@@ -339,6 +391,13 @@ module breccia
       integer(c_int), value :: status
       type(c_ptr) :: r
     end function brc_status_name
+    function brc_struct_size(name, out_size) bind(c, name="brc_struct_size") result(r)
+      import
+      implicit none
+      character(kind=c_char), intent(in) :: name(*)
+      integer(c_int32_t), intent(out) :: out_size
+      integer(c_int) :: r
+    end function brc_struct_size
     function brc_world_def_default(def) bind(c, name="brc_world_def_default") result(r)
       import
       implicit none
@@ -891,29 +950,87 @@ module breccia
       integer(c_int32_t), intent(out) :: length
       integer(c_int) :: r
     end function brc_sample_csv_header
+    function brc_crush_def_default(def) bind(c, name="brc_crush_def_default") result(r)
+      import
+      implicit none
+      type(brc_crush_def), intent(out) :: def
+      integer(c_int) :: r
+    end function brc_crush_def_default
+    function brc_scenario_get_crush_def(scenario, index, out) bind(c, &
+        name="brc_scenario_get_crush_def") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: scenario
+      integer(c_int32_t), value :: index
+      type(brc_crush_def), intent(out) :: out
+      integer(c_int) :: r
+    end function brc_scenario_get_crush_def
+    function brc_world_create_crush_abi(abi_version, scenario, def, threads, out_world) bind(c, &
+        name="brc_world_create_crush_abi") result(r)
+      import
+      implicit none
+      integer(c_int32_t), value :: abi_version
+      type(c_ptr), value :: scenario
+      type(brc_crush_def), intent(in) :: def
+      integer(c_int32_t), value :: threads
+      type(c_ptr), intent(out) :: out_world
+      integer(c_int) :: r
+    end function brc_world_create_crush_abi
+    function brc_world_get_crush_status(world, out) bind(c, &
+        name="brc_world_get_crush_status") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: world
+      type(brc_crush_status), intent(out) :: out
+      integer(c_int) :: r
+    end function brc_world_get_crush_status
+    function brc_world_get_crush_curve(world, capacity, displacement, force, count) bind(c, &
+        name="brc_world_get_crush_curve") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: world
+      integer(c_int32_t), value :: capacity
+      type(c_ptr), value :: displacement
+      type(c_ptr), value :: force
+      integer(c_int32_t), intent(out) :: count
+      integer(c_int) :: r
+    end function brc_world_get_crush_curve
+    function brc_world_get_fragment_sizes(world, capacity, area, diameter, count) bind(c, &
+        name="brc_world_get_fragment_sizes") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: world
+      integer(c_int32_t), value :: capacity
+      type(c_ptr), value :: area
+      type(c_ptr), value :: diameter
+      integer(c_int32_t), intent(out) :: count
+      integer(c_int) :: r
+    end function brc_world_get_fragment_sizes
   end interface
   public :: brc_abi_version
   public :: brc_version_string, brc_build_info, brc_last_error_message
-  public :: brc_status_name, brc_world_def_default, brc_material_def_default
-  public :: brc_bond_strength_def_default, brc_base_particle_def_default, brc_world_create_abi
-  public :: brc_world_destroy, brc_world_is_valid, brc_world_add_material
-  public :: brc_world_add_bond_strength, brc_world_add_polygon, brc_world_add_base_particle
-  public :: brc_world_add_base_particle_parts, brc_world_add_bond, brc_world_add_box_walls
-  public :: brc_world_set_wall, brc_world_set_wall_servo, brc_world_get_config
-  public :: brc_world_set_config, brc_world_check_time_step, brc_world_step
-  public :: brc_world_get_counts, brc_world_get_step_stats, brc_world_get_bodies
-  public :: brc_world_get_body_properties, brc_world_get_vertex_offsets, brc_world_get_vertices
-  public :: brc_world_get_contacts, brc_world_get_wall_contacts, brc_world_get_bonds
-  public :: brc_world_get_break_events, brc_world_get_walls, brc_world_get_fragments
-  public :: brc_world_state_hash, brc_world_state_hash_hex, brc_world_set_positions
-  public :: brc_world_set_velocities, brc_world_save_checkpoint, brc_world_load_checkpoint
-  public :: brc_world_save_checkpoint_buffer, brc_world_load_checkpoint_buffer, brc_record_def_default
-  public :: brc_record_start, brc_record_stop, brc_record_active
-  public :: brc_replay, brc_scenario_load_file, brc_scenario_load_string
-  public :: brc_scenario_paper, brc_scenario_destroy, brc_scenario_is_valid
-  public :: brc_scenario_get_info, brc_scenario_get_test, brc_world_create_test_abi
-  public :: brc_world_get_protocol_status, brc_world_run_stage, brc_world_get_sample
-  public :: brc_world_get_sample_csv, brc_sample_csv_header
+  public :: brc_status_name, brc_struct_size, brc_world_def_default
+  public :: brc_material_def_default, brc_bond_strength_def_default, brc_base_particle_def_default
+  public :: brc_world_create_abi, brc_world_destroy, brc_world_is_valid
+  public :: brc_world_add_material, brc_world_add_bond_strength, brc_world_add_polygon
+  public :: brc_world_add_base_particle, brc_world_add_base_particle_parts, brc_world_add_bond
+  public :: brc_world_add_box_walls, brc_world_set_wall, brc_world_set_wall_servo
+  public :: brc_world_get_config, brc_world_set_config, brc_world_check_time_step
+  public :: brc_world_step, brc_world_get_counts, brc_world_get_step_stats
+  public :: brc_world_get_bodies, brc_world_get_body_properties, brc_world_get_vertex_offsets
+  public :: brc_world_get_vertices, brc_world_get_contacts, brc_world_get_wall_contacts
+  public :: brc_world_get_bonds, brc_world_get_break_events, brc_world_get_walls
+  public :: brc_world_get_fragments, brc_world_state_hash, brc_world_state_hash_hex
+  public :: brc_world_set_positions, brc_world_set_velocities, brc_world_save_checkpoint
+  public :: brc_world_load_checkpoint, brc_world_save_checkpoint_buffer, brc_world_load_checkpoint_buffer
+  public :: brc_record_def_default, brc_record_start, brc_record_stop
+  public :: brc_record_active, brc_replay, brc_scenario_load_file
+  public :: brc_scenario_load_string, brc_scenario_paper, brc_scenario_destroy
+  public :: brc_scenario_is_valid, brc_scenario_get_info, brc_scenario_get_test
+  public :: brc_world_create_test_abi, brc_world_get_protocol_status, brc_world_run_stage
+  public :: brc_world_get_sample, brc_world_get_sample_csv, brc_sample_csv_header
+  public :: brc_crush_def_default, brc_scenario_get_crush_def, brc_world_create_crush_abi
+  public :: brc_world_get_crush_status, brc_world_get_crush_curve, brc_world_get_fragment_sizes
   ! ---- END GENERATED ----
 
   !> A world: a low-level one (create) or a protocol one (brc_scenario_t%test).

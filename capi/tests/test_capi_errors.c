@@ -132,6 +132,16 @@ static void test_versions(void) {
   TRUE_(strcmp(brc_status_name(BRC_OK), "BRC_OK") == 0);
   TRUE_(strcmp(brc_status_name(BRC_BUFFER_TOO_SMALL), "BRC_BUFFER_TOO_SMALL") == 0);
   TRUE_(strcmp(brc_status_name((brc_status)12345), "BRC_UNKNOWN_STATUS") == 0);
+  {
+    int32_t size = -1;
+    EXPECT(BRC_OK, brc_struct_size("brc_crush_status", &size));
+    TRUE_(size == (int32_t)sizeof(brc_crush_status));
+    EXPECT(BRC_OK, brc_struct_size("brc_sample", &size));
+    TRUE_(size == (int32_t)sizeof(brc_sample));
+    EXPECT(BRC_OUT_OF_RANGE, brc_struct_size("brc_no_such_struct", &size));
+    EXPECT(BRC_INVALID_ARGUMENT, brc_struct_size(NULL, &size));
+    EXPECT(BRC_INVALID_ARGUMENT, brc_struct_size("brc_sample", NULL));
+  }
 }
 
 static void test_defs(void) {
@@ -948,6 +958,70 @@ static void test_protocol(const char* scenario_path) {
   EXPECT(BRC_OK, brc_world_destroy(low));
 }
 
+/* A crush: bad defs and handles refused, one small grain to its end. */
+static const char* kCrushToml =
+    "test = \"crush\"\n[crush]\ndiameters_m = [0.05]\ngrains = 2\n[material]\nkn = 2.0e8\nks = 2.0e8\n"
+    "[series.B]\nsubparticles = [4, 4]\nlambda = 1.0\nsigma_t_mpa = 3.5\nsigma_c_mpa = 35.0\ncohesion_mpa = 7.5\n";
+
+static void test_crush(void) {
+  brc_scenario* sc = NULL;
+  brc_crush_def def, raw;
+  brc_crush_status st;
+  brc_world* w = NULL;
+  brc_world* low = make_world();
+  double u[4], f[4], area[4];
+  int32_t n = -1;
+  int64_t steps = 0;
+  memset(&raw, 0, sizeof raw);
+  EXPECT(BRC_INVALID_ARGUMENT, brc_crush_def_default(NULL));
+  EXPECT(BRC_OK, brc_crush_def_default(&def));
+  EXPECT(BRC_OK, brc_scenario_load_string(kCrushToml, &sc));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_scenario_get_crush_def(sc, 0, NULL));
+  EXPECT(BRC_OUT_OF_RANGE, brc_scenario_get_crush_def(sc, 2, &def));
+  EXPECT(BRC_INVALID_HANDLE, brc_scenario_get_crush_def(NULL, 0, &def));
+  EXPECT(BRC_OK, brc_scenario_get_crush_def(sc, 1, &def));
+  TRUE_(def.diameter == 0.05 && def.grain_index == 1 && def.series == 'B');
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_crush(sc, &raw, 1, &w));
+  TRUE_(w == NULL && strstr(brc_last_error_message(), "brc_crush_def_default") != NULL);
+  def.force_drop = NAN;
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_crush(sc, &def, 1, &w));
+  TRUE_(w == NULL && strstr(brc_last_error_message(), "def.force_drop") != NULL);
+  def.force_drop = 0.3;
+  def.series = 'A';
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_crush(sc, &def, 1, &w));
+  TRUE_(w == NULL && strstr(brc_last_error_message(), "breakage") != NULL);
+  def.series = 0;
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_crush(sc, &def, 1, NULL));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_crush(sc, NULL, 1, &w));
+  EXPECT(BRC_INVALID_HANDLE, brc_world_create_crush(NULL, &def, 1, &w));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_crush_abi(BRC_ABI_VERSION + 1, sc, &def, 1, &w));
+  EXPECT(BRC_STATE_ERROR, brc_world_get_crush_status(low, &st));
+  EXPECT(BRC_STATE_ERROR, brc_world_get_crush_curve(low, 4, u, f, &n));
+  EXPECT(BRC_INVALID_HANDLE, brc_world_get_crush_status(NULL, &st));
+  EXPECT(BRC_INVALID_HANDLE, brc_world_get_fragment_sizes(NULL, 4, area, NULL, &n));
+  EXPECT(BRC_OK, brc_world_get_fragment_sizes(low, 0, NULL, NULL, &n));
+  TRUE_(n == 3); /* two lone polygons and the bonded particle */
+  EXPECT(BRC_OK, brc_world_create_crush(sc, &def, 1, &w));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_get_crush_status(w, NULL));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_get_crush_curve(w, -1, u, f, &n));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_get_crush_curve(w, 4, u, f, NULL));
+  EXPECT(BRC_OK, brc_world_run_stage(w, 100000000, &steps));
+  EXPECT(BRC_OK, brc_world_get_crush_status(w, &st));
+  TRUE_(st.done == 1 && st.steps == steps && st.peak_force > 0.0 && st.peak_stress == st.peak_force / 0.05);
+  EXPECT(BRC_OK, brc_world_get_crush_curve(w, 0, NULL, NULL, &n));
+  TRUE_(n > 4);
+  EXPECT(BRC_BUFFER_TOO_SMALL, brc_world_get_crush_curve(w, 4, u, f, &n));
+  EXPECT(BRC_BUFFER_TOO_SMALL, brc_world_get_fragment_sizes(w, 0, area, NULL, &n));
+  TRUE_(n == st.fragments);
+  {
+    brc_protocol_status ps;
+    EXPECT(BRC_STATE_ERROR, brc_world_get_protocol_status(w, &ps)); /* a crush world has its own status */
+  }
+  EXPECT(BRC_OK, brc_world_destroy(w));
+  EXPECT(BRC_OK, brc_world_destroy(low));
+  EXPECT(BRC_OK, brc_scenario_destroy(sc));
+}
+
 /* The message is per thread: a failure on another thread leaves ours alone. */
 static int g_thread_ok = 0;
 static void* fail_on_other_thread(void* arg) {
@@ -982,6 +1056,7 @@ int main(int argc, char** argv) {
   test_checkpoints();
   test_records();
   test_protocol(argc > 1 ? argv[1] : NULL);
+  test_crush();
   printf("%d checks, %d failures\n", g_checks, g_failures);
   return g_failures == 0 ? 0 : 1;
 }

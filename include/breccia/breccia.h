@@ -11,7 +11,8 @@
  *  - Handles are index + generation, not addresses: a destroyed handle is
  *    refused with BRC_INVALID_HANDLE always, even when a newer object took
  *    its memory (brc_world_is_valid asks without an error).
- *  - The creating calls (brc_world_create, brc_world_create_test) are inline
+ *  - The creating calls (brc_world_create, brc_world_create_test,
+ *    brc_world_create_crush) are inline
  *    wrappers passing the BRC_ABI_VERSION the caller was compiled with: a
  *    library of another ABI refuses them with BRC_INVALID_ARGUMENT.
  *  - On failure the message is kept per thread: brc_last_error_message().
@@ -31,6 +32,9 @@
  *    *count: capacity < count gives BRC_BUFFER_TOO_SMALL and writes nothing
  *    else. Output array pointers may be NULL to skip that array; with every
  *    array NULL the call only reports *count (a size query).
+ *  - Versions: a minor version adds functions, structs and enum values
+ *    (0.2: single-grain crushing), never changing what exists; the ABI
+ *    version moves only when something existing changes (BRC_ABI_VERSION).
  *  - Def structs must be filled by their brc_*_def_default() function, which
  *    stamps a cookie that the consuming call checks: a def that was never
  *    initialised is refused with BRC_INVALID_ARGUMENT.
@@ -59,7 +63,7 @@ extern "C" {
 
 /** Library version (semantic versioning). */
 #define BRC_VERSION_MAJOR 0
-#define BRC_VERSION_MINOR 1
+#define BRC_VERSION_MINOR 2
 #define BRC_VERSION_PATCH 0
 /** ABI version: raised whenever a prototype, struct layout or enum value
  *  changes incompatibly (2: handles became index + generation tokens and the
@@ -99,6 +103,8 @@ enum { BRC_BREAK_NONE = 0, BRC_BREAK_TENSION = 1, BRC_BREAK_COMPRESSION = 2, BRC
 enum { BRC_STAGE_COMPACTION = 0, BRC_STAGE_SHEAR = 1, BRC_STAGE_DONE = 2 };
 /** How brc_world_add_base_particle splits its polygon into bonded pieces. */
 enum { BRC_SPLIT_NONE = 0, BRC_SPLIT_VORONOI = 1, BRC_SPLIT_CHORDS = 2 };
+/** Why a crush ended (docs/model.md section 9); BRC_CRUSH_END_NONE while loading. */
+enum { BRC_CRUSH_END_NONE = 0, BRC_CRUSH_END_FORCE_DROP = 1, BRC_CRUSH_END_MAX_DISPLACEMENT = 2, BRC_CRUSH_END_SPLIT = 3 };
 
 /* ---- opaque handle ---------------------------------------------------------- */
 
@@ -106,7 +112,8 @@ enum { BRC_SPLIT_NONE = 0, BRC_SPLIT_VORONOI = 1, BRC_SPLIT_CHORDS = 2 };
  *  optional run record. Created by brc_world_create, freed by brc_world_destroy. */
 typedef struct brc_world brc_world;
 
-/** A parsed scenario: a campaign of biaxial tests (docs/scenario.md).
+/** A parsed scenario: a campaign of biaxial tests, or of crushes
+ *  (test = "crush"; docs/scenario.md).
  *  Created by brc_scenario_load_file/_string or brc_scenario_paper, freed by
  *  brc_scenario_destroy. Read-only once made: it may be shared by threads. */
 typedef struct brc_scenario brc_scenario;
@@ -311,7 +318,8 @@ typedef struct brc_replay_result {
 
 /** A scenario's campaign. */
 typedef struct brc_scenario_info {
-  int32_t tests;             /**< tests in the campaign: series x confining pressures */
+  int32_t tests;             /**< tests in the campaign: series x confining pressures
+                                  (a crush campaign: sizes x grains) */
   int32_t shear;             /**< 1: the tests go on past compaction */
   int64_t checkpoint_every;  /**< steps between checkpoints the CLI writes (0: final only) */
   char name[64];             /**< the scenario's name, NUL-terminated (cut at 63 bytes) */
@@ -362,6 +370,64 @@ typedef struct brc_sample {
   double unbalanced;           /**< mean |net force| / mean contact force */
 } brc_sample;
 
+/** A single-grain crush (docs/model.md section 9, the [crush] keys of
+ *  docs/scenario.md): which grain, and how the platens squeeze it. The
+ *  grain's material, bonds, strengths (and their Weibull law), cells and
+ *  generation seed are the series' of the scenario it is made from. Since
+ *  version 0.2. */
+typedef struct brc_crush_def {
+  double diameter;          /**< the grain's equivalent diameter d, m; [1e-4, 1e3] */
+  double platen_speed;      /**< each platen's speed, m/s; [0, 1e3]; 0: the quasi-static rule
+                                 v = speed_fraction sigma_t / sqrt(rho lambda kn) */
+  double speed_fraction;    /**< the rule's impact stress over sigma_t; [1e-6, 1] */
+  double platen_friction;   /**< platen / grain friction coefficient; [0, 10] */
+  double force_drop;        /**< the end: the force this fraction below its peak once a bond
+                                 has broken; [0.01, 0.99] */
+  double split_fraction;    /**< or the largest fragment under this fraction of the grain's
+                                 area; [0.01, 1] */
+  double max_displacement;  /**< or the platens closed by this fraction of d; [1e-4, 0.9] */
+  double dt_fraction;       /**< dt = this fraction of the grain's critical step; [1e-3, 1] */
+  int64_t sample_every;     /**< steps between curve points; >= 0; 0: a closure of d / 5000 */
+  int32_t size_index;       /**< which size of a campaign, >= 0 (with grain_index and the
+                                 scenario's generation seed, it picks the grain's shape) */
+  int32_t grain_index;      /**< which grain of that size, >= 0 */
+  int32_t series;           /**< the series the grain is made of: 'B' (an ASCII code; 'A' has no
+                                 breakage and B-inf's bonds never break, so both are refused);
+                                 0: the scenario's [crush] series */
+  int32_t random_orientation; /**< 0: the grain rests on its longest edge; 1: a random turn */
+  int32_t cookie;
+  int32_t reserved;
+} brc_crush_def;
+
+/** Where a crush world stands (brc_world_get_crush_status). Forces are per
+ *  metre of thickness (N/m), so sigma = F / d is a stress (Pa). Since 0.2. */
+typedef struct brc_crush_status {
+  int32_t done;             /**< 1 once the test has ended */
+  int32_t end_reason;       /**< why it ended: BRC_CRUSH_END_* */
+  int32_t size_index, grain_index;
+  int32_t series;           /**< 'B' (an ASCII code) */
+  int32_t fragments;        /**< fragments now (1: the grain is whole) */
+  int32_t breaks_tension, breaks_compression, breaks_shear;  /**< broken bonds by failure mode */
+  int32_t bonds;            /**< bonds of the grain, intact or broken */
+  int64_t steps;            /**< steps of loading so far */
+  int64_t peak_step;        /**< the step of the peak force */
+  int64_t first_break_step; /**< -1 while no bond has broken */
+  double diameter;          /**< d, m */
+  double platen_speed;      /**< each platen's speed, m/s */
+  double dt;                /**< s */
+  double gap0;              /**< the platens' gap at the start, m */
+  double force;             /**< the mean of the two platens' forces now, N/m */
+  double stress;            /**< force / d now, Pa */
+  double displacement;      /**< how far the platens have closed, m */
+  double progress;          /**< displacement over the largest one, 0..1 (1 once done) */
+  double peak_force;        /**< the largest force so far, N/m */
+  double peak_stress;       /**< sigma = peak_force / d, Pa: the grain's characteristic stress */
+  double peak_displacement; /**< the displacement at the peak, m */
+  double first_break_force; /**< N/m, when the first bond broke (0 before) */
+  double first_break_displacement; /**< m */
+  double largest_fragment;  /**< the largest fragment's share of the grain's area, 0..1 */
+} brc_crush_status;
+
 /* ---- versions, build, errors ------------------------------------------------ */
 
 /// The ABI version of the loaded library (compare with BRC_ABI_VERSION). Cannot fail.
@@ -382,6 +448,12 @@ BRC_API const char* brc_last_error_message(void);
 /// The name of a status ("BRC_OK", ...; "BRC_UNKNOWN_STATUS" for other values).
 /// Static storage. Cannot fail.
 BRC_API const char* brc_status_name(brc_status status);
+
+/// sizeof the struct `name` ("brc_crush_def", ...: every struct of this
+/// header, by its C name) into *out_size, bytes: how a binding checks the
+/// layouts of structs added after brc_build_info_t was fixed. Since 0.2.
+/// BRC_OK; BRC_INVALID_ARGUMENT (NULL); BRC_OUT_OF_RANGE (no such struct).
+BRC_API brc_status brc_struct_size(const char* name, int32_t* out_size);
 
 /* ---- def defaults -------------------------------------------------------------- */
 
@@ -525,8 +597,8 @@ BRC_API brc_status brc_world_check_time_step(const brc_world* world, brc_time_st
 /// With refuse_unsafe_dt, the first step after a change of the world checks the
 /// critical time step and fails with BRC_STATE_ERROR (nothing stepped) if dt
 /// exceeds it. On a protocol world each step runs the test's controllers (as
-/// brc_world_run_stage does, across stage changes); a finished test does not
-/// move. A step that fails part-way (the state diverged: a non-finite
+/// brc_world_run_stage does, across stage changes; a crush: its peak and end
+/// checks); a finished test does not move. A step that fails part-way (the state diverged: a non-finite
 /// position or velocity) cannot be undone: the world stays where it failed
 /// and is marked failed, so that it can still be read, but stepping, saving
 /// and recording are refused with BRC_STATE_ERROR until a checkpoint is
@@ -659,6 +731,9 @@ BRC_API brc_status brc_world_save_checkpoint(const brc_world* world, const char*
 /// file is validated completely (checksums, sizes, structure, state hash)
 /// before anything is changed: a rejected file leaves the world unchanged.
 /// The world's own settings (refuse_unsafe_dt, an open run record) stay.
+/// A checkpoint of a protocol world (a biaxial test, a crush) makes it that
+/// protocol world; one of a test this API cannot drive, or whose protocol
+/// state does not fit its world, is refused (BRC_FILE_ERROR naming it).
 /// BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT; BRC_FILE_ERROR (the
 /// message says what is wrong and at which byte). Journalled (with the image).
 BRC_API brc_status brc_world_load_checkpoint(brc_world* world, const char* path);
@@ -749,7 +824,8 @@ BRC_API brc_status brc_scenario_get_info(const brc_scenario* scenario, brc_scena
 /// Test `index` of the campaign (0..tests-1: series, then pressure, then
 /// sample, as the CLI runs them): its series ('A', 'B', or 'I' for B-inf, may
 /// be NULL) and confining pressure (Pa, may be NULL). BRC_OK;
-/// BRC_INVALID_HANDLE; BRC_OUT_OF_RANGE.
+/// BRC_INVALID_HANDLE; BRC_OUT_OF_RANGE; BRC_STATE_ERROR (a crush scenario:
+/// brc_scenario_get_crush_def).
 BRC_API brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t index, int32_t* out_series,
                                          double* out_sigma3);
 
@@ -761,7 +837,8 @@ BRC_API brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t i
 /// state hashes. Every other world function works on it too. The caller owns
 /// *out_world (brc_world_destroy). BRC_OK; BRC_INVALID_HANDLE (scenario);
 /// BRC_OUT_OF_RANGE (index); BRC_INVALID_ARGUMENT (NULL, threads, an
-/// abi_version that is not this library's). *out_world is NULL on failure.
+/// abi_version that is not this library's); BRC_STATE_ERROR (a crush
+/// scenario: brc_world_create_crush). *out_world is NULL on failure.
 /// abi_version: as for brc_world_create_abi.
 BRC_API brc_status brc_world_create_test_abi(int32_t abi_version, const brc_scenario* scenario, int32_t index,
                                              int32_t threads, brc_world** out_world);
@@ -773,15 +850,17 @@ static inline brc_status brc_world_create_test(const brc_scenario* scenario, int
 }
 
 /// Where a protocol world stands. BRC_OK; BRC_INVALID_HANDLE;
-/// BRC_INVALID_ARGUMENT (NULL); BRC_STATE_ERROR (not a protocol world).
+/// BRC_INVALID_ARGUMENT (NULL); BRC_STATE_ERROR (not a biaxial protocol
+/// world: a crush world has brc_world_get_crush_status).
 BRC_API brc_status brc_world_get_protocol_status(const brc_world* world, brc_protocol_status* out);
 
 /// Runs the current stage until it ends (the world then stands at the start
 /// of the next one) or `max_steps` steps have run; *out_steps (may be NULL)
 /// receives the steps run. A test whose scenario stops after compaction is
-/// BRC_STAGE_DONE once compaction ends. BRC_OK; BRC_INVALID_HANDLE;
-/// BRC_INVALID_ARGUMENT (max_steps < 0); BRC_STATE_ERROR (not a protocol
-/// world, or an unsafe time step).
+/// BRC_STAGE_DONE once compaction ends. A crush world has one stage: it runs
+/// to the crush's end. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT
+/// (max_steps < 0); BRC_STATE_ERROR (not a protocol world, or an unsafe time
+/// step).
 BRC_API brc_status brc_world_run_stage(brc_world* world, int64_t max_steps, int64_t* out_steps);
 
 /// The measurements of a protocol world now (one curves.csv row).
@@ -798,6 +877,69 @@ BRC_API brc_status brc_world_get_sample_csv(const brc_world* world, char* buffer
 /// The curves.csv header line (column names with units), as for
 /// brc_world_get_sample_csv. BRC_OK; BRC_INVALID_ARGUMENT; BRC_BUFFER_TOO_SMALL.
 BRC_API brc_status brc_sample_csv_header(char* buffer, int32_t capacity, int32_t* length);
+
+/* ---- single-grain crushing (since 0.2) ------------------------------------------------ */
+
+/// Fills *def with the defaults of the [crush] keys (docs/scenario.md): a
+/// 0.2 m grain (size 0, grain 0) resting on its longest edge, the
+/// quasi-static speed rule with speed_fraction 0.01, platen friction 0.5,
+/// the end at a 30 % force drop, a split below 0.75 of the area or a closure
+/// of 0.3 d, dt_fraction 0.25, curve points every d / 5000 of closure, the
+/// scenario's series. BRC_OK or BRC_INVALID_ARGUMENT (NULL).
+BRC_API brc_status brc_crush_def_default(brc_crush_def* def);
+
+/// The def of grain `index` of a crush scenario (test = "crush"), in the
+/// order `breccia plan` lists its units (sizes, then grains: index = size x
+/// grains + grain): its diameter, indices, series and the scenario's [crush]
+/// settings; a world made from it is the CLI's `run --test` of that unit,
+/// state hash for state hash. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT
+/// (NULL); BRC_OUT_OF_RANGE (index); BRC_STATE_ERROR (a biaxial scenario).
+BRC_API brc_status brc_scenario_get_crush_def(const brc_scenario* scenario, int32_t index, brc_crush_def* out);
+
+/// Creates a crush world: the grain of *def made of the scenario's series
+/// (any scenario: its [material], [generation] and series keys), between its
+/// two platens (walls 0 bottom, 1 top, closing), dt derived from the grain,
+/// stepping with `threads` OpenMP threads (1..1024; never changes the bits).
+/// brc_world_step and brc_world_run_stage (to the end) run the test: each
+/// step advances the world and then checks the peak and the end, as `breccia
+/// run` does. The low-level getters work on it; brc_world_get_protocol_status
+/// and brc_world_get_sample do not (BRC_STATE_ERROR). Its checkpoint carries
+/// the crush's spec and state, its run record replays. The caller owns
+/// *out_world (brc_world_destroy). BRC_OK; BRC_INVALID_HANDLE (scenario);
+/// BRC_INVALID_ARGUMENT (NULL, an uninitialised def, a field out of its range
+/// or a series that cannot crush: the message names the field; threads; an
+/// abi_version that is not this library's). *out_world is NULL on failure.
+BRC_API brc_status brc_world_create_crush_abi(int32_t abi_version, const brc_scenario* scenario,
+                                              const brc_crush_def* def, int32_t threads, brc_world** out_world);
+
+/* brc_world_create_crush_abi with this header's ABI version. */
+static inline brc_status brc_world_create_crush(const brc_scenario* scenario, const brc_crush_def* def,
+                                                int32_t threads, brc_world** out_world) {
+  return brc_world_create_crush_abi(BRC_ABI_VERSION, scenario, def, threads, out_world);
+}
+
+/// Where a crush world stands: its peak, first break, end and fragments.
+/// BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT (NULL); BRC_STATE_ERROR
+/// (not a crush world).
+BRC_API brc_status brc_world_get_crush_status(const brc_world* world, brc_crush_status* out);
+
+/// The force-displacement curve: platen closure (m) and mean platen force
+/// (N/m) at the points curve.csv has (every def.sample_every steps, after
+/// every step that broke a bond, and at the end), of the steps this handle
+/// ran since the world was created or its checkpoint loaded (a loaded
+/// checkpoint starts a new curve at its step; its peak is in the status).
+/// Arrays may be NULL; capacity and *count in points. BRC_OK;
+/// BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT; BRC_BUFFER_TOO_SMALL;
+/// BRC_STATE_ERROR (not a crush world).
+BRC_API brc_status brc_world_get_crush_curve(const brc_world* world, int32_t capacity, double* displacement,
+                                             double* force, int32_t* count);
+
+/// The fragments' sizes, in the labels' order of brc_world_get_fragments:
+/// area (m^2) and equivalent diameter sqrt(4 area / pi) (m) of each. Arrays
+/// may be NULL; capacity and *count in fragments. Any world. BRC_OK;
+/// BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT; BRC_BUFFER_TOO_SMALL.
+BRC_API brc_status brc_world_get_fragment_sizes(const brc_world* world, int32_t capacity, double* area,
+                                                double* diameter, int32_t* count);
 
 #ifdef __cplusplus
 }

@@ -169,6 +169,13 @@ const char* crush_curve_header() {
          "bonds_broken,fragments,kinetic_energy_j";
 }
 
+std::int64_t crush_sample_every(const CrushTest& t) {
+  const CrushSpec& s = t.spec();
+  if (s.settings.sample_every > 0) return s.settings.sample_every;
+  // A row every closure of d / 5000 (both platens move).
+  return std::max<std::int64_t>(1, std::llround(s.diameter / 5000.0 / (2.0 * t.state().speed * t.world().config.dt)));
+}
+
 TestResult run_crush_test(const CrushSpec& spec, const std::string& dir, int threads, std::int64_t checkpoint_every,
                           const std::function<void(Stage, double)>& on_progress, const std::string& record_path,
                           std::int64_t record_checkpoint_every, const TestControl& ctl) {
@@ -191,11 +198,7 @@ TestResult run_crush_test(const CrushSpec& spec, const std::string& dir, int thr
   r.dt = w.config.dt;
   std::ofstream curve(dir + "/curve.csv", ctl.resume_from.empty() ? std::ios::trunc : std::ios::app);
   if (ctl.resume_from.empty()) curve << crush_curve_header() << "\n";
-  // A row every closure of d / 5000, and one after every step that broke a bond.
-  const std::int64_t every =
-      s.settings.sample_every > 0
-          ? s.settings.sample_every
-          : std::max<std::int64_t>(1, std::llround(s.diameter / 5000.0 / (2.0 * t.state().speed * w.config.dt)));
+  const std::int64_t every = crush_sample_every(t);
   const double wall_before = tk.wall_seconds;
   auto blob = [&] { return encode_crush({t.spec(), t.state()}); };
   auto save_point = [&](const std::string& path) {

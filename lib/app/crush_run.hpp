@@ -25,4 +25,8 @@ TestResult run_crush_test(const CrushSpec& spec, const std::string& dir, int thr
 /// curve.csv's header (docs/outputs.md).
 const char* crush_curve_header();
 
+/// Steps between curve.csv's rows (besides a row after every step that broke
+/// a bond, and one at the end): settings.sample_every, or a closure of d / 5000.
+std::int64_t crush_sample_every(const CrushTest& t);
+
 }  // namespace breccia

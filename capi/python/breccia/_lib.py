@@ -78,6 +78,13 @@ def _check_layouts():
         theirs = getattr(info, "sizeof_" + k)
         if theirs != ctypes.sizeof(cls):
             raise ImportError(f"{path}: sizeof({k}) is {theirs}, this package has {ctypes.sizeof(cls)}")
+    # Structs added after brc_build_info_t was fixed: brc_struct_size.
+    for name in ("brc_crush_def", "brc_crush_status"):
+        n = P.i32()
+        call("brc_struct_size", name.encode(), ctypes.byref(n))
+        if n.value != ctypes.sizeof(P.STRUCTS[name]):
+            raise ImportError(f"{path}: sizeof({name}) is {n.value}, this package has "
+                              f"{ctypes.sizeof(P.STRUCTS[name])}")
     if info.sizeof_status != ctypes.sizeof(P.status) or info.sizeof_pointer != ctypes.sizeof(ctypes.c_void_p):
         raise ImportError(f"{path}: status or pointer size differs from this package's")
 

@@ -23,6 +23,7 @@ WALL_VELOCITY, WALL_STRESS = 0, 1
 BREAK_NONE, BREAK_TENSION, BREAK_COMPRESSION, BREAK_SHEAR = 0, 1, 2, 3
 STAGE_COMPACTION, STAGE_SHEAR, STAGE_DONE = 0, 1, 2
 SPLIT_NONE, SPLIT_VORONOI, SPLIT_CHORDS = 0, 1, 2
+CRUSH_END_NONE, CRUSH_END_FORCE_DROP, CRUSH_END_MAX_DISPLACEMENT, CRUSH_END_SPLIT = 0, 1, 2, 3
 
 i32, i64, u64, f64 = C.c_int32, C.c_int64, C.c_uint64, C.c_double
 status = C.c_int  # a C enum
@@ -137,6 +138,24 @@ class Sample(C.Structure):
         ("mean_overlap_rel", f64), ("unbalanced", f64))
 
 
+class CrushDef(C.Structure):
+    _fields_ = _fields(
+        ("diameter", f64), ("platen_speed", f64), ("speed_fraction", f64), ("platen_friction", f64),
+        ("force_drop", f64), ("split_fraction", f64), ("max_displacement", f64), ("dt_fraction", f64),
+        ("sample_every", i64), ("size_index", i32), ("grain_index", i32), ("series", i32),
+        ("random_orientation", i32), ("cookie", i32), ("reserved", i32))
+
+
+class CrushStatus(C.Structure):
+    _fields_ = _fields(
+        ("done", i32), ("end_reason", i32), ("size_index", i32), ("grain_index", i32), ("series", i32),
+        ("fragments", i32), ("breaks_tension", i32), ("breaks_compression", i32), ("breaks_shear", i32),
+        ("bonds", i32), ("steps", i64), ("peak_step", i64), ("first_break_step", i64), ("diameter", f64),
+        ("platen_speed", f64), ("dt", f64), ("gap0", f64), ("force", f64), ("stress", f64), ("displacement", f64),
+        ("progress", f64), ("peak_force", f64), ("peak_stress", f64), ("peak_displacement", f64),
+        ("first_break_force", f64), ("first_break_displacement", f64), ("largest_fragment", f64))
+
+
 # C struct name -> ctypes class (check_api.py compares the fields).
 STRUCTS = {
     "brc_build_info_t": BuildInfo, "brc_config": Config, "brc_world_def": WorldDef,
@@ -144,7 +163,8 @@ STRUCTS = {
     "brc_base_particle_def": BaseParticleDef, "brc_counts": Counts, "brc_step_stats": StepStats,
     "brc_time_step_check": TimeStepCheck, "brc_break_event": BreakEvent, "brc_wall_state": WallState,
     "brc_record_def": RecordDef, "brc_replay_result": ReplayResult, "brc_scenario_info": ScenarioInfo,
-    "brc_protocol_status": ProtocolStatus, "brc_sample": Sample,
+    "brc_protocol_status": ProtocolStatus, "brc_sample": Sample, "brc_crush_def": CrushDef,
+    "brc_crush_status": CrushStatus,
 }
 
 P = C.POINTER
@@ -161,6 +181,7 @@ PROTOTYPES = {
     "brc_build_info": (status, [P(BuildInfo)]),
     "brc_last_error_message": (cstr, []),
     "brc_status_name": (cstr, [status]),
+    "brc_struct_size": (status, [cstr, pi32]),
     "brc_world_def_default": (status, [P(WorldDef)]),
     "brc_material_def_default": (status, [P(MaterialDef)]),
     "brc_bond_strength_def_default": (status, [P(BondStrengthDef)]),
@@ -219,4 +240,10 @@ PROTOTYPES = {
     "brc_world_get_sample": (status, [handle, P(Sample)]),
     "brc_world_get_sample_csv": (status, [handle, buf, i32, pi32]),
     "brc_sample_csv_header": (status, [buf, i32, pi32]),
+    "brc_crush_def_default": (status, [P(CrushDef)]),
+    "brc_scenario_get_crush_def": (status, [handle, i32, P(CrushDef)]),
+    "brc_world_create_crush_abi": (status, [i32, handle, P(CrushDef), i32, phandle]),
+    "brc_world_get_crush_status": (status, [handle, P(CrushStatus)]),
+    "brc_world_get_crush_curve": (status, [handle, i32, pf64, pf64, pi32]),
+    "brc_world_get_fragment_sizes": (status, [handle, i32, pf64, pf64, pi32]),
 }

@@ -53,6 +53,8 @@ _MODES = {"velocity": P.WALL_VELOCITY, "stress": P.WALL_STRESS}
 _SIMD = {"auto": P.SIMD_AUTO, "scalar": P.SIMD_SCALAR, "avx2": P.SIMD_AVX2, "avx512": P.SIMD_AVX512}
 _LAWS = {"area_depth": P.LAW_AREA_DEPTH, "energy_conserving": P.LAW_ENERGY_CONSERVING}
 STAGES = {P.STAGE_COMPACTION: "compaction", P.STAGE_SHEAR: "shear", P.STAGE_DONE: "done"}
+CRUSH_ENDS = {P.CRUSH_END_NONE: "none", P.CRUSH_END_FORCE_DROP: "force_drop",
+              P.CRUSH_END_MAX_DISPLACEMENT: "max_displacement", P.CRUSH_END_SPLIT: "split"}
 
 
 def _apply_config(c, fields):
@@ -393,6 +395,26 @@ class World:
         call("brc_world_get_sample_csv", self._h, b, n.value + 1, ctypes.byref(n))
         return b.value.decode()
 
+    # ---- crush worlds ---------------------------------------------------------------
+    def crush_status(self):
+        """A crush world's state as a dict (brc_crush_status: forces N/m, stresses
+        Pa, lengths m), with `end` the end reason's name and `series` a letter."""
+        s = P.CrushStatus()
+        call("brc_world_get_crush_status", self._h, ctypes.byref(s))
+        d = _struct_dict(s)
+        d["end"] = CRUSH_ENDS.get(d["end_reason"], "?")
+        d["series"] = chr(d["series"])
+        return d
+
+    def crush_curve(self):
+        """(displacement in m, force in N/m): the force-displacement curve's
+        points as curve.csv has them, since the world was made or loaded."""
+        return self._arrays("brc_world_get_crush_curve", (), [("displacement", _F64), ("force", _F64)]).values()
+
+    def fragment_sizes(self):
+        """(area in m^2, equivalent diameter in m) of each fragment, in label order."""
+        return self._arrays("brc_world_get_fragment_sizes", (), [("area", _F64), ("diameter", _F64)]).values()
+
 
 # curves.csv's column -> the field of struct brc_sample (docs/outputs.md). The
 # struct also has s1_boundary and s3_boundary, the larger and smaller of the
@@ -485,6 +507,38 @@ class Scenario:
     def test(self, index=0, threads=1):
         h = ctypes.c_void_p()
         call("brc_world_create_test_abi", P.ABI_VERSION, self._h, int(index), int(threads), ctypes.byref(h))
+        return World(_handle=h)
+
+    def crush_def(self, index=None):
+        """The crush def of grain `index` of a crush scenario (sizes, then grains,
+        as `breccia plan` lists them) as a dict; None: the defaults."""
+        d = P.CrushDef()
+        if index is None:
+            call("brc_crush_def_default", ctypes.byref(d))
+        else:
+            call("brc_scenario_get_crush_def", self._h, int(index), ctypes.byref(d))
+        out = _struct_dict(d)
+        out["series"] = chr(out["series"]) if out["series"] else None
+        return out
+
+    def crush(self, index=None, threads=1, **fields):
+        """A crush world: grain `index` of a crush scenario (or the defaults'
+        grain when None) made of the scenario's series, with any def field
+        replaced (diameter=..., force_drop=..., series="B", ...)."""
+        d = P.CrushDef()
+        if index is None:
+            call("brc_crush_def_default", ctypes.byref(d))
+        else:
+            call("brc_scenario_get_crush_def", self._h, int(index), ctypes.byref(d))
+        names = {n for n, _ in P.CrushDef._fields_} - {"cookie", "reserved"}
+        for k, v in fields.items():
+            if k not in names:
+                raise TypeError(f"unknown crush def field {k!r}")
+            if k == "series":
+                v = ord(v) if isinstance(v, str) else int(v or 0)
+            setattr(d, k, v)
+        h = ctypes.c_void_p()
+        call("brc_world_create_crush_abi", P.ABI_VERSION, self._h, ctypes.byref(d), int(threads), ctypes.byref(h))
         return World(_handle=h)
 
 

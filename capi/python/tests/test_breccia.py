@@ -255,5 +255,85 @@ class Protocol(unittest.TestCase):
             self.assertEqual(len(sc.tests()), 12)
 
 
+# Two sizes of two small grains of 6 bonded cells (docs/scenario.md, [crush]).
+CRUSH = """
+name = "tiny-crush"
+test = "crush"
+[crush]
+diameters_m = [0.05, 0.1]
+grains = 2
+[material]
+kn = 2.0e8
+ks = 2.0e8
+[series.B]
+subparticles = [6, 6]
+lambda = 1.0
+sigma_t_mpa = 3.5
+sigma_c_mpa = 35.0
+cohesion_mpa = 7.5
+"""
+
+
+class CrushTests(unittest.TestCase):
+    def test_one_crush_and_its_curve(self):
+        with breccia.Scenario.from_string(CRUSH) as sc:
+            self.assertEqual(sc.info["tests"], 4)
+            d = sc.crush_def(3)
+            self.assertEqual((d["size_index"], d["grain_index"], d["diameter"], d["series"]), (1, 1, 0.1, "B"))
+            with sc.crush(3) as w:
+                n = w.run_stage()
+                st = w.crush_status()
+                self.assertEqual(st["done"], 1)
+                self.assertEqual(st["steps"], n)
+                self.assertIn(st["end"], ("force_drop", "split", "max_displacement"))
+                u, f = w.crush_curve()
+                self.assertEqual(u.shape, f.shape)
+                self.assertGreater(len(f), 10)
+                # The curve starts at the first touch and closes steadily.
+                self.assertEqual(u[0], 0.0)
+                self.assertTrue(np.all(np.diff(u) >= 0.0))
+                self.assertEqual(u[-1], st["displacement"])
+                # The peak is tracked every step, the curve sampled: its
+                # largest point is the peak or just below it, before the end.
+                self.assertLessEqual(f.max(), st["peak_force"])
+                self.assertGreaterEqual(f.max(), 0.98 * st["peak_force"])
+                self.assertLess(int(np.argmax(f)), len(f) - 1)
+                # sigma = F / d, per unit thickness.
+                self.assertEqual(st["peak_stress"], st["peak_force"] / 0.1)
+                self.assertGreater(st["peak_stress"], 0.0)
+                # A bond broke before or at the peak's end; the fragments tile the grain.
+                self.assertGreaterEqual(st["first_break_step"], 0)
+                self.assertGreaterEqual(st["breaks_tension"] + st["breaks_compression"] + st["breaks_shear"], 1)
+                area, diam = w.fragment_sizes()
+                self.assertEqual(len(area), st["fragments"])
+                self.assertAlmostEqual(np.sqrt(4.0 * area.sum() / np.pi), 0.1, places=9)
+                np.testing.assert_allclose(diam, np.sqrt(4.0 * area / np.pi))
+                # Its checkpoint resumes as a crush, in any handle.
+                image = w.checkpoint_bytes()
+                with breccia.World() as other:
+                    other.load_checkpoint_bytes(image)
+                    self.assertEqual(other.crush_status()["peak_force"], st["peak_force"])
+                    self.assertEqual(other.state_hash(), w.state_hash())
+
+    def test_bad_crush_defs_are_refused(self):
+        with breccia.Scenario.from_string(CRUSH) as sc:
+            with self.assertRaises(breccia.InvalidArgument) as e:
+                sc.crush(0, diameter=float("nan"))
+            self.assertIn("def.diameter", str(e.exception))
+            with self.assertRaises(breccia.InvalidArgument) as e:
+                sc.crush(0, series="A")
+            self.assertIn("breakage must be on", str(e.exception))
+            with self.assertRaises(breccia.OutOfRange):
+                sc.crush(4)
+            with self.assertRaises(TypeError):
+                sc.crush(0, speed=1.0)
+        with breccia.Scenario.paper(quick=True) as sc:
+            with self.assertRaises(breccia.StateError):
+                sc.crush_def(0)  # a biaxial scenario has no crush units
+            with small_world() as w:
+                with self.assertRaises(breccia.StateError):
+                    w.crush_status()
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=1)

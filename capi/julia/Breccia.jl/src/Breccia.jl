@@ -47,6 +47,7 @@ const LAW = Dict(:area_depth => Int32(0), :energy_conserving => Int32(1))
 const WALL_MODE = Dict(:velocity => Int32(0), :stress => Int32(1))
 const SPLIT = Dict(:none => Int32(0), :voronoi => Int32(1), :chords => Int32(2))
 const STAGE = Dict(Int32(0) => :compaction, Int32(1) => :shear, Int32(2) => :done)
+const CRUSH_END = Dict(Int32(0) => :none, Int32(1) => :force_drop, Int32(2) => :max_displacement, Int32(3) => :split)
 
 # ---- mirror structs (field for field as in breccia.h) ---------------------------------
 struct BrcBuildInfo
@@ -296,6 +297,54 @@ struct BrcSample
     unbalanced::Float64
 end
 
+struct BrcCrushDef
+    diameter::Float64
+    platen_speed::Float64
+    speed_fraction::Float64
+    platen_friction::Float64
+    force_drop::Float64
+    split_fraction::Float64
+    max_displacement::Float64
+    dt_fraction::Float64
+    sample_every::Int64
+    size_index::Int32
+    grain_index::Int32
+    series::Int32
+    random_orientation::Int32
+    cookie::Int32
+    reserved::Int32
+end
+
+struct BrcCrushStatus
+    done::Int32
+    end_reason::Int32
+    size_index::Int32
+    grain_index::Int32
+    series::Int32
+    fragments::Int32
+    breaks_tension::Int32
+    breaks_compression::Int32
+    breaks_shear::Int32
+    bonds::Int32
+    steps::Int64
+    peak_step::Int64
+    first_break_step::Int64
+    diameter::Float64
+    platen_speed::Float64
+    dt::Float64
+    gap0::Float64
+    force::Float64
+    stress::Float64
+    displacement::Float64
+    progress::Float64
+    peak_force::Float64
+    peak_stress::Float64
+    peak_displacement::Float64
+    first_break_force::Float64
+    first_break_displacement::Float64
+    largest_fragment::Float64
+end
+
 # ---- the C API, one ccall per function ---------------------------------------------------
 brc_abi_version() =
     ccall((:brc_abi_version, libbreccia), Int32,
@@ -314,6 +363,10 @@ brc_status_name(status) =
     ccall((:brc_status_name, libbreccia), Cstring,
           (Cint,),
           status)
+brc_struct_size(name, out_size) =
+    ccall((:brc_struct_size, libbreccia), Cint,
+          (Cstring, Ref{Int32}),
+          name, out_size)
 brc_world_def_default(def) =
     ccall((:brc_world_def_default, libbreccia), Cint,
           (Ref{BrcWorldDef},),
@@ -556,6 +609,32 @@ brc_sample_csv_header(buffer, capacity, length) =
     ccall((:brc_sample_csv_header, libbreccia), Cint,
           (Ptr{UInt8}, Int32, Ref{Int32}),
           buffer, capacity, length)
+brc_crush_def_default(def) =
+    ccall((:brc_crush_def_default, libbreccia), Cint,
+          (Ref{BrcCrushDef},),
+          def)
+brc_scenario_get_crush_def(scenario, index, out) =
+    ccall((:brc_scenario_get_crush_def, libbreccia), Cint,
+          (Ptr{Cvoid}, Int32, Ref{BrcCrushDef}),
+          scenario, index, out)
+brc_world_create_crush_abi(abi_version, scenario, def, threads, out_world) =
+    ccall((:brc_world_create_crush_abi, libbreccia), Cint,
+          (Int32, Ptr{Cvoid}, Ref{BrcCrushDef}, Int32, Ref{Ptr{Cvoid}}),
+          abi_version, scenario, def, threads, out_world)
+brc_world_create_crush(scenario, def, threads, out_world) =
+    brc_world_create_crush_abi(Int32(ABI_VERSION), scenario, def, threads, out_world)
+brc_world_get_crush_status(world, out) =
+    ccall((:brc_world_get_crush_status, libbreccia), Cint,
+          (Ptr{Cvoid}, Ref{BrcCrushStatus}),
+          world, out)
+brc_world_get_crush_curve(world, capacity, displacement, force, count) =
+    ccall((:brc_world_get_crush_curve, libbreccia), Cint,
+          (Ptr{Cvoid}, Int32, Ptr{Float64}, Ptr{Float64}, Ref{Int32}),
+          world, capacity, displacement, force, count)
+brc_world_get_fragment_sizes(world, capacity, area, diameter, count) =
+    ccall((:brc_world_get_fragment_sizes, libbreccia), Cint,
+          (Ptr{Cvoid}, Int32, Ptr{Float64}, Ptr{Float64}, Ref{Int32}),
+          world, capacity, area, diameter, count)
 
 # ---- errors ---------------------------------------------------------------------------------
 
