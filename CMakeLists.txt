@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(breccia VERSION 0.1.0 LANGUAGES C CXX)
+project(breccia VERSION 0.2.0 LANGUAGES C CXX)
 
 # Build settings shared by every target. Determinism (docs/determinism.md) needs
 # -ffp-contract=off and no fast-math everywhere the step path is compiled.

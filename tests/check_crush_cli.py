@@ -12,6 +12,9 @@ units:   the same campaign as plan units: `breccia plan`, `run --test` for
          tables); a grain resumed from its checkpoint by `breccia resume`.
 refuse:  bad crush scenarios and options are refused naming the key, and
          nothing is written.
+files:   a crush's checkpoints: `breccia diff` compares their crush state
+         and names the first field that differs; `inspect` shows the crush
+         state and the Weibull strength factors, `export` each bond's factor.
 Exit 0 pass, 1 fail.
 """
 import argparse
@@ -166,7 +169,82 @@ def do_refuse(a):
               f"{opt[0]} is refused for a crush, nothing written")
 
 
-CHECKS = {"quick": do_quick, "units": do_units, "refuse": do_refuse}
+# Two small grains of each of two sizes, Weibull bonds of modulus 5.
+WEIBULL_TINY = """name = "tiny-weibull"
+test = "crush"
+[crush]
+diameters_m = [0.05, 0.1]
+grains = 2
+[material]
+kn = 2.0e8
+ks = 2.0e8
+[series.B]
+subparticles = [6, 6]
+lambda = 1.0
+sigma_t_mpa = 3.5
+sigma_c_mpa = 35.0
+cohesion_mpa = 7.5
+weibull_modulus = 5.0
+weibull_reference_diameter_m = 0.05
+"""
+
+
+def do_files(a):
+    d = fresh(a.work, "crush-files")
+    p = os.path.join(d, "tiny.toml")
+    with open(p, "w") as f:
+        f.write(WEIBULL_TINY)
+    out = os.path.join(d, "out")
+    r = run([a.breccia, "run", p, "--checkpoint-every", "200", "--out", out])
+    check(r.returncode == 0, "a small Weibull crush campaign runs")
+    g1, g2 = os.path.join(out, "B_d0.1m_g1"), os.path.join(out, "B_d0.1m_g2")
+    mid, final = os.path.join(g1, "checkpoint.brc"), os.path.join(g1, "final.brc")
+    check(os.path.isfile(mid) and os.path.isfile(final), "a grain's periodic and final checkpoints")
+    # diff: the crush state compared, its first differing field named.
+    r = run([a.breccia, "diff", final, final])
+    check(r.returncode == 0 and "identical" in r.stdout and "protocol differs" not in r.stdout,
+          "diff of a crush checkpoint with itself: identical, exit 0")
+    r = run([a.breccia, "diff", mid, final])
+    check(r.returncode == 1 and "protocol differs" in r.stdout and
+          "crush: first differing field state.stage (loading -> done)" in r.stdout,
+          "diff of a crush mid-way and at its end names the first differing crush field")
+    r = run([a.breccia, "diff", final, os.path.join(g2, "final.brc")])
+    check(r.returncode == 1 and "crush: first differing field state.steps (" in r.stdout and " more" in r.stdout,
+          "diff of two grains' crushes names the first differing field and counts the rest")
+    # inspect: the crush state and the strength factors, beside summary.json.
+    summary = strict_json(open(os.path.join(g1, "summary.json")).read())
+    r = run([a.breccia, "inspect", "--json", final])
+    bonds = -1
+    try:
+        j = strict_json(r.stdout)
+        bonds = j["counts"]["bonds"]
+        c, bs = j["crush"], j["bond_strengths"]
+        check(c["peak_force_n_per_m"] == summary["peak_force_n_per_m"] and c["sigma_pa"] == summary["sigma_pa"] and
+              c["end"] == summary["end"] and c["diameter_m"] == 0.1 and c["done"] is True,
+              "inspect --json: the crush's peak, sigma, end and size, as its summary.json")
+        check(c["strength_law"]["weibull_modulus"] == 5.0 and abs(c["strength_law"]["size_exponent"] - 0.4) < 1e-12,
+              "inspect --json: the strength law")
+        f = bs["factor"]
+        check(bs["per_bond"] and bs["entries"] == j["counts"]["bonds"] + 1 and f["min"] < f["median"] < f["max"],
+              "inspect --json: one strength per bond, their Weibull factors' spread")
+    except (ValueError, KeyError, TypeError) as e:
+        check(False, f"inspect --json of a crush checkpoint has its crush state ({e})")
+    r = run([a.breccia, "inspect", final])
+    check(r.returncode == 0 and "crush:           grain of d = 0.1 m (size 1, grain 0), done" in r.stdout and
+          "sigma = F / d" in r.stdout and "strength law:    Weibull m = 5" in r.stdout and
+          "one per bond (a strength law), factor min" in r.stdout,
+          "inspect: the crush state, the law and the factors in words")
+    # export: each bond's factor, its strengths the series' times it.
+    csv = os.path.join(d, "csv")
+    r = run([a.breccia, "export", final, "--csv", csv])
+    rows = check_csv_file(os.path.join(csv, "bonds.csv")) if r.returncode == 0 else []
+    factors = [float(x["strength_factor"]) for x in rows]
+    check(len(factors) == bonds and len(set(factors)) == len(factors) and
+          all(abs(float(x["sigma_t_pa"]) - float(x["strength_factor"]) * 3.5e6) <= 1e-6 * 3.5e6 for x in rows),
+          "export: bonds.csv gives each bond its own factor, sigma_t = factor x 3.5 MPa")
+
+
+CHECKS = {"quick": do_quick, "units": do_units, "refuse": do_refuse, "files": do_files}
 
 
 def main():

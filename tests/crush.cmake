@@ -7,7 +7,7 @@ find_program(BRECCIA_CRUSH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT BRECCIA_CRUSH_PYTHON)
   return()
 endif()
-foreach(check quick units refuse)
+foreach(check quick units refuse files)
   add_test(NAME cli_crush_${check} COMMAND ${BRECCIA_CRUSH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_crush_cli.py
            ${check} --breccia $<TARGET_FILE:breccia_cli> --work ${CMAKE_BINARY_DIR}/cli-tests --source ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli_crush_${check} PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -102,6 +102,67 @@ std::string protocol_stage(const std::string& blob) {
   }
 }
 
+/// A crush's spec and state (format/crush_blob.hpp), in summary.json's
+/// names; null when the blob is not a crush's.
+Json crush_json(const std::string& blob) {
+  if (!is_crush_blob(blob)) return nullptr;
+  CrushImage c;
+  try {
+    c = decode_crush(blob);
+  } catch (const FileError&) {
+    return nullptr;
+  }
+  const CrushSpec& s = c.spec;
+  const CrushState& st = c.state;
+  Json j;
+  j["diameter_m"] = num(s.diameter);
+  j["size_index"] = s.size_index;
+  j["grain_index"] = s.grain_index;
+  j["done"] = st.stage == CrushStage::done;
+  j["end"] = crush_end_name(st.end);
+  j["steps"] = st.steps;
+  j["peak_force_n_per_m"] = num(st.peak_force);
+  j["sigma_pa"] = num(st.peak_force / s.diameter);
+  j["displacement_at_peak_m"] = num(st.peak_displacement);
+  j["peak_step"] = st.peak_step;
+  const bool broke = st.first_break_step >= 0;
+  j["first_break_step"] = broke ? Json(st.first_break_step) : Json(nullptr);
+  j["first_break_force_n_per_m"] = broke ? num(st.first_break_force) : Json(nullptr);
+  j["first_break_displacement_m"] = broke ? num(st.first_break_displacement) : Json(nullptr);
+  j["largest_fragment_area_fraction"] = num(st.largest_fragment);
+  j["platen_speed_m_s"] = num(st.speed);
+  j["platen_friction"] = num(s.settings.platen_friction);
+  j["force_drop"] = num(s.settings.force_drop);
+  j["split_fraction"] = num(s.settings.split_fraction);
+  const WeibullStrength& law = s.base.breakage.weibull;
+  j["strength_law"] = law.on() ? Json{{"weibull_modulus", num(law.modulus)},
+                                      {"weibull_reference_diameter_m", num(law.reference_diameter)},
+                                      {"size_exponent", num(law.exponent())}}
+                               : Json(nullptr);
+  return j;
+}
+
+void print_crush(const Json& j) {
+  std::printf("crush:           grain of d = %.6g m (size %d, grain %d), %s after %lld steps\n",
+              j["diameter_m"].get<double>(), j["size_index"].get<int>(), j["grain_index"].get<int>(),
+              j["done"].get<bool>() ? ("done, " + j["end"].get<std::string>()).c_str() : "loading",
+              static_cast<long long>(j["steps"].get<std::int64_t>()));
+  std::printf("                 peak force %.9g N/m at %.6g m (sigma = F / d = %.9g Pa), step %lld\n",
+              j["peak_force_n_per_m"].get<double>(), j["displacement_at_peak_m"].get<double>(),
+              j["sigma_pa"].get<double>(), static_cast<long long>(j["peak_step"].get<std::int64_t>()));
+  if (!j["first_break_step"].is_null())
+    std::printf("                 first break at step %lld, force %.9g N/m; largest fragment %.4g of the area\n",
+                static_cast<long long>(j["first_break_step"].get<std::int64_t>()),
+                j["first_break_force_n_per_m"].get<double>(), j["largest_fragment_area_fraction"].get<double>());
+  std::printf("                 platens at %.6g m/s each, friction %.4g\n", j["platen_speed_m_s"].get<double>(),
+              j["platen_friction"].get<double>());
+  const Json& law = j["strength_law"];
+  if (!law.is_null())
+    std::printf("strength law:    Weibull m = %.6g, median 1 at d0 = %.6g m, scaling (d/d0)^-%.6g\n",
+                law["weibull_modulus"].get<double>(), law["weibull_reference_diameter_m"].get<double>(),
+                law["size_exponent"].get<double>());
+}
+
 Json counts_json(const Counts& c) {
   return {{"bodies", c.bodies},   {"bonds", c.bonds},
           {"bonds_intact", c.intact}, {"bonds_broken", c.bonds - c.intact},
@@ -128,6 +189,7 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   const CheckpointInfo& i = c.info;
   const Counts n = count(c.world);
   const std::string stage = protocol_stage(c.protocol_blob);
+  const Json crush = crush_json(c.protocol_blob);
   if (json) {
     Json j;
     j["file"] = path;
@@ -142,6 +204,7 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
     j["stage"] = stage.empty() ? Json(nullptr) : Json(stage);
     j["counts"] = counts_json(n);
     j["bond_strengths"] = strengths_json(strengths(c.world));
+    j["crush"] = crush;
     // Physics (hashed) apart from the run options it was saved with (not hashed).
     j["physics"] = {{"dt_s", num(c.world.config.dt)}, {"damp_t_per_s", num(c.world.config.damp_t)},
                     {"damp_r_per_s", num(c.world.config.damp_r)}};
@@ -159,6 +222,7 @@ int inspect_checkpoint(const std::string& path, const std::vector<std::uint8_t>&
   if (!stage.empty()) std::printf("stage:           %s\n", stage.c_str());
   print_counts(n);
   print_strengths(strengths(c.world));
+  if (!crush.is_null()) print_crush(crush);
   std::printf("dt:              %.17g s\n", c.world.config.dt);
   std::printf("run options:     %d threads, SIMD %s (not hashed)\n", c.world.config.threads,
               simd_name(c.world.config.simd));

@@ -112,6 +112,12 @@ static void test_versions(void) {
   brc_build_info_t info;
   TRUE_(brc_abi_version() == BRC_ABI_VERSION);
   TRUE_(brc_version_string() != NULL && strlen(brc_version_string()) >= 5);
+  {
+    /* the header's version is the library's (a minor bump edits both) */
+    char v[32];
+    snprintf(v, sizeof v, "%d.%d.%d", BRC_VERSION_MAJOR, BRC_VERSION_MINOR, BRC_VERSION_PATCH);
+    TRUE_(strcmp(brc_version_string(), v) == 0);
+  }
   EXPECT(BRC_INVALID_ARGUMENT, brc_build_info(NULL));
   EXPECT(BRC_OK, brc_build_info(&info));
   TRUE_(info.abi_version == BRC_ABI_VERSION);

@@ -16,8 +16,8 @@ foreach(line IN LISTS lines)
   string(REGEX REPLACE "@.*$" "" name "${name}")
   if(name MATCHES "^brc_")
     math(EXPR count "${count} + 1")
-  elseif(name MATCHES "^BRECCIA_[0-9]+$")
-    # the version node of the version script
+  elseif(name MATCHES "^BRECCIA_[0-9]+(\\.[0-9]+)?$")
+    # the version nodes of the version script
   else()
     list(APPEND bad "${name}")
   endif()

@@ -7,6 +7,7 @@
 #include <cereal/types/string.hpp>
 
 #include "format/crush_blob.hpp"
+#include "format/crush_diff.hpp"
 #include "format/file_io.hpp"
 #include "format/state_hash.hpp"
 
@@ -142,6 +143,10 @@ std::uint64_t protocol_hash(std::string_view blob) {
 std::string protocol_difference(std::string_view a, std::string_view b) {
   if (protocol_hash(a) == protocol_hash(b)) return {};
   if (a.empty() || b.empty()) return a.empty() ? "no protocol -> a protocol" : "a protocol -> no protocol";
+  if (is_crush_blob(a) || is_crush_blob(b)) {
+    if (is_crush_blob(a) && is_crush_blob(b)) return "crush: " + crush_difference(a, b);
+    return is_crush_blob(a) ? "a crush -> another test" : "another test -> a crush";
+  }
   ProtocolImage pa, pb;
   try {
     pa = canonical(decode_protocol(a));

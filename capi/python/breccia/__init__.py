@@ -16,7 +16,7 @@ from .world import STAGES, Scenario, World, replay, sample_csv_header
 
 ABI_VERSION = constants.ABI_VERSION
 # The package's version: the project's (CMakeLists.txt), checked by the ctest cli_install.
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 
 def version():
