@@ -4,7 +4,7 @@
 # (inside the project's own build they are built by tests/capi.cmake instead).
 cmake_minimum_required(VERSION 3.16)
 project(breccia_c_examples LANGUAGES C)
-find_package(breccia 0.1 REQUIRED)
+find_package(breccia 0.2 REQUIRED)
 foreach(example box biaxial)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${example}.c)
     add_executable(${example} ${example}.c)
