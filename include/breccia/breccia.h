@@ -598,8 +598,9 @@ BRC_API brc_status brc_world_check_time_step(const brc_world* world, brc_time_st
 /// critical time step and fails with BRC_STATE_ERROR (nothing stepped) if dt
 /// exceeds it. On a protocol world each step runs the test's controllers (as
 /// brc_world_run_stage does, across stage changes; a crush: its peak and end
-/// checks); a finished test does not move. A step that fails part-way (the state diverged: a non-finite
-/// position or velocity) cannot be undone: the world stays where it failed
+/// checks); a finished test does not move. A step that fails part-way (the
+/// state diverged: a non-finite position or velocity) cannot be undone: the
+/// world stays where it failed
 /// and is marked failed, so that it can still be read, but stepping, saving
 /// and recording are refused with BRC_STATE_ERROR until a checkpoint is
 /// loaded into it. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT
