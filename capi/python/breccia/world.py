@@ -409,11 +409,13 @@ class World:
     def crush_curve(self):
         """(displacement in m, force in N/m): the force-displacement curve's
         points as curve.csv has them, since the world was made or loaded."""
-        return self._arrays("brc_world_get_crush_curve", (), [("displacement", _F64), ("force", _F64)]).values()
+        a = self._arrays("brc_world_get_crush_curve", (), [("displacement", _F64), ("force", _F64)])
+        return a["displacement"], a["force"]
 
     def fragment_sizes(self):
         """(area in m^2, equivalent diameter in m) of each fragment, in label order."""
-        return self._arrays("brc_world_get_fragment_sizes", (), [("area", _F64), ("diameter", _F64)]).values()
+        a = self._arrays("brc_world_get_fragment_sizes", (), [("area", _F64), ("diameter", _F64)])
+        return a["area"], a["diameter"]
 
 
 # curves.csv's column -> the field of struct brc_sample (docs/outputs.md). The
