@@ -7,9 +7,11 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <vector>
 
+#include "boundary/advance.hpp"
 #include "boundary/flexible.hpp"
 #include "geom/polygon.hpp"
 #include "measure/stress.hpp"
@@ -123,4 +125,58 @@ TEST_CASE("a compacted assembly carries the target stress through its contacts")
   CHECK(xx == doctest::Approx(kSxx).epsilon(0.08));
   CHECK(yy == doctest::Approx(kSyy).epsilon(0.08));
   CHECK(std::fabs(xy) < 0.08 * kSyy);
+}
+
+namespace {
+
+// The same 64 polygons driven by the recorded boundary stage
+// (boundary/advance.hpp): re-detection every 50 steps, the loads of a
+// replaced perimeter fading out over the next 50.
+void advance_staged(World& w, int from, int to) {
+  w.boundary.active = true;
+  w.boundary.redetect_every = 50;
+  for (int k = from; k < to; ++k) {
+    const double ramp = std::min(1.0, (k + 1) / 2000.0);
+    w.boundary.flex.sxx = kSxx * ramp;
+    w.boundary.flex.syy = kSyy * ramp;
+    boundary_stage(w);
+    step_world(w, 1);
+  }
+}
+
+// The largest change of one body's load from a step to the next over a
+// settled stretch, in units of kSyy x the mean grain size (the load of one
+// perimeter body).
+template <class Step>
+double largest_load_step(World& w, int steps, Step step) {
+  const double grain = std::sqrt(std::accumulate(w.bodies.area.begin(), w.bodies.area.end(), 0.0) /
+                                 static_cast<double>(w.bodies.size()));
+  double worst = 0.0;
+  std::vector<double> ex = w.bodies.ex, ey = w.bodies.ey;
+  for (int k = 0; k < steps; ++k) {
+    step(k);
+    for (std::size_t i = 0; i < w.bodies.size(); ++i)
+      worst = std::max(worst, std::hypot(w.bodies.ex[i] - ex[i], w.bodies.ey[i] - ey[i]) / (kSyy * grain));
+    ex = w.bodies.ex;
+    ey = w.bodies.ey;
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("re-detecting the perimeter moves no load in a jump") {
+  // Before: the loads switched to the new perimeter at once (the loop of the
+  // tests above), so a body leaving it dropped its whole load in one step.
+  Loaded s = start();
+  advance(s, 0, 6000);
+  const double before = largest_load_step(s.w, 3000, [&](int k) { advance(s, 6000 + k, 6000 + k + 1); });
+  World w = start().w;
+  advance_staged(w, 0, 6000);
+  const double now = largest_load_step(w, 3000, [&](int k) { advance_staged(w, 6000 + k, 6000 + k + 1); });
+  MESSAGE("largest load step over 3000 steps: switched " << before << ", blended " << now);
+  // Measured 2.2 against 0.038. Blended, a switch moves at most 1/50 of a
+  // body's load a step (0.02), the rest is the bodies' own motion.
+  CHECK(before > 0.2);  // the jump this guards against
+  CHECK(now < 0.06);
 }

@@ -12,7 +12,11 @@
 
 #include "app/campaign.hpp"
 #include "app/scenario.hpp"
+#include "format/checkpoint.hpp"
+#include "format/protocol_blob.hpp"
+#include "format/state_hash.hpp"
 #include "protocol/biaxial.hpp"
+#include "test_dir.hpp"
 
 using namespace breccia;
 
@@ -67,4 +71,29 @@ TEST_CASE("flexible boundary: the peak friction angle is that of the walls' test
   // this guards against gave 5-9 deg.
   CHECK(flex.phi_peak_deg > 25.0);
   CHECK(std::fabs(flex.phi_peak_deg - walls.phi_peak_deg) < 7.0);
+}
+
+TEST_CASE("flexible boundary: a restart while a replaced perimeter's loads fade out gives the same bits") {
+  const BiaxialSpec spec = flexible_a();
+  auto hash_after = [](BiaxialTest& t, std::int64_t step) {
+    while (t.world().step < step && t.state().stage != Stage::done) t.step();
+    return state_hash(t.world());
+  };
+  // The first step mid-way through a fade, a few thousand steps in.
+  BiaxialTest a(spec);
+  while (a.world().step < 3000 || a.world().boundary.flex.prev_body.empty() ||
+         (a.world().step - a.world().boundary.stage_start) % a.world().boundary.redetect_every < 10)
+    a.step();
+  REQUIRE(a.state().stage == Stage::compaction);
+  const std::int64_t k = a.world().step, end = k + 3000;
+  const std::string path = fresh_test_dir("flexible_shear", "restart") + "/ckpt.brc";
+  save_checkpoint(path, a.world(), encode_protocol({a.spec(), a.state(), true}));
+  BiaxialTest ref(spec);
+  const std::uint64_t want = hash_after(ref, end);
+  LoadedCheckpoint l = load_checkpoint(path);
+  const ProtocolImage img = decode_protocol(l.protocol_blob);
+  CHECK(img.state.flex.prev_body == a.world().boundary.flex.prev_body);
+  BiaxialTest b(img.spec, std::move(l.world), img.state);
+  INFO("restart at step " << k << ", compared at step " << end);
+  CHECK(hash_after(b, end) == want);
 }

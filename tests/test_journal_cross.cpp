@@ -90,9 +90,10 @@ TEST_CASE("a flexible test recorded by `breccia run --record` replays bit-identi
   INFO(run.out);
   REQUIRE(run.status == 0);
   // Recording changes nothing: the state hash of this run without --record
-  // (d73eed82d6ab0b50 before the flexible tests got their platens in
-  // compaction, a deliberate change of the physics: docs/validation.md).
-  CHECK(run.out.find("state_hash=9e720dedfd61aef1") != std::string::npos);
+  // (9e720dedfd61aef1 before the loads of a replaced perimeter faded out,
+  // d73eed82d6ab0b50 before the flexible tests got their platens in
+  // compaction: deliberate changes of the physics, docs/validation.md).
+  CHECK(run.out.find("state_hash=743b75753ded05d7") != std::string::npos);
   brc_replay_result res;
   CHECK(brc_replay((dir + "/flex.brr").c_str(), 0, &res) == BRC_OK);
   INFO(res.summary << " " << brc_last_error_message());

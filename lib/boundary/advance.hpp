@@ -13,6 +13,11 @@ namespace breccia {
 /// w.boundary is inactive).
 void boundary_stage(World& w);
 
+/// The weight of the perimeter found at the last re-detection in the loads
+/// of `step`, (k + 1) / redetect_every with k the steps since it (1 when
+/// there is no earlier perimeter to fade out).
+double perimeter_blend(const BoundaryLoads& b, std::int64_t step);
+
 /// boundary_stage, then step_world; n times.
 void advance(World& w, std::int64_t n = 1);
 

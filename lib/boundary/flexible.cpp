@@ -122,41 +122,44 @@ void detect_perimeter(FlexibleBoundary& fb, const World& w) {
   }
 }
 
-void boundary_geometry(FlexibleBoundary& fb, const World& w) {
-  const Bodies& b = w.bodies;
-  const std::size_t n = fb.vertex.size();
-  fb.area = 0.0;
-  if (n < 3) return;
+namespace {
+
+// Area, centroid and extent of the polygon through the listed bodies'
+// centroids (area 0 when it has fewer than 3 corners or is degenerate).
+struct PerimeterShape {
+  double area = 0.0, width = 0.0, height = 0.0;
+  Vec2 centroid;
+};
+
+PerimeterShape perimeter_shape(const std::vector<std::int32_t>& body, const Bodies& b) {
+  PerimeterShape g;
+  const std::size_t n = body.size();
+  if (n < 3) return g;
   std::vector<Vec2> p(n);
-  for (std::size_t k = 0; k < n; ++k) p[k] = {b.x[fb.body[k]], b.y[fb.body[k]]};
-  // Area, centroid and second moments of the polygon of the boundary bodies'
-  // centroids, shifted to its centroid.
+  for (std::size_t k = 0; k < n; ++k) p[k] = {b.x[body[k]], b.y[body[k]]};
+  // Area, centroid and second moments, shifted to the centroid.
   const ShoelaceSums s = shoelace_sums(p);
   const double area = s.area();
-  if (!(area > 0.0)) return;
+  if (!(area > 0.0)) return g;
   const Vec2 cen = s.centroid_from_origin();
   const double jx = s.ixx / 12.0 - area * cen.x * cen.x;
   const double jy = s.iyy / 12.0 - area * cen.y * cen.y;
-  fb.area = area;
-  fb.centroid = s.origin + cen;
-  fb.width = 4.0 * std::sqrt(jx / area);
-  fb.height = 4.0 * std::sqrt(jy / area);
+  g.area = area;
+  g.centroid = s.origin + cen;
+  g.width = 4.0 * std::sqrt(jx / area);
+  g.height = 4.0 * std::sqrt(jy / area);
+  return g;
 }
 
-void apply_boundary_loads(FlexibleBoundary& fb, World& w) {
-  Bodies& b = w.bodies;
-  std::fill(b.ex.begin(), b.ex.end(), 0.0);
-  std::fill(b.ey.begin(), b.ey.end(), 0.0);
-  std::fill(b.et.begin(), b.et.end(), 0.0);
-  boundary_geometry(fb, w);
-  const std::size_t n = fb.vertex.size();
-  fb.sxx_applied = fb.syy_applied = 0.0;
-  if (n < 3 || !(fb.area > 0.0)) return;
+// Adds weight x the loads of the polygon through `body` (edge k -> k+1,
+// counter-clockwise, has outward normal-length (dy, -dx); the traction of a
+// compressive stress pushes inward: F = -sigma . (n l), half to each end) to
+// bodies.ex/ey, and returns weight x sum of -F x about `c` (Pa m^2).
+Vec2 add_perimeter_loads(const FlexibleBoundary& fb, const std::vector<std::int32_t>& body, double weight, Vec2 c,
+                         Bodies& b) {
+  const std::size_t n = body.size();
   std::vector<Vec2> p(n), f(n, Vec2{});
-  for (std::size_t k = 0; k < n; ++k) p[k] = {b.x[fb.body[k]], b.y[fb.body[k]]};
-  // Edge k -> k+1 (counter-clockwise) has outward normal-length (dy, -dx); the
-  // traction of a compressive stress pushes inward: F = -sigma . (n l), half
-  // to each end.
+  for (std::size_t k = 0; k < n; ++k) p[k] = {b.x[body[k]], b.y[body[k]]};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t k1 = (k + 1) % n;
     const Vec2 d = p[k1] - p[k];
@@ -165,16 +168,61 @@ void apply_boundary_loads(FlexibleBoundary& fb, World& w) {
     f[k] = f[k] + 0.5 * force;
     f[k1] = f[k1] + 0.5 * force;
   }
-  double sxx = 0.0, syy = 0.0;
+  Vec2 moment{};
   for (std::size_t k = 0; k < n; ++k) {
-    const std::int32_t i = fb.body[k];
-    b.ex[i] += f[k].x;
-    b.ey[i] += f[k].y;
-    sxx -= f[k].x * (p[k].x - fb.centroid.x);
-    syy -= f[k].y * (p[k].y - fb.centroid.y);
+    const std::int32_t i = body[k];
+    const Vec2 fk = weight == 1.0 ? f[k] : weight * f[k];
+    b.ex[i] += fk.x;
+    b.ey[i] += fk.y;
+    moment.x -= fk.x * (p[k].x - c.x);
+    moment.y -= fk.y * (p[k].y - c.y);
   }
-  fb.sxx_applied = sxx / fb.area;
-  fb.syy_applied = syy / fb.area;
+  return moment;
+}
+
+}  // namespace
+
+void boundary_geometry(FlexibleBoundary& fb, const World& w, double blend) {
+  fb.area = 0.0;
+  const PerimeterShape g = perimeter_shape(fb.body, w.bodies);
+  if (!(g.area > 0.0)) return;
+  PerimeterShape q = g;
+  if (!fb.prev_body.empty() && blend < 1.0) {
+    // The old perimeter's weight fades with its loads (a degenerate old
+    // polygon carries no load, and no weight).
+    const PerimeterShape o = perimeter_shape(fb.prev_body, w.bodies);
+    if (o.area > 0.0) {
+      const double a = blend, z = 1.0 - blend;
+      q.area = a * g.area + z * o.area;
+      q.width = a * g.width + z * o.width;
+      q.height = a * g.height + z * o.height;
+      q.centroid = a * g.centroid + z * o.centroid;
+    }
+  }
+  fb.area = q.area;
+  fb.centroid = q.centroid;
+  fb.width = q.width;
+  fb.height = q.height;
+}
+
+void apply_boundary_loads(FlexibleBoundary& fb, World& w, double blend) {
+  Bodies& b = w.bodies;
+  std::fill(b.ex.begin(), b.ex.end(), 0.0);
+  std::fill(b.ey.begin(), b.ey.end(), 0.0);
+  std::fill(b.et.begin(), b.et.end(), 0.0);
+  fb.sxx_applied = fb.syy_applied = 0.0;
+  const PerimeterShape now = perimeter_shape(fb.body, b);
+  if (!(now.area > 0.0)) {
+    fb.area = 0.0;
+    return;
+  }
+  const PerimeterShape old = blend < 1.0 && !fb.prev_body.empty() ? perimeter_shape(fb.prev_body, b) : PerimeterShape{};
+  const double a = old.area > 0.0 ? blend : 1.0;
+  boundary_geometry(fb, w, a);
+  Vec2 m = add_perimeter_loads(fb, fb.body, a, a == 1.0 ? fb.centroid : now.centroid, b);
+  if (a < 1.0) m = m + add_perimeter_loads(fb, fb.prev_body, 1.0 - a, old.centroid, b);
+  fb.sxx_applied = m.x / fb.area;
+  fb.syy_applied = m.y / fb.area;
 }
 
 }  // namespace breccia

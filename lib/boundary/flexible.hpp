@@ -35,11 +35,15 @@ AssemblyExtent assembly_extent(const World& w);
 void detect_perimeter(FlexibleBoundary& fb, const World& w);
 
 /// Writes the boundary forces into bodies.ex/ey/et (zeroing every other body)
-/// from the current positions, and updates the geometry fields.
-void apply_boundary_loads(FlexibleBoundary& fb, World& w);
+/// from the current positions, and updates the geometry fields. With a
+/// prev_body perimeter the loads are blend x those of `body` plus (1 - blend)
+/// x those of prev_body: each set alone applies exactly (sxx, syy), so the
+/// blend does too, and the loads move continuously through a re-detection.
+void apply_boundary_loads(FlexibleBoundary& fb, World& w, double blend = 1.0);
 
 /// Geometry of the polygon through the perimeter centroids at the current
-/// positions, without applying anything.
-void boundary_geometry(FlexibleBoundary& fb, const World& w);
+/// positions (blended with prev_body's as the loads are), without applying
+/// anything.
+void boundary_geometry(FlexibleBoundary& fb, const World& w, double blend = 1.0);
 
 }  // namespace breccia

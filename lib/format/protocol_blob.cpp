@@ -46,11 +46,12 @@ void spec_fields(A& ar, BiaxialSpec& s, std::uint32_t version) {
     ar(b.weibull.modulus, b.weibull.reference_diameter, b.weibull.size_exponent, s.dt_critical_fraction);
 }
 
-// The lowest version that holds the spec (kProtocolBlobVersion's comment).
-std::uint32_t blob_version(const BiaxialSpec& s) {
-  const WeibullStrength& w = s.breakage.weibull;
+// The lowest version that holds the image (kProtocolBlobVersion's comment).
+std::uint32_t blob_version(const ProtocolImage& p) {
+  if (!p.state.flex.prev_body.empty()) return 4;
+  const WeibullStrength& w = p.spec.breakage.weibull;
   const bool v3 = w.modulus != 0.0 || w.reference_diameter != 0.0 || w.size_exponent != -1.0 ||
-                  s.dt_critical_fraction != 0.0;
+                  p.spec.dt_critical_fraction != 0.0;
   return v3 ? 3 : 2;
 }
 
@@ -71,13 +72,18 @@ std::string encode_protocol(const ProtocolImage& p) {
   {
     cereal::PortableBinaryOutputArchive ar(os);
     ProtocolImage q = p;
-    std::uint32_t v = blob_version(q.spec);
+    std::uint32_t v = blob_version(q);
     ar(v, q.shear);
     spec_fields(ar, q.spec, v);
     state_fields(ar, q.state);
     const std::uint64_t n = q.state.flex.vertex.size();
     ar(n);
     for (std::uint64_t k = 0; k < n; ++k) ar(q.state.flex.vertex[k], q.state.flex.body[k]);
+    if (v >= 4) {
+      const std::uint64_t m = q.state.flex.prev_body.size();
+      ar(m);
+      for (std::uint64_t k = 0; k < m; ++k) ar(q.state.flex.prev_body[k]);
+    }
   }
   return os.str();
 }
@@ -103,6 +109,14 @@ ProtocolImage decode_protocol(std::string_view blob) {
     p.state.flex.vertex.resize(n);
     p.state.flex.body.resize(n);
     for (std::uint64_t k = 0; k < n; ++k) ar(p.state.flex.vertex[k], p.state.flex.body[k]);
+    if (v >= 4) {
+      std::uint64_t m = 0;
+      ar(m);
+      if (m > blob.size() / 4)
+        throw FileError("protocol blob: fading perimeter count " + std::to_string(m) + " exceeds the blob");
+      p.state.flex.prev_body.resize(m);
+      for (std::uint64_t k = 0; k < m; ++k) ar(p.state.flex.prev_body[k]);
+    }
   } catch (const cereal::Exception& e) {
     throw FileError(std::string("protocol blob: truncated or malformed (") + e.what() + ")");
   }

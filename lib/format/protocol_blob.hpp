@@ -10,10 +10,11 @@
 namespace breccia {
 
 /// Version 2 adds the calibration scales, B-inf and the servo's integral gain;
-/// version 3 the bond strength law and the derived time step. A blob is
-/// written at the lowest version that holds its spec, so a test without
-/// those two keeps the version 2 bytes (and protocol hash) it always had.
-inline constexpr std::uint32_t kProtocolBlobVersion = 3;
+/// version 3 the bond strength law and the derived time step; version 4 the
+/// flexible boundary's fading perimeter (prev_body). A blob is written at the
+/// lowest version that holds it, so a test without these keeps the version 2
+/// bytes (and protocol hash) it always had.
+inline constexpr std::uint32_t kProtocolBlobVersion = 4;
 
 struct ProtocolImage {
   BiaxialSpec spec;

@@ -120,6 +120,7 @@ std::string encode_boundary(const BoundaryLoads& b) {
   a.f64(f.sxx).f64(f.syy).f64(f.area).f64(f.width).f64(f.height).f64(f.centroid.x).f64(f.centroid.y)
       .f64(f.sxx_applied).f64(f.syy_applied);
   a.i64(b.stage_start).i64(b.redetect_every).f64(b.target).f64(b.ramp_steps);
+  a.array(f.prev_body.data(), static_cast<std::int64_t>(f.prev_body.size()));  // record format 4 on
   return a.str();
 }
 
@@ -134,7 +135,8 @@ std::vector<ArgSpec> boundary_args() {
     {ArgType::f64, "area"},        {ArgType::f64, "width"},          {ArgType::f64, "height"},
     {ArgType::f64, "centroid x"},  {ArgType::f64, "centroid y"},     {ArgType::f64, "sxx applied"},
     {ArgType::f64, "syy applied"}, {ArgType::i64, "stage start"},    {ArgType::i64, "redetect every"},
-    {ArgType::f64, "target"},      {ArgType::f64, "ramp steps"}};
+    {ArgType::f64, "target"},      {ArgType::f64, "ramp steps"},
+    {ArgType::rest, "fading perimeter bodies (record format 4 on)"}};
 }
 
 BoundaryLoads read_boundary(CallArgsReader& r) {
@@ -158,9 +160,10 @@ BoundaryLoads read_boundary(CallArgsReader& r) {
 
 }  // namespace
 
-void apply_boundary(World& w, std::string_view args) {
+void apply_boundary(World& w, std::string_view args, std::uint32_t format_version) {
   CallArgsReader r(kCallBoundary, args);
   BoundaryLoads b = read_boundary(r);
+  if (format_version >= 4) r.array(b.flex.prev_body, "fading perimeter bodies");
   r.done();
   const FlexibleBoundary& f = b.flex;
   const auto nb = static_cast<std::int64_t>(w.bodies.size()), nv = static_cast<std::int64_t>(w.bodies.local.size());
@@ -169,6 +172,10 @@ void apply_boundary(World& w, std::string_view args) {
     if (f.body[k] < 0 || f.body[k] >= nb || f.vertex[k] < 0 || f.vertex[k] >= nv)
       throw FileError("boundary: perimeter entry " + std::to_string(k) + " (body " + std::to_string(f.body[k]) +
                       ", vertex " + std::to_string(f.vertex[k]) + ") is not in the world");
+  for (std::size_t k = 0; k < f.prev_body.size(); ++k)
+    if (f.prev_body[k] < 0 || f.prev_body[k] >= nb)
+      throw FileError("boundary: fading perimeter entry " + std::to_string(k) + " (body " +
+                      std::to_string(f.prev_body[k]) + ") is not in the world");
   if (b.active && (f.sectors < 3 || b.redetect_every < 1 || !(b.ramp_steps >= 0.0) || !std::isfinite(b.ramp_steps) ||
                    !std::isfinite(f.sxx) || !std::isfinite(f.syy) || !std::isfinite(b.target)))
     throw FileError("boundary: bad schedule (sectors " + std::to_string(f.sectors) + ", redetect every " +
@@ -184,7 +191,7 @@ std::vector<CallSpec> protocol_calls() {
                  apply_protocol_state(w, r.rest(), c.format_version);
                }});
   v.push_back({std::string(kCallBoundary), boundary_args(),
-               [](World& w, CallArgsReader& r, const CallChunk&) { apply_boundary(w, r.rest()); }});
+               [](World& w, CallArgsReader& r, const CallChunk& c) { apply_boundary(w, r.rest(), c.format_version); }});
   return v;
 }
 

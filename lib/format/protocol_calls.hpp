@@ -31,8 +31,9 @@ void apply_protocol_state(World& w, std::string_view args, std::uint32_t format_
 
 std::string encode_boundary(const BoundaryLoads& b);
 /// Sets w.boundary; throws FileError (world unchanged) for a perimeter entry
-/// out of range or a bad schedule.
-void apply_boundary(World& w, std::string_view args);
+/// out of range or a bad schedule. Records before format 4 carry no fading
+/// perimeter.
+void apply_boundary(World& w, std::string_view args, std::uint32_t format_version = kRecordFormatVersion);
 
 /// The registry entries of "protocol_state" and "boundary".
 std::vector<CallSpec> protocol_calls();

@@ -20,11 +20,13 @@
 
 namespace breccia {
 
-/// Version 3: the end chunk carries the hash of the final state (in versions 1
-/// and 2 it is empty, so the steps after the last hash chunk are vouched for by
-/// no hash). Version 2: every call's arguments in format/call_args.hpp's codec
-/// (version 1 encoded "protocol_state" differently). All three are read.
-inline constexpr std::uint32_t kRecordFormatVersion = 3;
+/// Version 4: the "boundary" call carries the flexible boundary's fading
+/// perimeter. Version 3: the end chunk carries the hash of the final state (in
+/// versions 1 and 2 it is empty, so the steps after the last hash chunk are
+/// vouched for by no hash). Version 2: every call's arguments in
+/// format/call_args.hpp's codec (version 1 encoded "protocol_state"
+/// differently). All four are read.
+inline constexpr std::uint32_t kRecordFormatVersion = 4;
 inline constexpr std::uint32_t kRecordFinalHashVersion = 3;  ///< the first whose end chunk holds a hash
 inline constexpr std::size_t kRecordHeaderSize = 80;
 inline constexpr std::size_t kChunkHeaderSize = 32;

@@ -48,6 +48,9 @@ BiaxialTest::BiaxialTest(const BiaxialSpec& spec, World world, const BiaxialStat
   for (std::size_t k = 0; k < f.body.size(); ++k)
     if (f.body[k] < 0 || f.body[k] >= nb || f.vertex[k] < 0 || f.vertex[k] >= nv)
       throw std::invalid_argument("biaxial state: perimeter entry " + std::to_string(k) + " out of range");
+  for (std::size_t k = 0; k < f.prev_body.size(); ++k)
+    if (f.prev_body[k] < 0 || f.prev_body[k] >= nb)
+      throw std::invalid_argument("biaxial state: fading perimeter entry " + std::to_string(k) + " out of range");
   if (spec_.boundary.kind == BoundaryKind::walls && world_.walls.size() < 4)
     throw std::invalid_argument("biaxial state: a walls test needs its four walls");
   if (world_.materials.empty()) throw std::invalid_argument("biaxial state: no material");
@@ -187,7 +190,8 @@ SampleGeometry BiaxialTest::geometry() const {
   } else {
     const AssemblyExtent e = assembly_extent(world_);
     FlexibleBoundary f = world_.boundary.flex;
-    boundary_geometry(f, world_);
+    // The blend of the loads the last step applied (boundary/advance.hpp).
+    boundary_geometry(f, world_, perimeter_blend(world_.boundary, world_.step - 1));
     g.stress_area = f.area;
     g.width = e.width;
     g.height = e.height;

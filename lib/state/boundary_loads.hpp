@@ -14,6 +14,10 @@ struct FlexibleBoundary {
   int sectors = 0;                  ///< angular sectors used to find the perimeter
   std::vector<std::int32_t> vertex; ///< the outermost vertex (global id) that selected each body
   std::vector<std::int32_t> body;   ///< perimeter bodies, counter-clockwise by centroid angle
+  /// The perimeter before the last re-detection when it differed (else
+  /// empty): its loads fade out over the re-detection interval while those
+  /// of `body` fade in, so that no load jumps when the perimeter changes.
+  std::vector<std::int32_t> prev_body;
   double sxx = 0.0, syy = 0.0;      ///< target boundary stress, Pa, compression +
   // Geometry of the boundary polygon at the last apply (derived, m, m^2).
   double area = 0.0;
@@ -25,7 +29,9 @@ struct FlexibleBoundary {
 };
 
 /// The boundary stage's schedule: before step s it re-detects the perimeter
-/// when (s - stage_start) % redetect_every == 0, ramps sxx = syy = target *
+/// when k = (s - stage_start) % redetect_every == 0 (keeping the perimeter it
+/// replaces as prev_body when they differ), blends the two perimeters' loads
+/// with weight (k + 1) / redetect_every on the new one, ramps sxx = syy = target *
 /// min(1, (s - stage_start + 1) / ramp_steps) when ramp_steps > 0 (with
 /// platens, walls 0 and 1, syy = 0 and the ramp is their target stress), and
 /// writes the loads; with platens it then sets their length (advance.cpp). Not in the state hash (the loads it writes, bodies.ex/ey, are);
