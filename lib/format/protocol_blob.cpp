@@ -7,6 +7,7 @@
 #include <cereal/types/string.hpp>
 
 #include "format/crush_blob.hpp"
+#include "format/oedometer_blob.hpp"
 #include "format/file_io.hpp"
 #include "format/state_hash.hpp"
 
@@ -132,7 +133,9 @@ std::uint64_t protocol_hash(std::string_view blob) {
   if (blob.empty()) return 0;
   std::string canon;
   try {
-    canon = is_crush_blob(blob) ? canonical_crush_blob(blob) : encode_protocol(canonical(decode_protocol(blob)));
+    canon = is_crush_blob(blob)       ? canonical_crush_blob(blob)
+            : is_oedometer_blob(blob) ? canonical_oedometer_blob(blob)
+                                      : encode_protocol(canonical(decode_protocol(blob)));
   } catch (const FileError&) {
     canon = std::string(blob);
   }

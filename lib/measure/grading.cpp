@@ -114,4 +114,23 @@ double hardin_br(const GradingCurve& before, const GradingCurve& after, double d
   return bp > 0.0 ? bt / bp : 0.0;
 }
 
+GradingCurve fractal_grading(std::span<const double> sizes, double a) {
+  check_sizes(sizes);
+  if (!(a > 0.0) || !std::isfinite(a) || sizes.size() < 2)
+    throw std::invalid_argument("fractal grading: needs an exponent > 0 and two sieves or more");
+  GradingCurve c;
+  c.sizes.assign(sizes.begin(), sizes.end());
+  const double lo = std::pow(sizes.front(), a), hi = std::pow(sizes.back(), a);
+  for (const double d : sizes) c.percent_passing.push_back(100.0 * (std::pow(d, a) - lo) / (hi - lo));
+  c.percent_passing.front() = 0.0;  // exact ends
+  c.percent_passing.back() = 100.0;
+  return c;
+}
+
+double einav_br(const GradingCurve& initial, const GradingCurve& current, const GradingCurve& ultimate,
+                double d_cut) {
+  const double potential = hardin_total_breakage(initial, ultimate, d_cut);
+  return potential > 0.0 ? hardin_total_breakage(initial, current, d_cut) / potential : 0.0;
+}
+
 }  // namespace breccia

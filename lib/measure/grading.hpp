@@ -52,4 +52,17 @@ double hardin_total_breakage(const GradingCurve& before, const GradingCurve& aft
 /// B_r = B_t / B_p(before); 0 when B_p = 0.
 double hardin_br(const GradingCurve& before, const GradingCurve& after, double d_cut);
 
+/// The fractal grading of Einav (2007, JMPS 55(6)) on the given sieves: the
+/// fraction passing F_u(d) = (d^a - d_m^a) / (d_M^a - d_m^a), d_m and d_M
+/// the first and last sieve, a = (space dimension) - D the exponent of the
+/// mass passing (Einav: 3 - 2.5 = 0.5 in 3D). a > 0, else std::invalid_argument.
+GradingCurve fractal_grading(std::span<const double> sizes, double exponent);
+
+/// Einav's relative breakage B_r* = int (F - F_0) / int (F_u - F_0) over
+/// [d_cut, d_max] on a log10 d axis (the integrals of hardin_total_breakage):
+/// how far the grading has gone from the initial F_0 towards the ultimate
+/// F_u. 0 when F_u is F_0.
+double einav_br(const GradingCurve& initial, const GradingCurve& current, const GradingCurve& ultimate,
+                double d_cut);
+
 }  // namespace breccia

@@ -121,4 +121,18 @@ LineFit fit_line(std::span<const double> x, std::span<const double> y) {
   return l;
 }
 
+double line_r2(std::span<const double> x, std::span<const double> y, const LineFit& f) {
+  const std::size_t n = std::min(x.size(), y.size());
+  if (!f.ok || n == 0) return 0.0;
+  double my = 0.0;
+  for (std::size_t k = 0; k < n; ++k) my += y[k] / static_cast<double>(n);
+  double res = 0.0, tot = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = y[k] - f.intercept - f.slope * x[k];
+    res += r * r;
+    tot += (y[k] - my) * (y[k] - my);
+  }
+  return tot > 0.0 ? 1.0 - res / tot : (res == 0.0 ? 1.0 : 0.0);
+}
+
 }  // namespace breccia

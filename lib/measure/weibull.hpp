@@ -42,6 +42,10 @@ struct LineFit {
 /// Least squares y = intercept + slope x.
 LineFit fit_line(std::span<const double> x, std::span<const double> y);
 
+/// The coefficient of determination of a fit over its points: 1 - SS_res /
+/// SS_tot (1 when every y is equal and fitted exactly, 0 for a failed fit).
+double line_r2(std::span<const double> x, std::span<const double> y, const LineFit& fit);
+
 /// The two-sided normal quantile: z with P(|Z| < z) = confidence (1.95996 at 0.95).
 double normal_quantile_two_sided(double confidence);
 
