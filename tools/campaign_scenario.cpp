@@ -21,6 +21,10 @@ Scenario campaign_scenario(const CampaignChoice& c) {
       throw CLI::ValidationError(given, std::string("does not apply to a crush campaign (test = \"crush\"): set "
                                                     "crush.diameters_m and crush.grains in ") + c.scenario);
   }
+  if (sc.test == TestKind::oedometer && !c.sigma3.empty())
+    throw CLI::ValidationError("--sigma3", std::string("does not apply to an oedometer campaign (test = "
+                                                       "\"oedometer\"): set its stages' [oedometer] keys in ") +
+                                               c.scenario);
   if (!c.series.empty()) {
     sc.series.clear();
     for (const auto& s : c.series) sc.series.push_back(series_code(s));

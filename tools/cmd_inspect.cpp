@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "format/checkpoint.hpp"
 #include "format/crush_blob.hpp"
+#include "format/oedometer_blob.hpp"
 #include "format/protocol_blob.hpp"
 #include "format/record.hpp"
 #include "format/state_hash.hpp"
@@ -95,6 +96,13 @@ std::string protocol_stage(const std::string& blob) {
       const CrushImage c = decode_crush(blob);
       return c.state.stage == CrushStage::done ? std::string("crush done (") + crush_end_name(c.state.end) + ")"
                                                : std::string("crush loading");
+    }
+    if (is_oedometer_blob(blob)) {
+      const OedometerImage c = decode_oedometer(blob);
+      const std::size_t n = oedometer_targets(c.spec.settings).size();
+      return c.state.stage >= static_cast<int>(n)
+                 ? std::string("oedometer done (") + std::to_string(n) + " stages)"
+                 : "oedometer stage " + std::to_string(c.state.stage) + " of " + std::to_string(n);
     }
     return stage_name(decode_protocol(blob).state.stage);
   } catch (const std::exception&) {

@@ -23,7 +23,11 @@ void add_merge(CLI::App& app, int& exit_code) {
       return;
     }
     // A crush campaign's tables are crush.csv and crush.md (app/crush_merge.hpp).
-    const std::string stem = !rep.plan.tests.empty() && rep.plan.tests.front().is_crush ? "crush" : "table3";
+    // An oedometer campaign's, oedometer.csv and oedometer.md (app/oedometer_merge.hpp).
+    const bool any = !rep.plan.tests.empty();
+    const std::string stem = any && rep.plan.tests.front().is_crush       ? "crush"
+                             : any && rep.plan.tests.front().is_oedometer ? "oedometer"
+                                                                          : "table3";
     std::printf("merge: %zu of %zu tests complete; %s/%s.csv, %s/%s.md, %s/manifest.json\n", rep.results.size(),
                 rep.plan.tests.size(), dir->c_str(), stem.c_str(), dir->c_str(), stem.c_str(), dir->c_str());
     for (const auto& [name, why] : rep.missing) std::fprintf(stderr, "breccia: missing %s: %s\n", name.c_str(), why.c_str());

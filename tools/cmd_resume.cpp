@@ -19,7 +19,9 @@
 #include "commands.hpp"
 #include "app/campaign.hpp"
 #include "app/crush_run.hpp"
+#include "app/oedometer_run.hpp"
 #include "format/crush_blob.hpp"
+#include "format/oedometer_blob.hpp"
 #include "format/checkpoint.hpp"
 #include "app/interrupt.hpp"
 #include "app/json_file.hpp"
@@ -264,9 +266,72 @@ int resume_crush(const ResumeOptions& o, LoadedCheckpoint& c) {
   return 0;
 }
 
+/// An oedometer test's checkpoint (format/oedometer_blob.hpp): a finished
+/// test is refused; a campaign test (its tracker beside it) goes on in its
+/// folder as a biaxial one does; any other runs to its end (or --steps
+/// more) into final.brc beside it (or in --out), over nothing unasked.
+int resume_oedometer(const ResumeOptions& o, LoadedCheckpoint& c) {
+  const OedometerImage img = decode_oedometer(c.protocol_blob);
+  const std::string dir = folder_of(o.checkpoint);
+  std::error_code ec;
+  const std::size_t stages = oedometer_targets(img.spec.settings).size();
+  if (img.state.stage >= static_cast<int>(stages) || fs::exists(dir + "/summary.json", ec))
+    throw std::invalid_argument(o.checkpoint + ": the oedometer test " + img.spec.base.name +
+                                " is finished (step " + std::to_string(c.world.step) + "): there is nothing to resume");
+  if (!o.until_stage.empty()) throw std::invalid_argument("--until-stage: not for an oedometer test (use --steps N)");
+  if (o.dump_every > 0)
+    throw std::invalid_argument("--dump-every: not for an oedometer test (export its state: breccia export FILE --vtk DIR)");
+  if (fs::exists(tracker_path(o.checkpoint), ec)) {
+    if (o.out_given)
+      throw std::invalid_argument("--out: " + o.checkpoint + " is a campaign test's checkpoint; it goes on in its "
+                                  "own folder");
+    const TestFolderLock lock(dir);
+    TestControl ctl;
+    ctl.resume_from = o.checkpoint;
+    if (o.steps_given) ctl.stop_at_step = c.world.step + o.steps;
+    install_stop_handlers();
+    const TestResult r = run_oedometer_test(img.spec, dir, o.threads > 0 ? o.threads : c.world.config.threads,
+                                            o.checkpoint_every, {}, {}, kRecordCheckpointEvery, ctl);
+    if (!r.paused_at.empty()) {
+      std::printf("%s: stopped at step %lld; to go on:\n  breccia resume %s\nstate_hash=%s\n", r.name.c_str(),
+                  static_cast<long long>(r.steps), r.paused_at.c_str(), r.state_hash.c_str());
+      return stop_exit_code();
+    }
+    print_oedometer_result(r);
+    std::printf("state_hash=%s\n", r.state_hash.c_str());
+    const std::string campaign = fs::path(r.dir).parent_path().string();
+    if (!campaign.empty() && !fs::exists(campaign + "/oedometer.csv") && complete_table3(campaign))
+      std::printf("every test of %s is done: %s/oedometer.md\n", campaign.c_str(), campaign.c_str());
+    return 0;
+  }
+  if (fs::exists(dir + "/stages.csv", ec) || fs::exists(dir + "/spec.json", ec))
+    throw std::invalid_argument(o.checkpoint + ": a checkpoint in the folder of the test " + img.spec.base.name +
+                                " without its tracker " + tracker_path(o.checkpoint) +
+                                ": run the test again (breccia run --test SPEC), or copy the state out of its folder");
+  const std::string out = o.out_given ? o.out : dir;
+  if (!o.force && fs::exists(out + "/final.brc", ec))
+    throw std::invalid_argument(out + "/final.brc exists: add --force to write over it, or choose another --out");
+  if (o.threads > 0) c.world.config.threads = o.threads;
+  OedometerTest t(img.spec, std::move(c.world), img.state);
+  const std::int64_t end = o.steps_given ? t.world().step + o.steps : INT64_MAX;
+  auto blob = [&] { return encode_oedometer({t.spec(), t.state()}); };
+  fs::create_directories(out);
+  while (!t.done() && t.world().step < end) {
+    t.step();
+    if (o.checkpoint_every > 0 && t.world().step % o.checkpoint_every == 0)
+      save_checkpoint(out + "/checkpoint.brc", t.world(), blob());
+  }
+  save_checkpoint(out + "/final.brc", t.world(), blob());
+  std::printf("oedometer %s: stage %d of %zu, now step %lld: %s/final.brc\nstate_hash=%s\n",
+              t.spec().base.name.c_str(), t.state().stage, stages, static_cast<long long>(t.world().step),
+              out.c_str(), hash_hex(state_hash(t.world())).c_str());
+  return 0;
+}
+
 int run_resume(const ResumeOptions& o) {
   LoadedCheckpoint c = load_checkpoint(o.checkpoint);
   if (is_crush_blob(c.protocol_blob)) return resume_crush(o, c);
+  if (is_oedometer_blob(c.protocol_blob)) return resume_oedometer(o, c);
   if (c.protocol_blob.rfind("BIAX", 0) == 0) {
     const ProtocolImage p = decode_protocol(c.protocol_blob);
     refuse_finished(o, c, p);

@@ -62,6 +62,9 @@ void add_run(CLI::App& app, int& exit_code) {
     }
     Scenario sc = campaign_scenario({o->scenario, o->literal, o->quick, o->series, o->seeds, o->first_seed,
                                      o->sigma3, o->simd});
+    if (sc.test == TestKind::oedometer && o->dump_every > 0)
+      throw CLI::ValidationError("--dump-every", "is not for an oedometer campaign: export a test's state with "
+                                                 "breccia export OUT/<test>/final.brc --vtk DIR");
     if (sc.test == TestKind::crush && o->dump_every > 0)
       throw CLI::ValidationError("--dump-every", "is not for a crush campaign: export a grain's state with "
                                                  "breccia export OUT/<grain>/final.brc --vtk DIR");
@@ -100,6 +103,10 @@ void add_run(CLI::App& app, int& exit_code) {
     }
     if (sc.test == TestKind::crush) {
       exit_code = finish_crush_run(res, o->out);
+      return;
+    }
+    if (sc.test == TestKind::oedometer) {
+      exit_code = finish_oedometer_run(res, o->out);
       return;
     }
     for (const auto& r : res) {

@@ -46,6 +46,11 @@ int run_test_spec(const CLI::App& cmd, const std::string& spec_path, const std::
     return 1;
   }
   if (!r.warning.empty()) std::fprintf(stderr, "breccia: warning: %s\n", r.warning.c_str());
+  if (r.oedometer) {
+    print_oedometer_result(r);
+    std::printf("results: %s\nstate_hash=%s\n", dir.c_str(), r.state_hash.c_str());
+    return 0;
+  }
   if (r.crush) {
     print_crush_result(r);
     std::printf("results: %s\nstate_hash=%s\n", dir.c_str(), r.state_hash.c_str());

@@ -34,6 +34,10 @@ int run_test_spec(const CLI::App& run_cmd, const std::string& spec, const std::s
 int finish_crush_run(const std::vector<TestResult>& results, const std::string& out);
 void print_crush_result(const TestResult& r);
 
+// cmd_run_oedometer.cpp: the same for an oedometer campaign, and one test's line.
+int finish_oedometer_run(const std::vector<TestResult>& results, const std::string& out);
+void print_oedometer_result(const TestResult& r);
+
 // cli_conventions.cpp: option checks with readable messages, the command
 // closest to a mistyped one ("" if none is within 2 edits), the --version text.
 /// What the command line chose of a campaign (run and plan share it).

@@ -429,6 +429,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
     std::atomic<double> progress{0.0};
     std::atomic<std::int64_t> compaction_done{0};
     bool crush = false;  ///< a single-grain crush (its progress is its platens' travel)
+    bool oedometer = false;  ///< an oedometer test (its progress is its stages)
   };
   std::vector<std::unique_ptr<Job>> jobs;
   for (const auto& t : plan.tests) {
@@ -448,6 +449,12 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
       j->crush = true;
       j->limits = TestProgress{};
       j->limits.shear_steps = 1000;
+    }
+    if (t.is_oedometer) {
+      // Its stages' lengths are not known before they balance: by stages done.
+      j->oedometer = true;
+      j->limits = TestProgress{};
+      j->limits.shear_steps = static_cast<std::int64_t>(oedometer_targets(t.oedometer.settings).size()) * 20000;
     }
     jobs.push_back(std::move(j));
   }
@@ -552,7 +559,7 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
           std::snprintf(b, sizeof b, " %s:compact step %lld", j->name.c_str(),
                         static_cast<long long>(t.compaction_done));
         else
-          std::snprintf(b, sizeof b, " %s:%s %.0f%%", j->name.c_str(), j->crush ? "crush" : "shear",
+          std::snprintf(b, sizeof b, " %s:%s %.0f%%", j->name.c_str(), j->crush ? "crush" : j->oedometer ? "stages" : "shear",
                         100.0 * t.shear_fraction);
         line += b;
       }
@@ -604,7 +611,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
   if (sc.shear) merge_campaign(opt.out_dir);
   log_line("finished in " + std::to_string(static_cast<long long>(std::llround(
                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()))) +
-           " s" + (sc.test == TestKind::crush ? ": " + opt.out_dir + "/crush.md"
+           " s" + (sc.test == TestKind::crush       ? ": " + opt.out_dir + "/crush.md"
+                   : sc.test == TestKind::oedometer ? ": " + opt.out_dir + "/oedometer.md"
                    : sc.shear                  ? ": " + opt.out_dir + "/table3.md"
                                                : std::string()));
   return results;

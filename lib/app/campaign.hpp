@@ -75,6 +75,13 @@ struct TestResult {
   int size_index = 0;
   double diameter = 0.0, peak_force = 0.0, crush_sigma = 0.0;
   int fragments = 0;
+  /// An oedometer test (app/oedometer_run.hpp): its yield stress (Pa, 0:
+  /// none found), compression and swelling indices, the void ratio after
+  /// compaction and at the largest stress, and the stages that hit their cap.
+  bool oedometer = false;
+  double yield_stress = 0.0, compression_index = 0.0, swelling_index = 0.0;
+  double e_initial = 0.0, e_at_max = 0.0;
+  int stages = 0, stages_capped = 0;
 };
 
 /// A run warns when a row's max_overlap_rel (contact depth over the smaller

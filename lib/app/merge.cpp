@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/crush_merge.hpp"
+#include "app/oedometer_merge.hpp"
 #include "app/json_file.hpp"
 #include "format/file_io.hpp"
 #include "app/path_name.hpp"
@@ -112,6 +113,9 @@ MergeReport merge_campaign(const std::string& dir) {
   }
   // A crush campaign has its own tables (app/crush_merge.hpp).
   if (!rep.plan.tests.empty() && rep.plan.tests.front().is_crush) return merge_crush_campaign(dir, std::move(rep.plan));
+  // An oedometer campaign too (app/oedometer_merge.hpp).
+  if (!rep.plan.tests.empty() && rep.plan.tests.front().is_oedometer)
+    return merge_oedometer_campaign(dir, std::move(rep.plan));
   std::string foreign;
   for (const auto& t : rep.plan.tests) {
     const std::string tdir = complete_unit_dir(dir, t, rep, foreign);

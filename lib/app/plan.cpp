@@ -6,10 +6,12 @@
 #include <stdexcept>
 
 #include "app/crush_plan.hpp"
+#include "app/oedometer_plan.hpp"
 #include "app/json_file.hpp"
 #include "app/path_name.hpp"
 #include "format/checkpoint.hpp"
 #include "format/crush_blob.hpp"
+#include "format/oedometer_blob.hpp"
 #include "format/file_io.hpp"
 #include "format/protocol_blob.hpp"
 
@@ -129,6 +131,7 @@ std::string scenario_hash(const Scenario& sc) {
   // A crush campaign: its settings too (not its sizes or grain count, as a
   // biaxial campaign's hash leaves out its pressures and seeds).
   if (sc.test == TestKind::crush) all += "crush;" + crush_settings_bytes(sc.crush.settings);
+  if (sc.test == TestKind::oedometer) all += "oedometer;" + oedometer_settings_bytes(sc.oedometer);
   return hash_of(all);
 }
 
@@ -143,6 +146,7 @@ void stamp_plan_identity(PlannedTest& t, const Plan& p) {
 
 Plan make_plan(const Scenario& sc) {
   if (sc.test == TestKind::crush) return make_crush_plan(sc);
+  if (sc.test == TestKind::oedometer) return make_oedometer_plan(sc);
   Plan p;
   p.scenario_name = sc.name;
   p.quick = sc.quick;
@@ -195,6 +199,7 @@ std::string test_spec_json(const PlannedTest& t) {
   j["build"] = {{"layout_hash", t.layout_hash}, {"breccia_version", t.version}};
   j["spec_hash"] = t.spec_hash;
   if (t.is_crush) add_crush_spec_json(j, t);
+  if (t.is_oedometer) add_oedometer_spec_json(j, t);
   j["resolved"] = readable(t.spec);
   j["resolved_note"] = "for reading: the test runs protocol_blob, the same spec bit for bit";
   j["protocol_blob"] = to_hex(t.blob);
@@ -263,6 +268,12 @@ PlannedTest read_test_spec(const std::string& path) {
       t.spec = t.crush.base;
       shear = t.shear;  // (a crush has no stages: its blob holds no such flag)
       check_crush_spec_fields(f, t);
+    } else if (is_oedometer_blob(t.blob)) {
+      t.is_oedometer = true;
+      t.oedometer = decode_oedometer(t.blob).spec;
+      t.spec = t.oedometer.base;
+      shear = t.shear;  // (nor has an oedometer test)
+      check_oedometer_spec_fields(f, t);
     } else {
       const ProtocolImage img = decode_protocol(t.blob);
       t.spec = img.spec;
@@ -326,6 +337,7 @@ void write_plan(const Plan& plan, const std::string& dir, bool force) {
   j["layout_hash"] = plan.layout_hash;
   j["breccia_version"] = plan.version;
   if (!plan.tests.empty() && plan.tests.front().is_crush) j["test"] = "crush";
+  if (!plan.tests.empty() && plan.tests.front().is_oedometer) j["test"] = "oedometer";
   j["tests"] = tests;
   write_text_atomic(manifest, j.dump(2) + "\n");
 }

@@ -40,6 +40,10 @@ struct PlannedTest {
   /// `spec` is crush.base and `seed_index` its grain index.
   bool is_crush = false;
   CrushSpec crush;
+  /// An oedometer test (app/oedometer_plan.hpp): `oedometer` is what it runs,
+  /// `blob` its oedometer blob (format/oedometer_blob.hpp), `spec` is oedometer.base.
+  bool is_oedometer = false;
+  OedometerSpec oedometer;
 };
 
 struct Plan {

@@ -16,6 +16,13 @@
 namespace breccia {
 namespace {
 
+// The shortest text that reads back as v: 1 and 1.0000000001 stay apart.
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 // "a string", "an integer"...: what a TOML value is, for messages.
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
@@ -332,6 +339,61 @@ void read_crush(Table& root, Table& camp, Scenario& sc) {
   c.finish();
 }
 
+// test = "oedometer": the [oedometer] table, the stages as a list or as
+// start, end and stages per doubling. The shearing keys do not apply.
+void read_oedometer(Table& root, Table& camp, Scenario& sc) {
+  for (const char* k : {"sigma3_mpa", "stages"})
+    if (camp.has(k)) camp.invalid({k}, "does not apply to test = \"oedometer\" (its stresses are [oedometer] keys)");
+  for (const char* k : {"shear", "output"})
+    if (root.has(k)) root.invalid({k}, "does not apply to test = \"oedometer\" (it has no shearing stage)");
+  Table o = root.sub("oedometer");
+  OedometerSettings& st = sc.oedometer;
+  const bool list = o.has("stresses_mpa");
+  if (list && (o.has("stress_start_mpa") || o.has("stress_end_mpa") || o.has("stages_per_doubling")))
+    o.invalid({"stress_start_mpa", "stress_end_mpa", "stages_per_doubling"},
+              "and stresses_mpa are both set: give the list, or its start, end and stages per doubling");
+  std::vector<double> mpa = o.numbers("stresses_mpa", {}, 2, 1000, 1e-6, 1e5, "MPa");
+  for (std::size_t k = 1; k < mpa.size(); ++k)
+    if (!(mpa[k] > mpa[k - 1]))
+      o.invalid({"stresses_mpa"}, "must rise: stage " + std::to_string(k + 1) + " (" + shortest(mpa[k]) +
+                                      " MPa) is not above the one before it (" + shortest(mpa[k - 1]) + " MPa)");
+  const double start = o.number("stress_start_mpa", 0.25, 1e-6, 1e5, "MPa");
+  const double end = o.number("stress_end_mpa", 64.0, 1e-6, 1e5, "MPa");
+  const int per = static_cast<int>(o.integer("stages_per_doubling", 2, 1, 16));
+  if (!list && !(end > start))
+    o.invalid({"stress_end_mpa", "stress_start_mpa"}, "= " + shortest(end) + " must be above stress_start_mpa = " +
+                                                        shortest(start) + " (the stages rise)");
+  if (!list && std::log2(end / start) * per > 1000)
+    o.invalid({"stages_per_doubling", "stress_end_mpa"}, "makes more than 1000 stages");
+  if (list)
+    for (double& v : mpa) v *= 1e6;  // Pa from here on
+  st.stresses = list ? std::move(mpa) : log_stage_stresses(1e6 * start, 1e6 * end, per);
+  const double unload = o.number("unload_to_mpa", 0.0, 0.0, 1e5, "MPa (0: the first stage)");
+  if (unload != 0.0 && !(unload * 1e6 >= st.stresses.front() && unload * 1e6 < st.stresses.back()))
+    o.invalid({"unload_to_mpa"}, "= " + shortest(unload) + " must be 0 (the first stage) or from the first stage " +
+                                     "up to below the last (MPa)");
+  st.unload_to = unload * 1e6;
+  st.tolerance = o.number("tolerance", st.tolerance, 1e-6, 0.5, "(|sigma_v - target| / target)");
+  st.balance = o.number("balance", st.balance, 1e-9, 1.0, "(mean unbalanced force / mean contact force)");
+  st.min_stage_steps = o.integer("min_stage_steps", st.min_stage_steps, 0, INT64_MAX / 2);
+  st.max_stage_steps = o.integer("max_stage_steps", st.max_stage_steps, 1, INT64_MAX / 2);
+  if (st.max_stage_steps < st.min_stage_steps)
+    o.invalid({"max_stage_steps", "min_stage_steps"}, "= " + std::to_string(st.max_stage_steps) +
+                                                          " is below min_stage_steps = " +
+                                                          std::to_string(st.min_stage_steps));
+  st.sieves = static_cast<int>(o.integer("sieves", st.sieves, 4, 200));
+  o.finish();
+}
+
+// What the oedometer's box cannot do: a flexible boundary, gravity.
+void check_oedometer_common(Table& root, const BiaxialSpec& s) {
+  if (s.boundary.kind != BoundaryKind::walls)
+    root.sub("boundary").invalid({"kind"}, "= \"flexible\": an oedometer's box is four rigid walls (\"walls\")");
+  if (s.step.gravity.x != 0.0 || s.step.gravity.y != 0.0)
+    root.sub("simulation").invalid({"gravity"}, "is not supported by the oedometer (its stresses are the walls', "
+                                                "without self-weight): give [0, 0] or leave it out");
+}
+
 // A crush campaign's grains must be able to split: breakage on, two cells or more.
 void check_crush_series(Table b, const BiaxialSpec& s) {
   for (const char* k : {"dt", "dt_critical_fraction"})
@@ -368,14 +430,6 @@ std::string test_name(char series, double sigma3_mpa, int seed_index, bool numbe
   return numbered ? n + "_s" + std::to_string(seed_index + 1) : n;
 }
 
-namespace {
-// The shortest text that reads back as v: 1 and 1.0000000001 stay apart.
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-}  // namespace
 
 std::string repeated_series(const std::vector<char>& series) {
   for (std::size_t i = 0; i < series.size(); ++i)
@@ -443,13 +497,17 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   Scenario sc;
   Table r(&root, "", origin);
   sc.name = r.path_name("name", sc.name);
-  sc.test = r.choice("test", "biaxial", {"biaxial", "crush"}) == "crush" ? TestKind::crush : TestKind::biaxial;
+  const std::string kind = r.choice("test", "biaxial", {"biaxial", "crush", "oedometer"});
+  sc.test = kind == "crush" ? TestKind::crush : kind == "oedometer" ? TestKind::oedometer : TestKind::biaxial;
   Table camp = r.sub("campaign");
   if (sc.test == TestKind::crush) read_crush(r, camp, sc);
   else if (r.has("crush")) r.invalid({"crush"}, "applies only to test = \"crush\"");
+  if (sc.test == TestKind::oedometer) read_oedometer(r, camp, sc);
+  else if (r.has("oedometer")) r.invalid({"oedometer"}, "applies only to test = \"oedometer\"");
   read_campaign(camp, sc);
   BiaxialSpec base;
   read_common(r, base, sc.scale_bonds);
+  if (sc.test == TestKind::oedometer) check_oedometer_common(r, base);
   sc.series_a = base;
   sc.series_b = paper_spec('B', 1e6);
   {
@@ -514,9 +572,41 @@ Scenario paper_literal_scenario() {
   return parse_scenario(paper_literal_scenario_toml(), "<embedded paper_literal.toml>");
 }
 
+namespace {
+
+// The oedometer's quick run: fewer grains, one stage per doubling of the
+// first stress up to 16 x it, shorter and looser stages.
+void make_quick_oedometer(Scenario& q) {
+  OedometerSettings& o = q.oedometer;
+  std::vector<double> st;
+  for (const double v : o.stresses)
+    if (v <= 16.0 * o.stresses.front() && (st.empty() || v >= 1.999999 * st.back())) st.push_back(v);
+  if (st.size() < 2) st.assign(o.stresses.begin(), o.stresses.begin() + 2);
+  o.stresses = st;
+  if (!(o.unload_to < st.back())) o.unload_to = 0.0;
+  o.max_stage_steps = std::min<std::int64_t>(o.max_stage_steps, 20000);
+  o.min_stage_steps = std::min(o.min_stage_steps, o.max_stage_steps);
+  o.tolerance = std::max(o.tolerance, 0.03);
+  o.balance = std::max(o.balance, 0.05);
+  for (BiaxialSpec* s : {&q.series_a, &q.series_b, &q.series_binf}) {
+    s->generation.count = std::min(s->generation.count, 40);
+    s->compaction.min_steps = std::min<std::int64_t>(s->compaction.min_steps, 500);
+    s->compaction.max_steps = std::min<std::int64_t>(s->compaction.max_steps, 40000);
+    s->compaction.tolerance = std::max(s->compaction.tolerance, 0.03);
+    s->compaction.balance = std::max(s->compaction.balance, 0.05);
+  }
+  q.quick = true;
+}
+
+}  // namespace
+
 Scenario quick_scenario(const Scenario& full) {
   Scenario q = full;
   q.name = full.name + "-quick";
+  if (q.test == TestKind::oedometer) {
+    make_quick_oedometer(q);
+    return q;
+  }
   if (q.test == TestKind::crush) {
     // The same grains, fewer of each size: crushing breaks bonds by itself.
     q.crush.grains = std::min(q.crush.grains, 8);

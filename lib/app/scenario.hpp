@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "protocol/crush.hpp"
+#include "protocol/oedometer.hpp"
 #include "protocol/spec.hpp"
 
 namespace breccia {
@@ -18,8 +19,9 @@ struct ScenarioError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// What each test of a campaign is: the biaxial test, or a single-grain crush.
-enum class TestKind : std::uint8_t { biaxial = 0, crush = 1 };
+/// What each test of a campaign is: the biaxial test, a single-grain crush,
+/// or an oedometer compression.
+enum class TestKind : std::uint8_t { biaxial = 0, crush = 1, oedometer = 2 };
 
 /// A crush campaign (`test = "crush"`, the [crush] keys): grains of each
 /// diameter, made of one series' material, crushed one by one.
@@ -45,6 +47,8 @@ struct Scenario {
   bool quick = false;                 ///< made by quick_scenario (a smoke test)
   TestKind test = TestKind::biaxial;  ///< `test`: what each unit of the campaign runs
   CrushCampaign crush;                ///< [crush], for test = "crush"
+  /// [oedometer], for test = "oedometer": one test per series and seed.
+  OedometerSettings oedometer;
 
   /// The spec of one test: series code, sigma3 and seed index (0-based),
   /// with its dt derived from its assembly when dt_critical_fraction is set.
@@ -61,7 +65,9 @@ Scenario paper_scenario();
 Scenario paper_literal_scenario();
 /// The same campaign made small and short for a first look and for tests:
 /// at most 60 grains, 4x the strain rate, 5 % strain, bond strengths x 0.05;
-/// a crush campaign: at most 8 grains of each size, nothing else changed.
+/// a crush campaign: at most 8 grains of each size, nothing else changed;
+/// an oedometer campaign: at most 40 grains, the stages one per doubling up
+/// to 16 x the first, each capped at 20000 steps, the tolerances relaxed.
 Scenario quick_scenario(const Scenario& full);
 
 /// "1MPa", "0.5MPa": a confining pressure as a test's name spells it (%g).

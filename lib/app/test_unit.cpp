@@ -7,6 +7,7 @@
 #include "format/file_io.hpp"
 #include "format/safe_write.hpp"
 #include "app/crush_run.hpp"
+#include "app/oedometer_run.hpp"
 #include "app/test_lock.hpp"
 #include "app/test_tracker.hpp"
 
@@ -45,6 +46,10 @@ TestResult run_planned_test(const PlannedTest& t, const std::string& dir, int th
   write_file_atomic(dir + "/spec.json", {reinterpret_cast<const std::uint8_t*>(spec.data()), spec.size()});
   TestResult r;
   auto run = [&](const TestControl& c) {
+    if (t.is_oedometer)
+      return run_oedometer_test(t.oedometer, dir, threads,
+                                checkpoint_every >= 0 ? checkpoint_every : t.checkpoint_every, on_progress,
+                                record_path, record_checkpoint_every, c);
     if (t.is_crush)
       return run_crush_test(t.crush, dir, threads, checkpoint_every >= 0 ? checkpoint_every : t.checkpoint_every,
                             on_progress, record_path, record_checkpoint_every, c);

@@ -51,6 +51,7 @@ std::string encode_oedometer(const OedometerImage& c) {
     std::string series = encode_protocol({q.spec.base, BiaxialState{}, true});
     ar(v, series);
     settings_fields(ar, q.spec.settings);
+    ar(q.spec.seed_index);
     state_fields(ar, q.state);
     std::uint64_t n = q.state.records.size();
     ar(n);
@@ -85,6 +86,7 @@ OedometerImage decode_oedometer(std::string_view blob) {
     ar(series);
     c.spec.base = decode_protocol(series).spec;
     settings_fields(ar, c.spec.settings);
+    ar(c.spec.seed_index);
     state_fields(ar, c.state);
     std::uint64_t n = 0;
     ar(n);

@@ -69,6 +69,7 @@ struct OedometerState {
 struct OedometerSpec {
   BiaxialSpec base;              ///< the series: material, bonds, generation, [boundary], [compaction], run options
   OedometerSettings settings;
+  int seed_index = 0;            ///< which sample of the campaign (generation.seed holds its seed), 0-based
 };
 
 /// Every stage's target stress, Pa: the loading list, then the unloading stages.

@@ -3,6 +3,7 @@
 
     breccia_plot.py campaign DIR [--out FIGDIR] [--breccia EXE] [--no-snapshots]
     breccia_plot.py crush DIR [--out FIGDIR] [--breccia EXE] [--no-snapshots]
+    breccia_plot.py oedometer DIR [--out FIGDIR]
     breccia_plot.py snapshot STATE.json -o OUT.png [--color base|fragment]
 
 Normally called by `breccia plot DIR` and `breccia snapshot FILE -o OUT.png`.
@@ -51,6 +52,11 @@ def main(argv):
     k.add_argument("--out", help="figure folder (default DIR/figures)")
     k.add_argument("--breccia", default=os.environ.get("BRECCIA_EXE", ""))
     k.add_argument("--no-snapshots", action="store_true")
+    d = sub.add_parser("oedometer", help="every figure of an oedometer campaign's folder (test = \"oedometer\")")
+    d.add_argument("dir")
+    d.add_argument("--out", help="figure folder (default DIR/figures)")
+    d.add_argument("--breccia", default=os.environ.get("BRECCIA_EXE", ""))
+    d.add_argument("--no-snapshots", action="store_true")
     s = sub.add_parser("snapshot", help="a picture of one state from `breccia snapshot --json`")
     s.add_argument("json")
     s.add_argument("-o", "--out", required=True)
@@ -64,6 +70,9 @@ def main(argv):
     if a.what == "crush" or (a.what == "campaign" and os.path.isfile(os.path.join(a.dir, "crush.csv"))):
         import crush_figures
         return crush_figures.run(a.dir, a.out, a.breccia, snapshots=not a.no_snapshots)
+    if a.what == "oedometer" or (a.what == "campaign" and os.path.isfile(os.path.join(a.dir, "oedometer.csv"))):
+        import oedometer_figures
+        return oedometer_figures.run(a.dir, a.out)
     if a.what == "campaign":
         import campaign_figures
         return campaign_figures.run(a.dir, a.out, a.breccia, snapshots=not a.no_snapshots)
