@@ -591,7 +591,7 @@ void make_quick_oedometer(Scenario& q) {
   for (BiaxialSpec* s : {&q.series_a, &q.series_b, &q.series_binf}) {
     s->generation.count = std::min(s->generation.count, 40);
     s->compaction.min_steps = std::min<std::int64_t>(s->compaction.min_steps, 500);
-    s->compaction.max_steps = std::min<std::int64_t>(s->compaction.max_steps, 40000);
+    s->compaction.max_steps = std::min<std::int64_t>(s->compaction.max_steps, 120000);
     s->compaction.tolerance = std::max(s->compaction.tolerance, 0.03);
     s->compaction.balance = std::max(s->compaction.balance, 0.05);
   }
