@@ -62,7 +62,7 @@ def fig_e_log_sigma(tests, by_test, out):
                     rows = [s for s in st if s["kind"] != "unload"][-1:] + rows
                 x = [fnum(s["sigma_v_pa"]) / 1e6 for s in rows]
                 y = [fnum(s["void_ratio"]) for s in rows]
-                ps.line(ax, False, x, y, marker=mk, ls=ls, ms=4, color=colour(se),
+                ax.plot(x, y, marker=mk, ls=ls, ms=4, color=colour(se),
                         label=f"{t['name']} {'loading' if kind == 'load' else 'unloading'}")
             sy, cc = fnum(t["yield_stress_pa"]), fnum(t["cc"])
             if math.isfinite(sy):
@@ -125,12 +125,12 @@ def fig_breakage(tests, by_test, out):
         st = [s for s in by_test[t["name"]] if s["kind"] != "unload"]
         x = [fnum(s["sigma_v_pa"]) / 1e6 for s in st]
         c = colour(t["series"])
-        ps.line(axes[0][0], False, x, [fnum(s["hardin_br"]) for s in st], marker="o", ms=4, color=c,
+        axes[0][0].plot(x, [fnum(s["hardin_br"]) for s in st], marker="o", ms=4, color=c,
                 label=f"{t['name']}: Hardin B_r")
-        ps.line(axes[0][0], False, x, [fnum(s["einav_br"]) for s in st], marker="^", ms=4, ls="--", color=c,
+        axes[0][0].plot(x, [fnum(s["einav_br"]) for s in st], marker="^", ms=4, ls="--", color=c,
                 label=f"{t['name']}: Einav B_r*")
         bonds = max(1.0, fnum(t["bonds"]))
-        ps.line(axes[0][1], False, x, [100.0 * fnum(s["bonds_broken"]) / bonds for s in st], marker="o", ms=4,
+        axes[0][1].plot(x, [100.0 * fnum(s["bonds_broken"]) / bonds for s in st], marker="o", ms=4,
                 color=c, label=t["name"])
     for ax in axes[0]:
         ax.set_xscale("log")
