@@ -18,6 +18,9 @@ fixture) is compared with:
              Exit 77 (skipped) with the reason when the cluster cannot run.
   config     a config key the workflow does not know (`quick=1`) or a bad
              plot value is refused, naming the keys, and nothing is planned.
+  kinds      the workflow on another test kind (examples/oedometer.toml
+             --quick): its merge writes oedometer.csv, not table3.csv, and
+             the tables and state hashes are `breccia run`'s.
 
 The cluster's folder lies deliberately deep (a path over 108 bytes, the
 limit of a Unix socket's), as in a deep checkout.
@@ -105,6 +108,27 @@ def do_snakemake(a):
           f"the {len(want)} state hashes are breccia run's")
     s = read(log)
     check(s.count("rule run:") == 12, f"one job per test (rule run ran {s.count('rule run:')} times)")
+
+
+def do_kinds(a):
+    work = fresh(os.path.join(a.work, "kinds"))
+    scenario = os.path.join(ROOT, "examples", "oedometer.toml")
+    ref = os.path.join(work, "ref")
+    r = run([a.breccia, "run", scenario, "--quick", "--jobs", "2", "--out", ref])
+    check(r.returncode == 0, f"breccia run examples/oedometer.toml --quick exits 0 (got {r.returncode})")
+    out = os.path.join(work, "out")
+    log = os.path.join(work, "snakemake.log")
+    rc = snakemake(a, out, f"{scenario} --quick", log).wait(timeout=900)
+    check(rc == 0, f"snakemake -j 2 on an oedometer campaign exits 0 (got {rc}; {log})")
+    if rc != 0:
+        print(read(log)[-3000:])
+        return
+    for f in ("oedometer.csv", "oedometer_stages.csv"):
+        check(read(os.path.join(out, f), "rb") == read(os.path.join(ref, f), "rb"),
+              f"{f} from Snakemake is byte-identical to breccia run's")
+    got, want = manifest_tests(os.path.join(out, "manifest.json")), manifest_tests(os.path.join(ref, "manifest.json"))
+    check(sorted(got) == sorted(want) and all(got[n]["state_hash"] == want[n]["state_hash"] for n in want),
+          f"the {len(want)} state hashes are breccia run's")
 
 
 def pid_of_test(spec):
@@ -318,18 +342,18 @@ def do_calibrate(a):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("check", choices=["reference", "snakemake", "kill", "slurm", "calibrate", "config"])
+    ap.add_argument("check", choices=["reference", "snakemake", "kill", "slurm", "calibrate", "config", "kinds"])
     ap.add_argument("--breccia", required=True)
     ap.add_argument("--work", required=True)
     a = ap.parse_args()
     a.breccia = os.path.abspath(a.breccia)
     a.work = os.path.abspath(a.work)
     os.makedirs(a.work, exist_ok=True)
-    if a.check in ("snakemake", "kill", "config") and not shutil.which("snakemake"):
+    if a.check in ("snakemake", "kill", "config", "kinds") and not shutil.which("snakemake"):
         print("SKIPPED: snakemake is not installed (scripts/bootstrap installs Debian's snakemake)")
         sys.exit(SKIP)
     {"reference": do_reference, "snakemake": do_snakemake, "kill": do_kill, "slurm": do_slurm,
-     "calibrate": do_calibrate, "config": do_config}[a.check](a)
+     "calibrate": do_calibrate, "config": do_config, "kinds": do_kinds}[a.check](a)
     print(f"{a.check}: {len(failures)} failed" if failures else f"{a.check}: all checks passed")
     sys.exit(1 if failures else 0)
 

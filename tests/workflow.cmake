@@ -23,6 +23,10 @@ foreach(check snakemake kill slurm)
                        SKIP_RETURN_CODE 77 PROCESSORS 2 ENVIRONMENT "OMP_WAIT_POLICY=passive"
                        LABELS end_to_end)
 endforeach()
+# Another test kind through the workflow (its own tables, no table3.csv).
+add_test(NAME workflow_kinds COMMAND ${BRECCIA_WF_PYTHON} ${_wf_drv} kinds ${_wf_args})
+set_tests_properties(workflow_kinds PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
+                     ENVIRONMENT "OMP_WAIT_POLICY=passive" LABELS end_to_end)
 # The workflow's config keys: a dry run, seconds, needs no reference.
 add_test(NAME workflow_config COMMAND ${BRECCIA_WF_PYTHON} ${_wf_drv} config ${_wf_args})
 set_tests_properties(workflow_config PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS end_to_end)
