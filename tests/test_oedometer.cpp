@@ -116,7 +116,7 @@ TEST_CASE("an oedometer test: each stage balanced at its stress, e from the box 
   CHECK(rec[4].void_ratio < rec[0].void_ratio);
 }
 
-TEST_CASE("an oedometer test gives the same bits on 1 and 2 threads, at the scalar level, and after a restart mid-stage") {
+TEST_CASE("an oedometer test: the same bits on 1 and 2 threads, at the scalar level, after a restart mid-stage") {
   OedometerSpec spec = small_spec();
   spec.settings.stresses = {0.5e6, 1e6};
   OedometerTest ref(spec);
@@ -171,7 +171,7 @@ TEST_CASE("the stage list: logarithmic, rising, unloaded down to the first stage
   CHECK(oedometer_targets(o) == std::vector<double>{1e6, 2e6, 4e6, 8e6, 4e6, 3e6});
 }
 
-TEST_CASE("an oedometer test is refused for a list that does not rise, a stress <= 0, tolerances out of range, gravity") {
+TEST_CASE("an oedometer test is refused for a list that does not rise, a stress <= 0, bad tolerances, gravity") {
   auto refused = [](const OedometerSpec& s, const char* what) {
     CHECK_THROWS_WITH_AS(OedometerTest{s}, doctest::Contains(what), std::invalid_argument);
   };

@@ -280,7 +280,8 @@ int resume_oedometer(const ResumeOptions& o, LoadedCheckpoint& c) {
                                 " is finished (step " + std::to_string(c.world.step) + "): there is nothing to resume");
   if (!o.until_stage.empty()) throw std::invalid_argument("--until-stage: not for an oedometer test (use --steps N)");
   if (o.dump_every > 0)
-    throw std::invalid_argument("--dump-every: not for an oedometer test (export its state: breccia export FILE --vtk DIR)");
+    throw std::invalid_argument(
+        "--dump-every: not for an oedometer test (export its state: breccia export FILE --vtk DIR)");
   if (fs::exists(tracker_path(o.checkpoint), ec)) {
     if (o.out_given)
       throw std::invalid_argument("--out: " + o.checkpoint + " is a campaign test's checkpoint; it goes on in its "

@@ -559,8 +559,8 @@ std::vector<TestResult> run_campaign(const Scenario& sc, const CampaignOptions& 
           std::snprintf(b, sizeof b, " %s:compact step %lld", j->name.c_str(),
                         static_cast<long long>(t.compaction_done));
         else
-          std::snprintf(b, sizeof b, " %s:%s %.0f%%", j->name.c_str(), j->crush ? "crush" : j->oedometer ? "stages" : "shear",
-                        100.0 * t.shear_fraction);
+          std::snprintf(b, sizeof b, " %s:%s %.0f%%", j->name.c_str(),
+                        j->crush ? "crush" : j->oedometer ? "stages" : "shear", 100.0 * t.shear_fraction);
         line += b;
       }
     }

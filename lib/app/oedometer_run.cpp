@@ -29,7 +29,8 @@ Json num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 std::string stage_row(const OedometerRecord& r) {
   char b[512];
-  std::snprintf(b, sizeof b, "%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%.9g,%.9g,%.9g,%.6g,%lld,%lld,%d",
+  std::snprintf(b, sizeof b,
+                "%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%.9g,%.9g,%.9g,%.6g,%lld,%lld,%d",
                 r.stage, r.stage == 0 ? "compaction" : r.unloading ? "unload" : "load", r.target, r.sigma_v,
                 r.sigma_v_bottom, r.sigma_h, r.k0, r.void_ratio, r.porosity, r.width, r.height, r.bonds_broken,
                 r.fragments, r.hardin_br, r.einav_br, r.fractal_dimension, r.unbalanced,

@@ -65,7 +65,8 @@ void validate_oedometer_spec(const OedometerSpec& s) {
   require(o.stresses.size() >= 2, "oedometer.stresses_mpa must hold two stages or more");
   for (std::size_t k = 0; k < o.stresses.size(); ++k) {
     require(std::isfinite(o.stresses[k]) && o.stresses[k] > 0.0, "oedometer.stresses_mpa must be > 0 (MPa)");
-    require(k == 0 || o.stresses[k] > o.stresses[k - 1], "oedometer.stresses_mpa must rise (each stage above the last)");
+    require(k == 0 || o.stresses[k] > o.stresses[k - 1],
+            "oedometer.stresses_mpa must rise (each stage above the last)");
   }
   require(o.unload_to == 0.0 || (o.unload_to >= o.stresses.front() && o.unload_to < o.stresses.back()),
           "oedometer.unload_to_mpa must be 0 (the first stage) or in [first, last) of the stages");
