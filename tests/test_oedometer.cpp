@@ -9,7 +9,9 @@
 #include <cmath>
 
 #include "format/checkpoint.hpp"
+#include "format/file_io.hpp"
 #include "format/oedometer_blob.hpp"
+#include "format/protocol_blob.hpp"
 #include "format/state_hash.hpp"
 #include "geom/polygon.hpp"
 #include "protocol/oedometer.hpp"
@@ -202,4 +204,30 @@ TEST_CASE("an oedometer test is refused for a list that does not rise, a stress 
   s = small_spec();
   s.base.boundary.kind = BoundaryKind::flexible;
   refused(s, "boundary.kind");
+}
+
+TEST_CASE("an oedometer blob round-trips, and a damaged one is refused without a crash") {
+  OedometerSpec spec = small_spec();
+  spec.seed_index = 3;
+  OedometerTest t(spec);
+  for (int k = 0; k < 300; ++k) t.step();
+  const std::string blob = encode_oedometer({t.spec(), t.state()});
+  const OedometerImage img = decode_oedometer(blob);
+  CHECK(encode_oedometer(img) == blob);
+  CHECK(img.spec.seed_index == 3);
+  CHECK(img.state.sieves == t.state().sieves);
+  CHECK(protocol_hash(blob) != 0);
+  // The name, threads and SIMD level do not change the protocol hash.
+  OedometerImage other = img;
+  other.spec.base.name = "renamed";
+  other.spec.base.step.threads = 2;
+  CHECK(protocol_hash(encode_oedometer(other)) == protocol_hash(blob));
+  other.spec.settings.tolerance = 0.03;
+  CHECK(protocol_hash(encode_oedometer(other)) != protocol_hash(blob));
+  for (const std::size_t cut : {std::size_t{4}, std::size_t{9}, blob.size() / 2, blob.size() - 1})
+    CHECK_THROWS_AS(decode_oedometer(blob.substr(0, cut)), FileError);
+  std::string bad = blob;
+  bad[4] = 9;  // the version
+  CHECK_THROWS_WITH_AS(decode_oedometer(bad), doctest::Contains("version"), FileError);
+  CHECK_THROWS_AS(decode_oedometer("BIAX" + blob.substr(4)), FileError);
 }
