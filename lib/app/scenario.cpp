@@ -430,7 +430,6 @@ std::string test_name(char series, double sigma3_mpa, int seed_index, bool numbe
   return numbered ? n + "_s" + std::to_string(seed_index + 1) : n;
 }
 
-
 std::string repeated_series(const std::vector<char>& series) {
   for (std::size_t i = 0; i < series.size(); ++i)
     for (std::size_t j = i + 1; j < series.size(); ++j)

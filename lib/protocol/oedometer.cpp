@@ -115,8 +115,9 @@ OedometerTest::OedometerTest(const OedometerSpec& spec, World world, const Oedom
   if (world_.materials.empty() || world_.bodies.size() == 0) throw std::invalid_argument("oedometer state: no grains");
   if (state_.stage < 0 || state_.stage > static_cast<int>(targets_.size()) || state_.stage_steps < 0 ||
       state_.sieves.size() < 2 || state_.initial_passing.size() != state_.sieves.size() ||
-      !(state_.solid_area > 0.0) || !(state_.d_cut > 0.0) || state_.d_cut != state_.sieves.front())
-    throw std::invalid_argument("oedometer state: stage, sieves or solids out of range");
+      !(state_.solid_area > 0.0) || !(state_.d_cut > 0.0) || state_.d_cut != state_.sieves.front() ||
+      state_.records.size() != static_cast<std::size_t>(state_.stage))
+    throw std::invalid_argument("oedometer state: stage, records, sieves or solids out of range");
   for (const OedometerRecord& r : state_.records)
     if (r.passing.size() != state_.sieves.size())
       throw std::invalid_argument("oedometer state: a stage's grading is not on the sieves");
