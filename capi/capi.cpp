@@ -238,7 +238,8 @@ brc_status brc_struct_size(const char* name, int32_t* out_size) {
         BRC_SIZE(brc_counts),       BRC_SIZE(brc_step_stats),     BRC_SIZE(brc_time_step_check),
         BRC_SIZE(brc_break_event),  BRC_SIZE(brc_wall_state),     BRC_SIZE(brc_record_def),
         BRC_SIZE(brc_replay_result), BRC_SIZE(brc_scenario_info), BRC_SIZE(brc_protocol_status),
-        BRC_SIZE(brc_sample),       BRC_SIZE(brc_crush_def),      BRC_SIZE(brc_crush_status)};
+        BRC_SIZE(brc_sample),       BRC_SIZE(brc_crush_def),      BRC_SIZE(brc_crush_status),
+        BRC_SIZE(brc_oedometer_def), BRC_SIZE(brc_oedometer_status), BRC_SIZE(brc_oedometer_stage)};
 #undef BRC_SIZE
     for (const auto& [n, size] : sizes)
       if (std::strcmp(n, name) == 0) {

@@ -21,6 +21,7 @@ namespace breccia::capi {
 void install_crush(brc_world* h, std::unique_ptr<CrushTest> t) {
   h->crush = std::move(t);
   h->test.reset();
+  h->oedo.reset();
   h->w = World{};
   h->curve = {};
   h->curve.every = crush_sample_every(*h->crush);

@@ -6,6 +6,7 @@
 #include "internal.hpp"
 #include "format/checkpoint.hpp"
 #include "format/crush_blob.hpp"
+#include "format/oedometer_blob.hpp"
 #include "format/protocol_blob.hpp"
 #include "protocol/assembly.hpp"
 
@@ -41,6 +42,7 @@ namespace breccia::capi {
 
 std::string protocol_blob(const brc_world* h) {
   if (h->crush) return encode_crush({h->crush->spec(), h->crush->state()});
+  if (h->oedo) return encode_oedometer({h->oedo->spec(), h->oedo->state()});
   if (!h->test) return {};
   return encode_protocol({h->test->spec(), h->test->state(), h->shear});
 }
@@ -72,6 +74,19 @@ void install_crush_blob(brc_world* h, World&& w, const std::string& blob) {
   install_crush(h, std::move(t));
 }
 
+// An oedometer's blob and the world it comes with, as install_crush_blob
+// (OedometerTest checks that the state fits: four walls, sieves, stages).
+void install_oedometer_blob(brc_world* h, World&& w, const std::string& blob) {
+  OedometerImage c = decode_oedometer(blob);
+  std::unique_ptr<OedometerTest> t;
+  try {
+    t = std::make_unique<OedometerTest>(c.spec, std::move(w), c.state);
+  } catch (const std::invalid_argument& e) {
+    throw FileError(std::string("oedometer blob: ") + e.what());
+  }
+  install_oedometer(h, std::move(t));
+}
+
 }  // namespace
 
 void install_world(brc_world* h, World&& w, const std::string& blob) {
@@ -79,13 +94,15 @@ void install_world(brc_world* h, World&& w, const std::string& blob) {
     h->w = std::move(w);
     h->test.reset();
     h->crush.reset();
+    h->oedo.reset();
     h->failed.clear();
     return;
   }
   if (is_crush_blob(blob)) return install_crush_blob(h, std::move(w), blob);
+  if (is_oedometer_blob(blob)) return install_oedometer_blob(h, std::move(w), blob);
   if (blob.compare(0, 4, "BIAX") != 0)
     throw FileError("protocol blob: the state of a test tagged '" + blob_tag(blob) +
-                    "', which this library's C API cannot drive (it drives biaxial tests and crushes)");
+                    "', which this library's C API cannot drive (it drives biaxial tests, crushes and oedometers)");
   ProtocolImage p = decode_protocol(blob);  // throws FileError before anything changes
   // The blob's indices must fit the world it comes with: a crafted file must
   // not make the controllers read out of bounds.
@@ -107,6 +124,7 @@ void install_world(brc_world* h, World&& w, const std::string& blob) {
     throw FileError("protocol blob: a walls boundary without its four walls");
   h->test = std::make_unique<BiaxialTest>(p.spec, std::move(w), p.state);
   h->crush.reset();
+  h->oedo.reset();
   h->shear = p.shear;
   h->w = World{};
   h->dt_checked = false;

@@ -17,6 +17,7 @@
 #include "format/record.hpp"
 #include "protocol/biaxial.hpp"
 #include "protocol/crush.hpp"
+#include "protocol/oedometer.hpp"
 #include "step/world.hpp"
 
 /// The world behind a handle. Callers never hold its address: they hold a
@@ -36,6 +37,9 @@ struct brc_world {
     std::vector<double> displacement, force;
     std::int64_t every = 1;  // steps between points, as curve.csv's
   } curve;
+  // An oedometer world (brc_world_create_oedometer, or a checkpoint with an
+  // oedometer blob): its stages are in the test's state.
+  std::unique_ptr<breccia::OedometerTest> oedo;
   bool shear = true;  // the test goes on past compaction
   bool refuse_unsafe_dt = true;
   bool dt_checked = false;  // reset by every change that can lower the critical step
@@ -46,10 +50,12 @@ struct brc_world {
   // can be read but not stepped or saved, until a checkpoint replaces it.
   std::string failed;
 
-  bool is_protocol() const { return test != nullptr || crush != nullptr; }
+  bool is_protocol() const { return test != nullptr || crush != nullptr || oedo != nullptr; }
   std::string recorder_path() const;
-  breccia::World& world() { return test ? test->world() : crush ? crush->world() : w; }
-  const breccia::World& world() const { return test ? test->world() : crush ? crush->world() : w; }
+  breccia::World& world() { return test ? test->world() : crush ? crush->world() : oedo ? oedo->world() : w; }
+  const breccia::World& world() const {
+    return test ? test->world() : crush ? crush->world() : oedo ? oedo->world() : w;
+  }
 };
 
 namespace breccia {
@@ -125,6 +131,7 @@ inline constexpr std::int32_t kCookieBondStrength = 0x62726304;
 inline constexpr std::int32_t kCookieBaseParticle = 0x62726305;
 inline constexpr std::int32_t kCookieRecord = 0x62726306;
 inline constexpr std::int32_t kCookieCrush = 0x62726307;
+inline constexpr std::int32_t kCookieOedometer = 0x62726308;
 
 /// The scenario behind a caller's token (protocol_api.cpp), or
 /// ApiError(BRC_INVALID_HANDLE).
@@ -146,6 +153,8 @@ void install_world(brc_world* h, breccia::World&& w, const std::string& blob);
 void install_crush(brc_world* h, std::unique_ptr<breccia::CrushTest> t);
 /// One step of a crush world, with its curve points as curve.csv has them.
 void crush_step(brc_world* h);
+/// Makes h an oedometer world running `t` (oedometer_api.cpp).
+void install_oedometer(brc_world* h, std::unique_ptr<breccia::OedometerTest> t);
 
 /// Closes a record with the hash of `w`, its final state, reporting a write
 /// error as FileError.

@@ -104,6 +104,18 @@ std::int64_t step_recorded(brc_world* h, std::int64_t steps, bool one_stage) {
     }
     return k;
   }
+  if (h->oedo) {
+    // The stage changes set the walls (protocol_state), as run_oedometer_test records them.
+    OedometerTest& t = *h->oedo;
+    const int first = t.state().stage;
+    std::int64_t k = 0;
+    for (; k < steps && !t.done() && !(one_stage && t.state().stage != first); ++k) {
+      const int s = t.state().stage;
+      t.step();
+      if (recording) write_or_stop(h, [&](RecordWriter& r) { journal_protocol_step(r, w, t.state().stage != s); });
+    }
+    return k;
+  }
   if (!recording) {
     advance(w, steps);
     return steps;
@@ -125,7 +137,7 @@ std::int64_t step_recorded(brc_world* h, std::int64_t steps, bool one_stage) {
 
 void start_record(brc_world* h, const std::string& path, std::int64_t hash_every, std::int64_t checkpoint_every) {
   h->recorder = RecorderPtr(new Recorder(path, h->world(), hash_every, checkpoint_every, protocol_blob(h)));
-  if (h->test) journal_protocol_start(h->recorder->writer, h->world());
+  if (h->test || h->oedo) journal_protocol_start(h->recorder->writer, h->world());
   h->record_hash_every = hash_every;
   h->record_checkpoint_every = checkpoint_every;
 }

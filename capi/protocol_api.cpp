@@ -56,6 +56,7 @@ Scenario parse_or_fail(const std::string& text, const std::string& origin) {
 std::int64_t test_count(const Scenario& sc) {
   if (sc.test == TestKind::crush)
     return static_cast<std::int64_t>(sc.crush.diameters.size()) * sc.crush.grains;
+  if (sc.test == TestKind::oedometer) return static_cast<std::int64_t>(sc.series.size()) * sc.seeds;
   return static_cast<std::int64_t>(sc.series.size()) * static_cast<std::int64_t>(sc.sigma3_mpa.size()) * sc.seeds;
 }
 
@@ -75,12 +76,18 @@ void biaxial_scenario(const Scenario& sc) {
   if (sc.test == TestKind::crush)
     fail(BRC_STATE_ERROR, "a crush scenario (test = \"crush\"): its grains are made by brc_world_create_crush "
                           "from brc_scenario_get_crush_def");
+  if (sc.test == TestKind::oedometer)
+    fail(BRC_STATE_ERROR, "an oedometer scenario (test = \"oedometer\"): its tests are made by "
+                          "brc_world_create_oedometer from brc_scenario_get_oedometer_def");
 }
 
 BiaxialTest& protocol(const brc_world* h) {
   if (h->crush)
     fail(BRC_STATE_ERROR, "a crush world: its state is read with brc_world_get_crush_status and "
                           "brc_world_get_crush_curve");
+  if (h->oedo)
+    fail(BRC_STATE_ERROR, "an oedometer world: its state is read with brc_world_get_oedometer_status and "
+                          "brc_world_get_oedometer_stages");
   if (!h->test)
     fail(BRC_STATE_ERROR, "not a protocol world (make one with brc_world_create_test, or load a checkpoint "
                           "that holds a test)");
@@ -240,7 +247,7 @@ brc_status brc_world_run_stage(brc_world* world, int64_t max_steps, int64_t* out
   const char* const api = __func__;
   return guarded(api, [&] {
     brc_world* h = live(world);
-    if (!h->crush) protocol(h);  // a crush has one stage, to its end
+    if (!h->crush && !h->oedo) protocol(h);  // a crush has one stage, to its end
     if (max_steps < 0) fail(BRC_INVALID_ARGUMENT, "max_steps must be >= 0 (got " + std::to_string(max_steps) + ")");
     if (h->refuse_unsafe_dt && !h->dt_checked) {
       const TimeStepCheck c = check_time_step(h->world());
@@ -250,7 +257,8 @@ brc_status brc_world_run_stage(brc_world* world, int64_t max_steps, int64_t* out
     std::int64_t n = 0;
     refuse_if_failed(h, "step");
     step_or_mark_failed(h, [&] {
-      if (h->crush || h->shear || h->test->state().stage == Stage::compaction) n = step_recorded(h, max_steps, true);
+      if (h->crush || h->oedo || h->shear || h->test->state().stage == Stage::compaction)
+        n = step_recorded(h, max_steps, true);
     });
     if (out_steps) *out_steps = n;
   });

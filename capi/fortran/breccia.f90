@@ -362,6 +362,69 @@ module breccia
     real(c_double) :: largest_fragment
   end type brc_crush_status
 
+  type, bind(c), public :: brc_oedometer_def
+    real(c_double) :: unload_to
+    real(c_double) :: tolerance
+    real(c_double) :: balance
+    integer(c_int64_t) :: min_stage_steps
+    integer(c_int64_t) :: max_stage_steps
+    integer(c_int32_t) :: sieves
+    integer(c_int32_t) :: series
+    integer(c_int32_t) :: seed_index
+    integer(c_int32_t) :: cookie
+  end type brc_oedometer_def
+
+  type, bind(c), public :: brc_oedometer_status
+    integer(c_int32_t) :: done
+    integer(c_int32_t) :: stage
+    integer(c_int32_t) :: stages
+    integer(c_int32_t) :: unloading
+    integer(c_int32_t) :: last_balanced
+    integer(c_int32_t) :: stages_capped
+    integer(c_int32_t) :: series
+    integer(c_int32_t) :: seed_index
+    integer(c_int32_t) :: bonds_broken
+    integer(c_int32_t) :: fragments
+    integer(c_int64_t) :: stage_steps
+    integer(c_int64_t) :: step
+    real(c_double) :: target
+    real(c_double) :: sigma_v
+    real(c_double) :: sigma_v_bottom
+    real(c_double) :: sigma_h
+    real(c_double) :: k0
+    real(c_double) :: void_ratio
+    real(c_double) :: porosity
+    real(c_double) :: width
+    real(c_double) :: height
+    real(c_double) :: unbalanced
+    real(c_double) :: progress
+    real(c_double) :: dt
+  end type brc_oedometer_status
+
+  type, bind(c), public :: brc_oedometer_stage
+    integer(c_int32_t) :: stage
+    integer(c_int32_t) :: unloading
+    integer(c_int32_t) :: balanced
+    integer(c_int32_t) :: bonds_broken
+    integer(c_int32_t) :: fragments
+    integer(c_int32_t) :: reserved
+    integer(c_int64_t) :: stage_steps
+    integer(c_int64_t) :: step
+    real(c_double) :: target
+    real(c_double) :: sigma_v
+    real(c_double) :: sigma_v_bottom
+    real(c_double) :: sigma_h
+    real(c_double) :: k0
+    real(c_double) :: void_ratio
+    real(c_double) :: porosity
+    real(c_double) :: width
+    real(c_double) :: height
+    real(c_double) :: hardin_br
+    real(c_double) :: einav_br
+    real(c_double) :: fractal_dimension
+    real(c_double) :: unbalanced
+  end type brc_oedometer_stage
+
   ! One interface per C function, named as in C: the whole API, callable as is.
   interface
     function brc_abi_version() bind(c, name="brc_abi_version") result(r)
@@ -1006,6 +1069,62 @@ module breccia
       integer(c_int32_t), intent(out) :: count
       integer(c_int) :: r
     end function brc_world_get_fragment_sizes
+    function brc_oedometer_def_default(def) bind(c, name="brc_oedometer_def_default") result(r)
+      import
+      implicit none
+      type(brc_oedometer_def), intent(out) :: def
+      integer(c_int) :: r
+    end function brc_oedometer_def_default
+    function brc_scenario_get_oedometer_def(scenario, index, out) bind(c, &
+        name="brc_scenario_get_oedometer_def") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: scenario
+      integer(c_int32_t), value :: index
+      type(brc_oedometer_def), intent(out) :: out
+      integer(c_int) :: r
+    end function brc_scenario_get_oedometer_def
+    function brc_scenario_get_oedometer_stresses(scenario, capacity, stresses, count) bind(c, &
+        name="brc_scenario_get_oedometer_stresses") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: scenario
+      integer(c_int32_t), value :: capacity
+      type(c_ptr), value :: stresses
+      integer(c_int32_t), intent(out) :: count
+      integer(c_int) :: r
+    end function brc_scenario_get_oedometer_stresses
+    function brc_world_create_oedometer_abi(abi_version, scenario, def, stresses, stress_count, &
+        threads, out_world) bind(c, name="brc_world_create_oedometer_abi") result(r)
+      import
+      implicit none
+      integer(c_int32_t), value :: abi_version
+      type(c_ptr), value :: scenario
+      type(brc_oedometer_def), intent(in) :: def
+      type(c_ptr), value :: stresses
+      integer(c_int32_t), value :: stress_count
+      integer(c_int32_t), value :: threads
+      type(c_ptr), intent(out) :: out_world
+      integer(c_int) :: r
+    end function brc_world_create_oedometer_abi
+    function brc_world_get_oedometer_status(world, out) bind(c, &
+        name="brc_world_get_oedometer_status") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: world
+      type(brc_oedometer_status), intent(out) :: out
+      integer(c_int) :: r
+    end function brc_world_get_oedometer_status
+    function brc_world_get_oedometer_stages(world, capacity, stages, count) bind(c, &
+        name="brc_world_get_oedometer_stages") result(r)
+      import
+      implicit none
+      type(c_ptr), value :: world
+      integer(c_int32_t), value :: capacity
+      type(c_ptr), value :: stages
+      integer(c_int32_t), intent(out) :: count
+      integer(c_int) :: r
+    end function brc_world_get_oedometer_stages
   end interface
   public :: brc_abi_version
   public :: brc_version_string, brc_build_info, brc_last_error_message
@@ -1031,6 +1150,8 @@ module breccia
   public :: brc_world_get_sample, brc_world_get_sample_csv, brc_sample_csv_header
   public :: brc_crush_def_default, brc_scenario_get_crush_def, brc_world_create_crush_abi
   public :: brc_world_get_crush_status, brc_world_get_crush_curve, brc_world_get_fragment_sizes
+  public :: brc_oedometer_def_default, brc_scenario_get_oedometer_def, brc_scenario_get_oedometer_stresses
+  public :: brc_world_create_oedometer_abi, brc_world_get_oedometer_status, brc_world_get_oedometer_stages
   ! ---- END GENERATED ----
 
   !> A world: a low-level one (create) or a protocol one (brc_scenario_t%test).

@@ -12,7 +12,7 @@
  *    refused with BRC_INVALID_HANDLE always, even when a newer object took
  *    its memory (brc_world_is_valid asks without an error).
  *  - The creating calls (brc_world_create, brc_world_create_test,
- *    brc_world_create_crush) are inline
+ *    brc_world_create_crush, brc_world_create_oedometer) are inline
  *    wrappers passing the BRC_ABI_VERSION the caller was compiled with: a
  *    library of another ABI refuses them with BRC_INVALID_ARGUMENT.
  *  - On failure the message is kept per thread: brc_last_error_message().
@@ -33,7 +33,7 @@
  *    else. Output array pointers may be NULL to skip that array; with every
  *    array NULL the call only reports *count (a size query).
  *  - Versions: a minor version adds functions, structs and enum values
- *    (0.2: single-grain crushing), never changing what exists; the ABI
+ *    (0.2: single-grain crushing and oedometer compression), never changing what exists; the ABI
  *    version moves only when something existing changes (BRC_ABI_VERSION).
  *  - Def structs must be filled by their brc_*_def_default() function, which
  *    stamps a cookie that the consuming call checks: a def that was never
@@ -112,8 +112,8 @@ enum { BRC_CRUSH_END_NONE = 0, BRC_CRUSH_END_FORCE_DROP = 1, BRC_CRUSH_END_MAX_D
  *  optional run record. Created by brc_world_create, freed by brc_world_destroy. */
 typedef struct brc_world brc_world;
 
-/** A parsed scenario: a campaign of biaxial tests, or of crushes
- *  (test = "crush"; docs/scenario.md).
+/** A parsed scenario: a campaign of biaxial tests, of crushes
+ *  (test = "crush") or of oedometer tests (test = "oedometer"; docs/scenario.md).
  *  Created by brc_scenario_load_file/_string or brc_scenario_paper, freed by
  *  brc_scenario_destroy. Read-only once made: it may be shared by threads. */
 typedef struct brc_scenario brc_scenario;
@@ -319,7 +319,8 @@ typedef struct brc_replay_result {
 /** A scenario's campaign. */
 typedef struct brc_scenario_info {
   int32_t tests;             /**< tests in the campaign: series x confining pressures
-                                  (a crush campaign: sizes x grains) */
+                                  (a crush campaign: sizes x grains; an oedometer
+                                  campaign: series x samples) */
   int32_t shear;             /**< 1: the tests go on past compaction */
   int64_t checkpoint_every;  /**< steps between checkpoints the CLI writes (0: final only) */
   char name[64];             /**< the scenario's name, NUL-terminated (cut at 63 bytes) */
@@ -427,6 +428,77 @@ typedef struct brc_crush_status {
   double first_break_displacement; /**< m */
   double largest_fragment;  /**< the largest fragment's share of the grain's area, 0..1 */
 } brc_crush_status;
+
+/** An oedometer test (docs/model.md section 10, the [oedometer] keys of
+ *  docs/scenario.md): which sample, and how its stages end. The stages'
+ *  stresses are passed beside it (brc_world_create_oedometer); the
+ *  sample's material, bonds, generation, box ([boundary]) and compaction
+ *  are the series' of the scenario it is made from. Since version 0.2. */
+typedef struct brc_oedometer_def {
+  double unload_to;         /**< unloading ends at this stress, Pa; 0: the first stage's, else in
+                                 [first, last) of the stresses */
+  double tolerance;         /**< a stage ends when |sigma_v - target| / target is within this
+                                 (and the sample balanced); (0, 0.5] */
+  double balance;           /**< ... and the unbalanced ratio is within this; (0, 1] */
+  int64_t min_stage_steps;  /**< steps before a stage may end; >= 0 */
+  int64_t max_stage_steps;  /**< a stage's cap (it ends there unbalanced); >= max(1, min_stage_steps) */
+  int32_t sieves;           /**< grading sieves; [4, 200] */
+  int32_t series;           /**< 'A', 'B' or 'I' (B-inf), an ASCII code */
+  int32_t seed_index;       /**< which sample: the series' generation seed + seed_index; >= 0 */
+  int32_t cookie;
+} brc_oedometer_def;
+
+/** Where an oedometer world stands (brc_world_get_oedometer_status): its
+ *  stage and the sample now, measured as a stage's end would record it
+ *  (stresses compression +, Pa). Since 0.2. */
+typedef struct brc_oedometer_status {
+  int32_t done;             /**< 1 once the last stage has ended */
+  int32_t stage;            /**< the current stage: 0 the compaction, then loading and unloading
+                                 stages in order; == stages once done */
+  int32_t stages;           /**< stages in all (the compaction included) */
+  int32_t unloading;        /**< 1: the current stage unloads */
+  int32_t last_balanced;    /**< the last finished stage: 1 balanced, 0 capped; -1 none yet */
+  int32_t stages_capped;    /**< finished stages that hit their cap unbalanced */
+  int32_t series;           /**< 'A', 'B' or 'I' (an ASCII code) */
+  int32_t seed_index;
+  int32_t bonds_broken;
+  int32_t fragments;
+  int64_t stage_steps;      /**< steps of the current stage so far */
+  int64_t step;             /**< the world's step */
+  double target;            /**< the current stage's target sigma_v, Pa (the last one's once done) */
+  double sigma_v;           /**< the top platen's stress, Pa */
+  double sigma_v_bottom;    /**< the bottom wall's, Pa */
+  double sigma_h;           /**< the mean of the lateral walls', Pa */
+  double k0;                /**< sigma_h / sigma_v (0 while sigma_v <= 0) */
+  double void_ratio;        /**< e = box area / cells' area - 1 */
+  double porosity;          /**< n = e / (1 + e) */
+  double width, height;     /**< the box's inside, m */
+  double unbalanced;        /**< mean |net force| / mean contact force, last step */
+  double progress;          /**< of the whole test, 0..1 */
+  double dt;                /**< s */
+} brc_oedometer_status;
+
+/** One finished stage of an oedometer test: a row of the stages.csv the CLI
+ *  writes (docs/outputs.md). Since 0.2. */
+typedef struct brc_oedometer_stage {
+  int32_t stage;            /**< 0: the compaction; then the loading and unloading stages */
+  int32_t unloading;        /**< 1: an unloading stage */
+  int32_t balanced;         /**< 1: balanced at its stress; 0: it hit its cap */
+  int32_t bonds_broken;
+  int32_t fragments;
+  int32_t reserved;
+  int64_t stage_steps;      /**< the stage's steps */
+  int64_t step;             /**< the world's step at its end */
+  double target;            /**< Pa */
+  double sigma_v, sigma_v_bottom, sigma_h;  /**< Pa */
+  double k0;
+  double void_ratio, porosity;
+  double width, height;     /**< m */
+  double hardin_br;         /**< Hardin's relative breakage B_r */
+  double einav_br;          /**< Einav's B_r* */
+  double fractal_dimension; /**< of the fragments' sizes */
+  double unbalanced;
+} brc_oedometer_stage;
 
 /* ---- versions, build, errors ------------------------------------------------ */
 
@@ -598,7 +670,8 @@ BRC_API brc_status brc_world_check_time_step(const brc_world* world, brc_time_st
 /// critical time step and fails with BRC_STATE_ERROR (nothing stepped) if dt
 /// exceeds it. On a protocol world each step runs the test's controllers (as
 /// brc_world_run_stage does, across stage changes; a crush: its peak and end
-/// checks); a finished test does not move. A step that fails part-way (the
+/// checks; an oedometer: its stages' ends, across them); a finished test
+/// does not move. A step that fails part-way (the
 /// state diverged: a non-finite position or velocity) cannot be undone: the
 /// world stays where it failed
 /// and is marked failed, so that it can still be read, but stepping, saving
@@ -732,7 +805,7 @@ BRC_API brc_status brc_world_save_checkpoint(const brc_world* world, const char*
 /// file is validated completely (checksums, sizes, structure, state hash)
 /// before anything is changed: a rejected file leaves the world unchanged.
 /// The world's own settings (refuse_unsafe_dt, an open run record) stay.
-/// A checkpoint of a protocol world (a biaxial test, a crush) makes it that
+/// A checkpoint of a protocol world (a biaxial test, a crush, an oedometer) makes it that
 /// protocol world; one of a test this API cannot drive, or whose protocol
 /// state does not fit its world, is refused (BRC_FILE_ERROR naming it).
 /// BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT; BRC_FILE_ERROR (the
@@ -826,7 +899,8 @@ BRC_API brc_status brc_scenario_get_info(const brc_scenario* scenario, brc_scena
 /// sample, as the CLI runs them): its series ('A', 'B', or 'I' for B-inf, may
 /// be NULL) and confining pressure (Pa, may be NULL). BRC_OK;
 /// BRC_INVALID_HANDLE; BRC_OUT_OF_RANGE; BRC_STATE_ERROR (a crush scenario:
-/// brc_scenario_get_crush_def).
+/// brc_scenario_get_crush_def; an oedometer scenario:
+/// brc_scenario_get_oedometer_def).
 BRC_API brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t index, int32_t* out_series,
                                          double* out_sigma3);
 
@@ -839,7 +913,8 @@ BRC_API brc_status brc_scenario_get_test(const brc_scenario* scenario, int32_t i
 /// *out_world (brc_world_destroy). BRC_OK; BRC_INVALID_HANDLE (scenario);
 /// BRC_OUT_OF_RANGE (index); BRC_INVALID_ARGUMENT (NULL, threads, an
 /// abi_version that is not this library's); BRC_STATE_ERROR (a crush
-/// scenario: brc_world_create_crush). *out_world is NULL on failure.
+/// scenario: brc_world_create_crush; an oedometer scenario:
+/// brc_world_create_oedometer). *out_world is NULL on failure.
 /// abi_version: as for brc_world_create_abi.
 BRC_API brc_status brc_world_create_test_abi(int32_t abi_version, const brc_scenario* scenario, int32_t index,
                                              int32_t threads, brc_world** out_world);
@@ -852,14 +927,16 @@ static inline brc_status brc_world_create_test(const brc_scenario* scenario, int
 
 /// Where a protocol world stands. BRC_OK; BRC_INVALID_HANDLE;
 /// BRC_INVALID_ARGUMENT (NULL); BRC_STATE_ERROR (not a biaxial protocol
-/// world: a crush world has brc_world_get_crush_status).
+/// world: a crush world has brc_world_get_crush_status, an oedometer world
+/// brc_world_get_oedometer_status).
 BRC_API brc_status brc_world_get_protocol_status(const brc_world* world, brc_protocol_status* out);
 
 /// Runs the current stage until it ends (the world then stands at the start
 /// of the next one) or `max_steps` steps have run; *out_steps (may be NULL)
 /// receives the steps run. A test whose scenario stops after compaction is
 /// BRC_STAGE_DONE once compaction ends. A crush world has one stage: it runs
-/// to the crush's end. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT
+/// to the crush's end. An oedometer world runs to the end of its current
+/// stage (balanced or capped), or does nothing once done. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT
 /// (max_steps < 0); BRC_STATE_ERROR (not a protocol world, or an unsafe time
 /// step).
 BRC_API brc_status brc_world_run_stage(brc_world* world, int64_t max_steps, int64_t* out_steps);
@@ -941,6 +1018,74 @@ BRC_API brc_status brc_world_get_crush_curve(const brc_world* world, int32_t cap
 /// BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT; BRC_BUFFER_TOO_SMALL.
 BRC_API brc_status brc_world_get_fragment_sizes(const brc_world* world, int32_t capacity, double* area,
                                                 double* diameter, int32_t* count);
+
+/* ---- oedometer compression (since 0.2) ------------------------------------------------ */
+
+/// Fills *def with the defaults of the [oedometer] keys (docs/scenario.md):
+/// unloaded back to the first stage, tolerance 0.01, balance 0.01, 1000 to
+/// 100000 steps a stage, 24 sieves, series 'B', sample 0. The stresses are
+/// the caller's (brc_world_create_oedometer). BRC_OK or BRC_INVALID_ARGUMENT (NULL).
+BRC_API brc_status brc_oedometer_def_default(brc_oedometer_def* def);
+
+/// The def of unit `index` of an oedometer scenario (test = "oedometer"),
+/// in the order `breccia plan` lists its units (series, then samples: index
+/// = series x samples + sample): its series, sample and the scenario's
+/// [oedometer] settings; a world made from it with the scenario's stresses
+/// (stresses NULL) is the CLI's `run --test` of that unit, state hash for
+/// state hash. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT (NULL);
+/// BRC_OUT_OF_RANGE (index); BRC_STATE_ERROR (not an oedometer scenario).
+BRC_API brc_status brc_scenario_get_oedometer_def(const brc_scenario* scenario, int32_t index,
+                                                  brc_oedometer_def* out);
+
+/// The loading stages' stresses of an oedometer scenario (Pa, rising; the
+/// first is the compaction's). stresses may be NULL (a size query);
+/// capacity and *count in stresses. BRC_OK; BRC_INVALID_HANDLE;
+/// BRC_INVALID_ARGUMENT; BRC_BUFFER_TOO_SMALL; BRC_STATE_ERROR (not an
+/// oedometer scenario).
+BRC_API brc_status brc_scenario_get_oedometer_stresses(const brc_scenario* scenario, int32_t capacity,
+                                                       double* stresses, int32_t* count);
+
+/// Creates an oedometer world: the sample of *def made of the scenario's
+/// series (any scenario whose series fits a box of four rigid walls without
+/// gravity), generated and at the start of its compaction to stresses[0],
+/// then loaded by the top platen through stresses[1..] and unloaded, each
+/// stage held until balanced or capped. stresses: stress_count loading
+/// stresses, Pa, strictly rising, each in (0, 1e11]; NULL with stress_count
+/// 0: the scenario's [oedometer] list (an oedometer scenario). Threads
+/// 1..1024 never change the bits. brc_world_step runs the test across its
+/// stages; brc_world_run_stage to the end of the current stage. Its
+/// checkpoint carries the test's spec and state (every finished stage), its
+/// run record replays. The low-level getters work on it;
+/// brc_world_get_protocol_status and brc_world_get_sample do not
+/// (BRC_STATE_ERROR). The caller owns *out_world (brc_world_destroy).
+/// BRC_OK; BRC_INVALID_HANDLE (scenario); BRC_INVALID_ARGUMENT (NULL, an
+/// uninitialised def, a field or stress out of its range, stresses that do
+/// not rise, a series that cannot run in the box: the message names the
+/// field; threads; an abi_version that is not this library's). *out_world
+/// is NULL on failure.
+BRC_API brc_status brc_world_create_oedometer_abi(int32_t abi_version, const brc_scenario* scenario,
+                                                  const brc_oedometer_def* def, const double* stresses,
+                                                  int32_t stress_count, int32_t threads, brc_world** out_world);
+
+/* brc_world_create_oedometer_abi with this header's ABI version. */
+static inline brc_status brc_world_create_oedometer(const brc_scenario* scenario, const brc_oedometer_def* def,
+                                                    const double* stresses, int32_t stress_count, int32_t threads,
+                                                    brc_world** out_world) {
+  return brc_world_create_oedometer_abi(BRC_ABI_VERSION, scenario, def, stresses, stress_count, threads, out_world);
+}
+
+/// Where an oedometer world stands: its stage and the sample now.
+/// BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT (NULL); BRC_STATE_ERROR
+/// (not an oedometer world).
+BRC_API brc_status brc_world_get_oedometer_status(const brc_world* world, brc_oedometer_status* out);
+
+/// The finished stages, in order (stages.csv's rows: the compaction, then
+/// each loading and unloading stage), including those a loaded checkpoint
+/// brought. stages may be NULL (a size query); capacity and *count in
+/// stages. BRC_OK; BRC_INVALID_HANDLE; BRC_INVALID_ARGUMENT;
+/// BRC_BUFFER_TOO_SMALL; BRC_STATE_ERROR (not an oedometer world).
+BRC_API brc_status brc_world_get_oedometer_stages(const brc_world* world, int32_t capacity,
+                                                  brc_oedometer_stage* stages, int32_t* count);
 
 #ifdef __cplusplus
 }

@@ -345,6 +345,68 @@ struct BrcCrushStatus
     largest_fragment::Float64
 end
 
+struct BrcOedometerDef
+    unload_to::Float64
+    tolerance::Float64
+    balance::Float64
+    min_stage_steps::Int64
+    max_stage_steps::Int64
+    sieves::Int32
+    series::Int32
+    seed_index::Int32
+    cookie::Int32
+end
+
+struct BrcOedometerStatus
+    done::Int32
+    stage::Int32
+    stages::Int32
+    unloading::Int32
+    last_balanced::Int32
+    stages_capped::Int32
+    series::Int32
+    seed_index::Int32
+    bonds_broken::Int32
+    fragments::Int32
+    stage_steps::Int64
+    step::Int64
+    target::Float64
+    sigma_v::Float64
+    sigma_v_bottom::Float64
+    sigma_h::Float64
+    k0::Float64
+    void_ratio::Float64
+    porosity::Float64
+    width::Float64
+    height::Float64
+    unbalanced::Float64
+    progress::Float64
+    dt::Float64
+end
+
+struct BrcOedometerStage
+    stage::Int32
+    unloading::Int32
+    balanced::Int32
+    bonds_broken::Int32
+    fragments::Int32
+    reserved::Int32
+    stage_steps::Int64
+    step::Int64
+    target::Float64
+    sigma_v::Float64
+    sigma_v_bottom::Float64
+    sigma_h::Float64
+    k0::Float64
+    void_ratio::Float64
+    porosity::Float64
+    width::Float64
+    height::Float64
+    hardin_br::Float64
+    einav_br::Float64
+    fractal_dimension::Float64
+    unbalanced::Float64
+end
 # ---- the C API, one ccall per function ---------------------------------------------------
 brc_abi_version() =
     ccall((:brc_abi_version, libbreccia), Int32,
@@ -636,6 +698,33 @@ brc_world_get_fragment_sizes(world, capacity, area, diameter, count) =
           (Ptr{Cvoid}, Int32, Ptr{Float64}, Ptr{Float64}, Ref{Int32}),
           world, capacity, area, diameter, count)
 
+brc_oedometer_def_default(def) =
+    ccall((:brc_oedometer_def_default, libbreccia), Cint,
+          (Ref{BrcOedometerDef},),
+          def)
+brc_scenario_get_oedometer_def(scenario, index, out) =
+    ccall((:brc_scenario_get_oedometer_def, libbreccia), Cint,
+          (Ptr{Cvoid}, Int32, Ref{BrcOedometerDef}),
+          scenario, index, out)
+brc_scenario_get_oedometer_stresses(scenario, capacity, stresses, count) =
+    ccall((:brc_scenario_get_oedometer_stresses, libbreccia), Cint,
+          (Ptr{Cvoid}, Int32, Ptr{Float64}, Ref{Int32}),
+          scenario, capacity, stresses, count)
+brc_world_create_oedometer_abi(abi_version, scenario, def, stresses, stress_count, threads, out_world) =
+    ccall((:brc_world_create_oedometer_abi, libbreccia), Cint,
+          (Int32, Ptr{Cvoid}, Ref{BrcOedometerDef}, Ptr{Float64}, Int32, Int32, Ref{Ptr{Cvoid}}),
+          abi_version, scenario, def, stresses, stress_count, threads, out_world)
+brc_world_create_oedometer(scenario, def, stresses, stress_count, threads, out_world) =
+    brc_world_create_oedometer_abi(Int32(ABI_VERSION), scenario, def, stresses, stress_count, threads,
+                                   out_world)
+brc_world_get_oedometer_status(world, out) =
+    ccall((:brc_world_get_oedometer_status, libbreccia), Cint,
+          (Ptr{Cvoid}, Ref{BrcOedometerStatus}),
+          world, out)
+brc_world_get_oedometer_stages(world, capacity, stages, count) =
+    ccall((:brc_world_get_oedometer_stages, libbreccia), Cint,
+          (Ptr{Cvoid}, Int32, Ptr{BrcOedometerStage}, Ref{Int32}),
+          world, capacity, stages, count)
 # ---- errors ---------------------------------------------------------------------------------
 
 """A C API call failed: `status` is the brc_status, `msg` the library's message."""
