@@ -57,6 +57,9 @@ endif()
 if(TARGET test_capi_crush)
   target_link_libraries(test_capi_crush PRIVATE breccia)
 endif()
+if(TARGET test_capi_oedometer)
+  target_link_libraries(test_capi_oedometer PRIVATE breccia)
+endif()
 # The C API fuzzer's committed corpus, replayed in every build (no clang
 # needed): each input is a sequence of calls whose invariants must hold.
 add_executable(capi_fuzz_corpus ${CMAKE_SOURCE_DIR}/fuzz/fuzz_capi.cpp ${CMAKE_SOURCE_DIR}/fuzz/replay_corpus.cpp)

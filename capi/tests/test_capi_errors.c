@@ -142,6 +142,8 @@ static void test_versions(void) {
     int32_t size = -1;
     EXPECT(BRC_OK, brc_struct_size("brc_crush_status", &size));
     TRUE_(size == (int32_t)sizeof(brc_crush_status));
+    EXPECT(BRC_OK, brc_struct_size("brc_oedometer_stage", &size));
+    TRUE_(size == (int32_t)sizeof(brc_oedometer_stage));
     EXPECT(BRC_OK, brc_struct_size("brc_sample", &size));
     TRUE_(size == (int32_t)sizeof(brc_sample));
     EXPECT(BRC_OUT_OF_RANGE, brc_struct_size("brc_no_such_struct", &size));
@@ -1028,6 +1030,73 @@ static void test_crush(void) {
   EXPECT(BRC_OK, brc_scenario_destroy(sc));
 }
 
+/* An oedometer: bad defs, stresses and handles refused, a few steps of one. */
+static const char* kOedometerToml =
+    "test = \"oedometer\"\n[campaign]\nseries = [\"B\"]\n[oedometer]\nstresses_mpa = [0.5, 1.0]\n"
+    "[material]\nkn = 1.0e8\nks = 1.0e8\n[generation]\ncount = 12\nregion = \"box\"\n"
+    "[series.B]\ndt_critical_fraction = 0.2\nsigma_t_mpa = 1.0\nsigma_c_mpa = 10.0\ncohesion_mpa = 2.0\n";
+
+static void test_oedometer(void) {
+  brc_scenario* sc = NULL;
+  brc_oedometer_def def, raw;
+  brc_oedometer_status st;
+  brc_oedometer_stage rows[2];
+  brc_world* w = NULL;
+  brc_world* low = make_world();
+  const double falls[2] = {1.0e6, 0.5e6};
+  double s[4];
+  int32_t n = -1;
+  int64_t steps = 0;
+  memset(&raw, 0, sizeof raw);
+  EXPECT(BRC_INVALID_ARGUMENT, brc_oedometer_def_default(NULL));
+  EXPECT(BRC_OK, brc_oedometer_def_default(&def));
+  TRUE_(def.series == 'B' && def.tolerance == 0.01 && def.sieves == 24);
+  EXPECT(BRC_OK, brc_scenario_load_string(kOedometerToml, &sc));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_scenario_get_oedometer_def(sc, 0, NULL));
+  EXPECT(BRC_OUT_OF_RANGE, brc_scenario_get_oedometer_def(sc, 1, &def));
+  EXPECT(BRC_INVALID_HANDLE, brc_scenario_get_oedometer_def(NULL, 0, &def));
+  EXPECT(BRC_OK, brc_scenario_get_oedometer_def(sc, 0, &def));
+  TRUE_(def.series == 'B' && def.seed_index == 0);
+  EXPECT(BRC_OK, brc_scenario_get_oedometer_stresses(sc, 0, NULL, &n));
+  TRUE_(n == 2);
+  EXPECT(BRC_BUFFER_TOO_SMALL, brc_scenario_get_oedometer_stresses(sc, 1, s, &n));
+  EXPECT(BRC_OK, brc_scenario_get_oedometer_stresses(sc, 4, s, &n));
+  TRUE_(s[0] == 0.5e6 && s[1] == 1.0e6);
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_oedometer(sc, &raw, NULL, 0, 1, &w));
+  TRUE_(w == NULL && strstr(brc_last_error_message(), "brc_oedometer_def_default") != NULL);
+  def.tolerance = NAN;
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_oedometer(sc, &def, NULL, 0, 1, &w));
+  TRUE_(w == NULL && strstr(brc_last_error_message(), "def.tolerance") != NULL);
+  def.tolerance = 0.01;
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_oedometer(sc, &def, falls, 2, 1, &w));
+  TRUE_(w == NULL && strstr(brc_last_error_message(), "stresses must rise") != NULL);
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_oedometer(sc, &def, NULL, 2, 1, &w));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_oedometer(sc, &def, NULL, 0, 1, NULL));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_oedometer(sc, NULL, NULL, 0, 1, &w));
+  EXPECT(BRC_INVALID_HANDLE, brc_world_create_oedometer(NULL, &def, NULL, 0, 1, &w));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_create_oedometer_abi(BRC_ABI_VERSION + 1, sc, &def, NULL, 0, 1, &w));
+  EXPECT(BRC_STATE_ERROR, brc_world_get_oedometer_status(low, &st));
+  EXPECT(BRC_STATE_ERROR, brc_world_get_oedometer_stages(low, 2, rows, &n));
+  EXPECT(BRC_INVALID_HANDLE, brc_world_get_oedometer_status(NULL, &st));
+  EXPECT(BRC_OK, brc_world_create_oedometer(sc, &def, NULL, 0, 1, &w));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_get_oedometer_status(w, NULL));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_get_oedometer_stages(w, -1, rows, &n));
+  EXPECT(BRC_INVALID_ARGUMENT, brc_world_get_oedometer_stages(w, 2, rows, NULL));
+  EXPECT(BRC_OK, brc_world_run_stage(w, 50, &steps));
+  EXPECT(BRC_OK, brc_world_get_oedometer_status(w, &st));
+  TRUE_(steps == 50 && st.stage == 0 && st.stage_steps == 50 && st.stages == 3 && st.last_balanced == -1);
+  TRUE_(st.target == 0.5e6 && st.void_ratio > 0.0 && st.series == 'B');
+  EXPECT(BRC_OK, brc_world_get_oedometer_stages(w, 0, NULL, &n));
+  TRUE_(n == 0);
+  {
+    brc_protocol_status ps;
+    EXPECT(BRC_STATE_ERROR, brc_world_get_protocol_status(w, &ps)); /* an oedometer world has its own status */
+  }
+  EXPECT(BRC_OK, brc_world_destroy(w));
+  EXPECT(BRC_OK, brc_world_destroy(low));
+  EXPECT(BRC_OK, brc_scenario_destroy(sc));
+}
+
 /* The message is per thread: a failure on another thread leaves ours alone. */
 static int g_thread_ok = 0;
 static void* fail_on_other_thread(void* arg) {
@@ -1063,6 +1132,7 @@ int main(int argc, char** argv) {
   test_records();
   test_protocol(argc > 1 ? argv[1] : NULL);
   test_crush();
+  test_oedometer();
   printf("%d checks, %d failures\n", g_checks, g_failures);
   return g_failures == 0 ? 0 : 1;
 }

@@ -79,7 +79,8 @@ def _check_layouts():
         if theirs != ctypes.sizeof(cls):
             raise ImportError(f"{path}: sizeof({k}) is {theirs}, this package has {ctypes.sizeof(cls)}")
     # Structs added after brc_build_info_t was fixed: brc_struct_size.
-    for name in ("brc_crush_def", "brc_crush_status"):
+    for name in ("brc_crush_def", "brc_crush_status", "brc_oedometer_def", "brc_oedometer_status",
+                 "brc_oedometer_stage"):
         n = P.i32()
         call("brc_struct_size", name.encode(), ctypes.byref(n))
         if n.value != ctypes.sizeof(P.STRUCTS[name]):

@@ -156,6 +156,30 @@ class CrushStatus(C.Structure):
         ("first_break_force", f64), ("first_break_displacement", f64), ("largest_fragment", f64))
 
 
+class OedometerDef(C.Structure):
+    _fields_ = _fields(
+        ("unload_to", f64), ("tolerance", f64), ("balance", f64), ("min_stage_steps", i64),
+        ("max_stage_steps", i64), ("sieves", i32), ("series", i32), ("seed_index", i32), ("cookie", i32))
+
+
+class OedometerStatus(C.Structure):
+    _fields_ = _fields(
+        ("done", i32), ("stage", i32), ("stages", i32), ("unloading", i32), ("last_balanced", i32),
+        ("stages_capped", i32), ("series", i32), ("seed_index", i32), ("bonds_broken", i32), ("fragments", i32),
+        ("stage_steps", i64), ("step", i64), ("target", f64), ("sigma_v", f64), ("sigma_v_bottom", f64),
+        ("sigma_h", f64), ("k0", f64), ("void_ratio", f64), ("porosity", f64), ("width", f64), ("height", f64),
+        ("unbalanced", f64), ("progress", f64), ("dt", f64))
+
+
+class OedometerStage(C.Structure):
+    _fields_ = _fields(
+        ("stage", i32), ("unloading", i32), ("balanced", i32), ("bonds_broken", i32), ("fragments", i32),
+        ("reserved", i32), ("stage_steps", i64), ("step", i64), ("target", f64), ("sigma_v", f64),
+        ("sigma_v_bottom", f64), ("sigma_h", f64), ("k0", f64), ("void_ratio", f64), ("porosity", f64),
+        ("width", f64), ("height", f64), ("hardin_br", f64), ("einav_br", f64), ("fractal_dimension", f64),
+        ("unbalanced", f64))
+
+
 # C struct name -> ctypes class (check_api.py compares the fields).
 STRUCTS = {
     "brc_build_info_t": BuildInfo, "brc_config": Config, "brc_world_def": WorldDef,
@@ -164,7 +188,8 @@ STRUCTS = {
     "brc_time_step_check": TimeStepCheck, "brc_break_event": BreakEvent, "brc_wall_state": WallState,
     "brc_record_def": RecordDef, "brc_replay_result": ReplayResult, "brc_scenario_info": ScenarioInfo,
     "brc_protocol_status": ProtocolStatus, "brc_sample": Sample, "brc_crush_def": CrushDef,
-    "brc_crush_status": CrushStatus,
+    "brc_crush_status": CrushStatus, "brc_oedometer_def": OedometerDef, "brc_oedometer_status": OedometerStatus,
+    "brc_oedometer_stage": OedometerStage,
 }
 
 P = C.POINTER
@@ -246,4 +271,10 @@ PROTOTYPES = {
     "brc_world_get_crush_status": (status, [handle, P(CrushStatus)]),
     "brc_world_get_crush_curve": (status, [handle, i32, pf64, pf64, pi32]),
     "brc_world_get_fragment_sizes": (status, [handle, i32, pf64, pf64, pi32]),
+    "brc_oedometer_def_default": (status, [P(OedometerDef)]),
+    "brc_scenario_get_oedometer_def": (status, [handle, i32, P(OedometerDef)]),
+    "brc_scenario_get_oedometer_stresses": (status, [handle, i32, pf64, pi32]),
+    "brc_world_create_oedometer_abi": (status, [i32, handle, P(OedometerDef), pf64, i32, i32, phandle]),
+    "brc_world_get_oedometer_status": (status, [handle, P(OedometerStatus)]),
+    "brc_world_get_oedometer_stages": (status, [handle, i32, P(OedometerStage), pi32]),
 }

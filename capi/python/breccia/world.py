@@ -417,6 +417,37 @@ class World:
         a = self._arrays("brc_world_get_fragment_sizes", (), [("area", _F64), ("diameter", _F64)])
         return a["area"], a["diameter"]
 
+    # ---- oedometer worlds -------------------------------------------------------------
+    def oedometer_status(self):
+        """An oedometer world's state as a dict (brc_oedometer_status: stresses Pa,
+        compression +; lengths m): its stage, target, sigma_v, sigma_h, K0, void
+        ratio, bonds broken...; `series` a letter, `last_balanced` None before a
+        stage has ended."""
+        s = P.OedometerStatus()
+        call("brc_world_get_oedometer_status", self._h, ctypes.byref(s))
+        d = _struct_dict(s)
+        d["series"] = chr(d["series"])
+        d["last_balanced"] = None if d["last_balanced"] < 0 else bool(d["last_balanced"])
+        return d
+
+    def oedometer_stages(self):
+        """The finished stages as stages.csv has them: a dict of arrays, one element
+        per stage (stage, unloading, balanced, target, sigma_v, sigma_h, k0,
+        void_ratio, porosity, bonds_broken, hardin_br, einav_br, ...; Pa, m)."""
+        n = P.i32()
+        call("brc_world_get_oedometer_stages", self._h, 0, None, ctypes.byref(n))
+        rows = (P.OedometerStage * max(n.value, 1))()
+        call("brc_world_get_oedometer_stages", self._h, n.value, rows, ctypes.byref(n))
+        out = {}
+        for name, ctype in P.OedometerStage._fields_:
+            if name == "reserved":
+                continue
+            dtype = _F64 if ctype is P.f64 else np.int64 if ctype is P.i64 else _I32
+            out[name] = np.array([getattr(rows[k], name) for k in range(n.value)], dtype=dtype)
+        for k in ("unloading", "balanced"):
+            out[k] = out[k].astype(bool)
+        return out
+
 
 # curves.csv's column -> the field of struct brc_sample (docs/outputs.md). The
 # struct also has s1_boundary and s3_boundary, the larger and smaller of the
@@ -541,6 +572,50 @@ class Scenario:
             setattr(d, k, v)
         h = ctypes.c_void_p()
         call("brc_world_create_crush_abi", P.ABI_VERSION, self._h, ctypes.byref(d), int(threads), ctypes.byref(h))
+        return World(_handle=h)
+
+    def oedometer_stresses(self):
+        """The loading stresses of an oedometer scenario, Pa (rising; the first is the compaction's)."""
+        n = P.i32()
+        call("brc_scenario_get_oedometer_stresses", self._h, 0, None, ctypes.byref(n))
+        out = np.empty(n.value, dtype=_F64)
+        call("brc_scenario_get_oedometer_stresses", self._h, n.value, _ptr(out, P.f64), ctypes.byref(n))
+        return out
+
+    def oedometer_def(self, index=None):
+        """The oedometer def of unit `index` of an oedometer scenario (series, then
+        samples, as `breccia plan` lists them) as a dict; None: the defaults."""
+        d = P.OedometerDef()
+        if index is None:
+            call("brc_oedometer_def_default", ctypes.byref(d))
+        else:
+            call("brc_scenario_get_oedometer_def", self._h, int(index), ctypes.byref(d))
+        out = _struct_dict(d)
+        out["series"] = chr(out["series"])
+        return out
+
+    def oedometer(self, index=None, stresses=None, threads=1, **fields):
+        """An oedometer world: unit `index` of an oedometer scenario (or the
+        defaults' sample when None) made of the scenario's series, loaded through
+        `stresses` (Pa, rising; None: the scenario's list), with any def field
+        replaced (tolerance=..., max_stage_steps=..., series="A", ...)."""
+        d = P.OedometerDef()
+        if index is None:
+            call("brc_oedometer_def_default", ctypes.byref(d))
+        else:
+            call("brc_scenario_get_oedometer_def", self._h, int(index), ctypes.byref(d))
+        names = {n for n, _ in P.OedometerDef._fields_} - {"cookie"}
+        for k, v in fields.items():
+            if k not in names:
+                raise TypeError(f"unknown oedometer def field {k!r}")
+            if k == "series":
+                v = ord(v) if isinstance(v, str) else int(v)
+            setattr(d, k, v)
+        s = None if stresses is None else np.ascontiguousarray(stresses, dtype=_F64)
+        ptr, count = (None, 0) if s is None else (_ptr(s, P.f64), len(s))
+        h = ctypes.c_void_p()
+        call("brc_world_create_oedometer_abi", P.ABI_VERSION, self._h, ctypes.byref(d), ptr, count, int(threads),
+             ctypes.byref(h))
         return World(_handle=h)
 
 

@@ -335,5 +335,100 @@ class CrushTests(unittest.TestCase):
                     w.crush_status()
 
 
+# A small box of 24 series B grains loaded 0.5, 1 and 2 MPa (docs/scenario.md, [oedometer]).
+OEDOMETER = """
+name = "tiny-oedometer"
+test = "oedometer"
+[campaign]
+series = ["B"]
+[oedometer]
+stresses_mpa = [0.5, 1.0, 2.0]
+tolerance = 0.02
+balance = 0.02
+min_stage_steps = 300
+max_stage_steps = 20000
+[material]
+kn = 1.0e8
+ks = 1.0e8
+[generation]
+count = 24
+region = "box"
+seed = 3
+[boundary]
+servo_integral = 0.0
+max_wall_speed = 20.0
+[compaction]
+friction = 0.0
+min_steps = 500
+max_steps = 20000
+tolerance = 0.02
+balance = 0.02
+[series.B]
+dt_critical_fraction = 0.2
+sigma_t_mpa = 1.0
+sigma_c_mpa = 10.0
+cohesion_mpa = 2.0
+"""
+
+
+class OedometerTests(unittest.TestCase):
+    def test_one_oedometer_and_its_stages(self):
+        with breccia.Scenario.from_string(OEDOMETER) as sc:
+            self.assertEqual(sc.info["tests"], 1)
+            np.testing.assert_array_equal(sc.oedometer_stresses(), [0.5e6, 1e6, 2e6])
+            d = sc.oedometer_def(0)
+            self.assertEqual((d["series"], d["seed_index"], d["tolerance"]), ("B", 0, 0.02))
+            with sc.oedometer(0) as w:
+                st = w.oedometer_status()
+                self.assertEqual((st["stage"], st["stages"], st["target"]), (0, 5, 0.5e6))
+                self.assertIsNone(st["last_balanced"])
+                # The compaction and the two loading stages, one run_stage each.
+                for k in range(3):
+                    w.run_stage()
+                    self.assertEqual(w.oedometer_status()["stage"], k + 1)
+                s = w.oedometer_stages()
+                self.assertEqual(list(s["stage"]), [0, 1, 2])
+                np.testing.assert_array_equal(s["target"], [0.5e6, 1e6, 2e6])
+                self.assertFalse(s["unloading"].any())
+                self.assertTrue(s["balanced"].all())
+                # e falls as sigma_v rises; each stage ends at its target within
+                # the stated tolerance (0.02), the last one too.
+                self.assertTrue(np.all(np.diff(s["sigma_v"]) > 0.0))
+                self.assertTrue(np.all(np.diff(s["void_ratio"]) < 0.0))
+                np.testing.assert_array_less(np.abs(s["sigma_v"] - s["target"]), 0.02 * s["target"])
+                self.assertLessEqual(abs(s["sigma_v"][-1] - 2e6), 0.02 * 2e6)
+                np.testing.assert_allclose(s["k0"], s["sigma_h"] / s["sigma_v"])
+                np.testing.assert_allclose(s["porosity"], s["void_ratio"] / (1.0 + s["void_ratio"]))
+                self.assertTrue(np.all(np.diff(s["hardin_br"]) >= 0.0))
+                st = w.oedometer_status()
+                self.assertEqual((st["stage"], st["unloading"], st["last_balanced"]), (3, 1, True))
+                self.assertEqual(st["void_ratio"], s["void_ratio"][-1])
+                # Its checkpoint resumes as an oedometer, in any handle.
+                image = w.checkpoint_bytes()
+                with breccia.World() as other:
+                    other.load_checkpoint_bytes(image)
+                    self.assertEqual(len(other.oedometer_stages()["stage"]), 3)
+                    self.assertEqual(other.state_hash(), w.state_hash())
+
+    def test_bad_oedometer_defs_are_refused(self):
+        with breccia.Scenario.from_string(OEDOMETER) as sc:
+            with self.assertRaises(breccia.InvalidArgument) as e:
+                sc.oedometer(0, stresses=[1e6, 0.5e6])
+            self.assertIn("stresses must rise", str(e.exception))
+            with self.assertRaises(breccia.InvalidArgument) as e:
+                sc.oedometer(0, tolerance=float("nan"))
+            self.assertIn("def.tolerance", str(e.exception))
+            with self.assertRaises(breccia.OutOfRange):
+                sc.oedometer(1)
+            with self.assertRaises(TypeError):
+                sc.oedometer(0, stages=3)
+        with breccia.Scenario.paper(quick=True) as sc:
+            with self.assertRaises(breccia.StateError):
+                sc.oedometer_def(0)  # a biaxial scenario has no oedometer units
+            with small_world() as w:
+                with self.assertRaises(breccia.StateError):
+                    w.oedometer_status()
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=1)
