@@ -306,9 +306,9 @@ TEST_CASE("a checkpoint of a test the C API cannot drive, or a crush blob that d
   LoadedCheckpoint lc = decode_checkpoint(image);
 
   // Another test's state (a tag this library does not drive).
-  const std::vector<std::uint8_t> other = encode_checkpoint(lc.world, "OEDO\x01\x02");
+  const std::vector<std::uint8_t> other = encode_checkpoint(lc.world, "SHAK\x01\x02");
   CHECK(brc_world_load_checkpoint_buffer(h.w, other.data(), static_cast<int64_t>(other.size())) == BRC_FILE_ERROR);
-  CHECK(last().find("'OEDO'") != std::string::npos);
+  CHECK(last().find("'SHAK'") != std::string::npos);
   // A crush's blob with a world that has lost its platens.
   World no_platens = lc.world;
   no_platens.walls.clear();
