@@ -360,7 +360,7 @@ max_wall_speed = 20.0
 [compaction]
 friction = 0.0
 min_steps = 500
-max_steps = 20000
+max_steps = 60000
 tolerance = 0.02
 balance = 0.02
 [series.B]
