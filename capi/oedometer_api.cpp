@@ -10,8 +10,6 @@
 #include "app/oedometer_plan.hpp"
 #include "app/scenario.hpp"
 #include "format/oedometer_blob.hpp"
-#include "measure/balance.hpp"
-#include "measure/fragments.hpp"
 
 using namespace breccia;
 using namespace breccia::capi;
@@ -171,22 +169,6 @@ void fill_stage(brc_oedometer_stage& o, const OedometerRecord& r) {
   o.unbalanced = r.unbalanced;
 }
 
-// The sample now, as measure() sees it, without the grading's work.
-void fill_now(brc_oedometer_status& r, const OedometerTest& t) {
-  const std::vector<Wall>& wl = t.world().walls;  // bottom, right, top, left (protocol/oedometer.cpp)
-  r.target = t.target();
-  r.width = -wl[1].offset - wl[3].offset;
-  r.height = -wl[2].offset - wl[0].offset;
-  const double box = r.width * r.height, solids = t.state().solid_area;
-  r.void_ratio = box / solids - 1.0;
-  r.porosity = 1.0 - solids / box;
-  r.sigma_v = wl[2].stress;
-  r.sigma_v_bottom = wl[0].stress;
-  r.sigma_h = 0.5 * (wl[1].stress + wl[3].stress);
-  r.k0 = r.sigma_v > 0.0 ? r.sigma_h / r.sigma_v : 0.0;
-  r.unbalanced = unbalanced_ratio(t.world());
-}
-
 }  // namespace
 
 extern "C" {
@@ -268,11 +250,22 @@ brc_status brc_world_get_oedometer_status(const brc_world* world, brc_oedometer_
     for (const OedometerRecord& x : st.records) r.stages_capped += !x.balanced;
     r.series = series_of(t.spec());
     r.seed_index = t.spec().seed_index;
-    for (std::size_t k = 0; k < w.bonds.size(); ++k) r.bonds_broken += !w.bonds.intact(k);
-    r.fragments = world_fragments(w).count;
+    // The sample now, measured as a stage's end records it.
+    const OedometerRecord now = t.measure();
+    r.bonds_broken = now.bonds_broken;
+    r.fragments = now.fragments;
     r.stage_steps = st.stage_steps;
     r.step = w.step;
-    fill_now(r, t);
+    r.target = now.target;
+    r.sigma_v = now.sigma_v;
+    r.sigma_v_bottom = now.sigma_v_bottom;
+    r.sigma_h = now.sigma_h;
+    r.k0 = now.k0;
+    r.void_ratio = now.void_ratio;
+    r.porosity = now.porosity;
+    r.width = now.width;
+    r.height = now.height;
+    r.unbalanced = now.unbalanced;
     r.progress = t.progress();
     r.dt = w.config.dt;
     *out = r;
