@@ -267,3 +267,18 @@ TEST_CASE("tests that would share a name (and a folder) are refused: a series or
   CHECK(sigma3_clash({1.0, 1.00001, 0.5}) == "");
   CHECK(repeated_series({'A', 'B', 'I'}) == "");
 }
+
+TEST_CASE("every scenario in examples/ loads") {
+  // An example that drifts from the keys (a renamed key, a value out of its
+  // range) fails here, not in a user's first run.
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(BRECCIA_SOURCE_DIR) + "/examples")) {
+    if (e.path().extension() != ".toml") continue;
+    INFO(e.path().string());
+    Scenario sc;
+    CHECK_NOTHROW(sc = load_scenario(e.path().string()));
+    CHECK_FALSE(sc.name.empty());
+    ++n;
+  }
+  CHECK(n >= 10);
+}
