@@ -215,3 +215,56 @@ TEST_CASE("the derived time step against the analytic critical step of a two-cel
   CHECK(below <= 10.0 * 1e-7);
   CHECK(above >= 1e3 * 1e-7);
 }
+
+// A free 32-cell grain, its bonds built at rest, stepped on the step derived
+// at the full critical fraction with no damping (the harshest case): nothing
+// may move or break. The bonds' springs measure the anchors' total
+// displacement, so at rest they carry rounding only; a step above the
+// grain's true limit would amplify that rounding into motion, and a bonded
+// pair wrongly taken as a contact would push the cells apart.
+TEST_CASE("a bonded 32-cell grain at rest stays at rest on the derived time step") {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    Rng rng{seed, 0};
+    const double d = 0.3;
+    const Poly base = random_angular_polygon(rng, 5, 8, d);
+    const Parts parts = split_voronoi(base, 32, rng);
+    REQUIRE(parts.size() == 32);
+    World w;
+    Material mat{};
+    mat.kn = mat.ks = 5.0e8;  // examples/crushable_sand_*.toml's contacts
+    BondSpec bs;
+    bs.lambda = 1.0;
+    bs.strength = add_bond_strength(w, test::scaled_strength(3.5e6));
+    add_base_particle(w, parts, add_material(w, mat), bs);
+    REQUIRE(w.bonds.size() > 32);
+    w.config.dt = derived_time_step(w, 1.0);
+    const std::vector<double> x0 = w.bodies.x, y0 = w.bodies.y;
+    double v_max = 0.0, f_max = 0.0;
+    const int steps = 20000;
+    for (int n = 0; n < steps; ++n) {
+      step_world(w);
+      for (std::size_t i = 0; i < w.bodies.size(); ++i)
+        v_max = std::fmax(v_max, std::hypot(w.bodies.vx[i], w.bodies.vy[i]) + std::fabs(w.bodies.w[i]) * d);
+    }
+    double moved = 0.0;
+    for (std::size_t i = 0; i < w.bodies.size(); ++i)
+      moved = std::fmax(moved, std::hypot(w.bodies.x[i] - x0[i], w.bodies.y[i] - y0[i]));
+    for (std::size_t b = 0; b < w.bonds.size(); ++b)
+      f_max = std::fmax(f_max, std::hypot(w.bonds.fn[b], w.bonds.fs[b]));
+    INFO("seed " << seed);
+    MESSAGE("32 cells, " << w.bonds.size() << " bonds, dt " << w.config.dt << " s, " << steps << " steps: moved "
+                         << moved << " m, max speed " << v_max << " m/s, max bond force " << f_max << " N, " << w.contacts.size() << " zero-depth contacts");
+    CHECK(w.breaks.empty());
+    // Cells touching along an edge too short for a bond, or at a vertex, are
+    // contacts of zero depth: they must carry nothing.
+    double fc_max = 0.0;
+    for (std::size_t c = 0; c < w.contacts.size(); ++c)
+      fc_max = std::fmax(fc_max, std::fabs(w.contacts.fn[c]) + std::fabs(w.contacts.ft[c]));
+    CHECK(fc_max < 1e-3);
+    // Rounding of the anchors (1e-17 m) against a 0.3 m grain: a motion of a
+    // nanometre would be eight orders of magnitude above it.
+    CHECK(moved < 1e-9);
+    CHECK(v_max < 1e-8);
+    CHECK(f_max < 1e-3);  // N, against bond strengths of about 1e5 N
+  }
+}
