@@ -253,7 +253,8 @@ TEST_CASE("a bonded 32-cell grain at rest stays at rest on the derived time step
       f_max = std::fmax(f_max, std::hypot(w.bonds.fn[b], w.bonds.fs[b]));
     INFO("seed " << seed);
     MESSAGE("32 cells, " << w.bonds.size() << " bonds, dt " << w.config.dt << " s, " << steps << " steps: moved "
-                         << moved << " m, max speed " << v_max << " m/s, max bond force " << f_max << " N, " << w.contacts.size() << " zero-depth contacts");
+                         << moved << " m, max speed " << v_max << " m/s, max bond force " << f_max << " N, "
+                         << w.contacts.size() << " zero-depth contacts");
     CHECK(w.breaks.empty());
     // Cells touching along an edge too short for a bond, or at a vertex, are
     // contacts of zero depth: they must carry nothing.

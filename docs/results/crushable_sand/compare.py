@@ -2,13 +2,14 @@
 """B beside B-inf in a biaxial campaign folder: per test and per (series,
 sigma3) over seeds, the numbers of docs/validation.md section 7.
 
-    compare.py RESULTS_DIR OUT_DIR
+    compare.py RESULTS_DIR [RESULTS_DIR ...] OUT_DIR
 
-Reads RESULTS_DIR/<test>/curves.csv (shear rows, stage 1) and summary.json.
-phi from the boundary stresses (sin_phi_boundary), as table3: peak = the
-largest, residual = the mean over the last 10 % of the axial strain.
+Reads each RESULTS_DIR/<test>/curves.csv (shear rows, stage 1) and summary.json.
+phi peak and residual are summary.json's (table3.csv's: from the boundary
+stresses, residual = the mean over the last 10 % of the axial strain).
 Volumetric strain compression +; the dilatancy rate is -d eps_v / d eps_a,
-a least-squares slope over a 1 % strain window, its largest value reported.
+a least-squares slope over a 2 % strain window, its largest value reported
+(200 grains slip in bursts: over 1 % windows one burst dominates).
 Writes compare.csv, compare.md and compare.png (sin phi and eps_v against
 eps_a).
 """
@@ -26,10 +27,10 @@ def shear_rows(path):
         rows = [r for r in csv.DictReader(f) if r["stage"] == "1"]
     col = lambda k: np.array([float(r[k]) for r in rows])
     return {k: col(k) for k in ("axial_strain", "volumetric_strain", "sin_phi_boundary", "bonds_broken_pct",
-                                "particles_broken_pct", "fragments", "max_overlap_rel")}
+                                "particles_broken_pct", "fragments", "max_overlap_rel", "area_m2")}
 
 
-def dilatancy_max(ea, ev, window=0.01):
+def dilatancy_max(ea, ev, window=0.02):
     best = -math.inf
     for i in range(len(ea)):
         m = (ea >= ea[i]) & (ea <= ea[i] + window)
@@ -43,51 +44,59 @@ def one_test(d):
     c = shear_rows(d / "curves.csv")
     s = json.load(open(d / "summary.json"))
     ea, ev, sp = c["axial_strain"], c["volumetric_strain"], c["sin_phi_boundary"]
-    phi = np.degrees(np.arcsin(np.clip(sp, -1, 1)))
-    k = int(np.argmax(phi))
-    last = ea >= ea[-1] - 0.1 * ea[-1]
     return {
         "test": d.name, "series": s.get("series"), "sigma3_mpa": s.get("sigma3_mpa"), "seed": s.get("seed"),
-        "phi_peak_deg": phi[k], "strain_at_peak": ea[k], "phi_residual_deg": float(phi[last].mean()),
+        "phi_peak_deg": s["phi_peak_deg"], "strain_at_peak": s["axial_strain_at_peak"],
+        "peak_reached": s.get("peak_reached"), "phi_residual_deg": s["phi_residual_deg"],
         "eps_v_final": ev[-1], "dilatancy_max": dilatancy_max(ea, ev),
         "bonds_broken_pct": c["bonds_broken_pct"][-1],
         "bonds_broken_in_shear_pct": c["bonds_broken_pct"][-1] - c["bonds_broken_pct"][0],
+        "bonds_broken_in_compaction_pct": c["bonds_broken_pct"][0], "area_at_shear_start_m2": c["area_m2"][0],
+        "z_initial": s.get("z_initial"), "compaction_converged": s.get("compaction_converged"),
         "fragments": int(c["fragments"][-1]), "max_overlap_rel": float(c["max_overlap_rel"].max()),
+        "dt_s": s["calibration"]["dt_s"], "damping_stress_over_sigma3": s["calibration"]["damping_stress_over_sigma3"],
+        "steps": s.get("steps"), "compaction_steps": s.get("compaction_steps"), "wall_seconds": s.get("wall_seconds"),
         "state_hash": s.get("state_hash", ""), "curves": (ea, ev, sp),
     }
 
 
 KEYS = ["phi_peak_deg", "strain_at_peak", "phi_residual_deg", "eps_v_final", "dilatancy_max", "bonds_broken_pct",
         "bonds_broken_in_shear_pct"]
+EXTRA = ["peak_reached", "bonds_broken_in_compaction_pct", "area_at_shear_start_m2", "z_initial", "compaction_converged", "fragments",
+         "max_overlap_rel", "dt_s", "damping_stress_over_sigma3", "steps", "compaction_steps", "wall_seconds",
+         "state_hash"]
 
 
 def main():
-    src, out = Path(sys.argv[1]), Path(sys.argv[2])
+    srcs, out = [Path(a) for a in sys.argv[1:-1]], Path(sys.argv[-1])
     out.mkdir(parents=True, exist_ok=True)
-    tests = [one_test(d) for d in sorted(src.iterdir()) if (d / "summary.json").exists()]
+    tests = [one_test(d) for src in srcs for d in sorted(src.iterdir()) if (d / "summary.json").exists()]
     with open(out / "compare.csv", "w", newline="") as f:
         w = csv.writer(f)
-        cols = ["test", "series", "sigma3_mpa", "seed"] + KEYS + ["fragments", "max_overlap_rel", "state_hash"]
+        cols = ["test", "series", "sigma3_mpa", "seed"] + KEYS + EXTRA
         w.writerow(cols)
         for t in tests:
             w.writerow([f"{t[c]:.5g}" if isinstance(t[c], float) else t[c] for c in cols])
     groups = {}
     for t in tests:
         groups.setdefault((t["sigma3_mpa"], t["series"]), []).append(t)
+    md_keys = KEYS + ["bonds_broken_in_compaction_pct", "z_initial", "area_at_shear_start_m2"]
     lines = ["| sigma3 (MPa) | series | seeds | phi peak (deg) | strain at peak | phi residual (deg) | "
-             "eps_v end | max dilatancy rate | bonds broken (%) | of which in shear |", "|" + "---|" * 10]
+             "eps_v end | max dilatancy rate | bonds broken (%) | in shear | in compaction | z at shear start | "
+             "area at shear start (m^2) |", "|" + "---|" * 13]
     fmt = {"phi_peak_deg": "%.1f", "strain_at_peak": "%.3f", "phi_residual_deg": "%.1f", "eps_v_final": "%.4f",
-           "dilatancy_max": "%.3f", "bonds_broken_pct": "%.1f", "bonds_broken_in_shear_pct": "%.1f"}
+           "dilatancy_max": "%.3f", "bonds_broken_pct": "%.1f", "bonds_broken_in_shear_pct": "%.1f",
+           "bonds_broken_in_compaction_pct": "%.1f", "z_initial": "%.2f", "area_at_shear_start_m2": "%.2f"}
     for (s3, ser), ts in sorted(groups.items()):
         cells = []
-        for k in KEYS:
+        for k in md_keys:
             v = np.array([t[k] for t in ts])
             sd = v.std(ddof=1) if len(v) > 1 else float("nan")
             cells.append((fmt[k] % v.mean()) + (" +- " + fmt[k] % sd if len(v) > 1 else ""))
         lines.append(f"| {s3:g} | {ser} | {len(ts)} | " + " | ".join(cells) + " |")
     (out / "compare.md").write_text(
-        "B beside B-inf: mean +- sd over seeds (eps_v compression +; dilatancy rate -d eps_v / d eps_a over 1 % "
-        "strain; phi from the boundary stresses, residual over the last 10 % of the strain)\n\n" +
+        "B beside B-inf: mean +- sd over seeds (eps_v compression +; dilatancy rate -d eps_v / d eps_a over 2 % "
+        "strain; phi from the boundary stresses as in table3.csv, residual over the last 10 % of the strain)\n\n" +
         "\n".join(lines) + "\n")
     import matplotlib
     matplotlib.use("Agg")
