@@ -94,6 +94,24 @@ def main():
             sd = v.std(ddof=1) if len(v) > 1 else float("nan")
             cells.append((fmt[k] % v.mean()) + (" +- " + fmt[k] % sd if len(v) > 1 else ""))
         lines.append(f"| {s3:g} | {ser} | {len(ts)} | " + " | ".join(cells) + " |")
+    # Paired: B minus B-inf on the same seed (the same grains before any bond breaks).
+    pair_keys = ["phi_peak_deg", "phi_residual_deg", "eps_v_final", "dilatancy_max"]
+    lines += ["", "B minus B-inf, seed by seed (the same grains), then the mean +- sd of the differences:", "",
+              "| sigma3 (MPa) | seed | d phi peak (deg) | d phi residual (deg) | d eps_v end | d max dilatancy rate |",
+              "|" + "---|" * 6]
+    for s3 in sorted({t["sigma3_mpa"] for t in tests}):
+        b = {t["seed"]: t for t in tests if t["sigma3_mpa"] == s3 and t["series"] == "B"}
+        binf = {t["seed"]: t for t in tests if t["sigma3_mpa"] == s3 and t["series"] == "B-inf"}
+        diffs = []
+        for seed in sorted(set(b) & set(binf)):
+            d = [b[seed][k] - binf[seed][k] for k in pair_keys]
+            diffs.append(d)
+            lines.append(f"| {s3:g} | {seed} | {d[0]:+.1f} | {d[1]:+.1f} | {d[2]:+.4f} | {d[3]:+.3f} |")
+        if len(diffs) > 1:
+            a = np.array(diffs)
+            m, sd = a.mean(axis=0), a.std(axis=0, ddof=1)
+            lines.append(f"| {s3:g} | mean of {len(diffs)} | {m[0]:+.1f} +- {sd[0]:.1f} | {m[1]:+.1f} +- {sd[1]:.1f} | "
+                         f"{m[2]:+.4f} +- {sd[2]:.4f} | {m[3]:+.3f} +- {sd[3]:.3f} |")
     (out / "compare.md").write_text(
         "B beside B-inf: mean +- sd over seeds (eps_v compression +; dilatancy rate -d eps_v / d eps_a over 2 % "
         "strain; phi from the boundary stresses as in table3.csv, residual over the last 10 % of the strain)\n\n" +
