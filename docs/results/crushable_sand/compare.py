@@ -4,7 +4,8 @@ sigma3) over seeds, the numbers of docs/validation.md section 7.
 
     compare.py RESULTS_DIR [RESULTS_DIR ...] OUT_DIR
 
-Reads each RESULTS_DIR/<test>/curves.csv (shear rows, stage 1) and summary.json.
+Reads each RESULTS_DIR/<test>/curves.csv or curves.csv.gz (shear rows, stage 1)
+and summary.json.
 phi peak and residual are summary.json's (table3.csv's: from the boundary
 stresses, residual = the mean over the last 10 % of the axial strain).
 Volumetric strain compression +; the dilatancy rate is -d eps_v / d eps_a,
@@ -14,6 +15,7 @@ Writes compare.csv, compare.md and compare.png (sin phi and eps_v against
 eps_a).
 """
 import csv
+import gzip
 import json
 import math
 import sys
@@ -22,8 +24,9 @@ from pathlib import Path
 import numpy as np
 
 
-def shear_rows(path):
-    with open(path) as f:
+def shear_rows(d):
+    gz = d / "curves.csv.gz"
+    with (gzip.open(gz, "rt") if gz.exists() else open(d / "curves.csv")) as f:
         rows = [r for r in csv.DictReader(f) if r["stage"] == "1"]
     col = lambda k: np.array([float(r[k]) for r in rows])
     return {k: col(k) for k in ("axial_strain", "volumetric_strain", "sin_phi_boundary", "bonds_broken_pct",
@@ -41,7 +44,7 @@ def dilatancy_max(ea, ev, window=0.02):
 
 
 def one_test(d):
-    c = shear_rows(d / "curves.csv")
+    c = shear_rows(d)
     s = json.load(open(d / "summary.json"))
     ea, ev, sp = c["axial_strain"], c["volumetric_strain"], c["sin_phi_boundary"]
     return {
