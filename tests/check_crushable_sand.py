@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""examples/crushable_sand_*.toml: one material in every test kind.
+"""examples/crushable_sand_*.toml: one material in every test kind (crush,
+biaxial, oedometer).
 
 A scenario holds one test kind, so the crushable sand's material is written
 out in each of its files. This check fails when they drift apart: the same
@@ -15,8 +16,8 @@ import tempfile
 import tomllib
 from pathlib import Path
 
-FILES = ["crushable_sand_crush.toml", "crushable_sand_biaxial.toml"]
-KIND_ONLY = {"dt", "dt_critical_fraction"}  # series.B keys of one test kind
+FILES = ["crushable_sand_crush.toml", "crushable_sand_biaxial.toml", "crushable_sand_oedometer.toml"]
+KIND_ONLY = {"dt", "dt_critical_fraction"}  # series.B keys of one test kind (the crush derives its own step)
 
 
 def load(path):
@@ -49,8 +50,8 @@ def main():
                 print(f"{f}: {key} = {m[key]} differs from {FILES[0]}'s {ref[key]}")
                 fail = 1
     kinds = {f: scen[f].get("test", "biaxial") for f in FILES}
-    if sorted(kinds.values()) != ["biaxial", "crush"]:
-        print(f"test kinds {kinds}: expected one crush and one biaxial file")
+    if sorted(kinds.values()) != ["biaxial", "crush", "oedometer"]:
+        print(f"test kinds {kinds}: expected one crush, one biaxial and one oedometer file")
         fail = 1
     if a.breccia:
         with tempfile.TemporaryDirectory() as tmp:
