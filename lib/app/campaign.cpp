@@ -245,14 +245,10 @@ TestResult run_test(const BiaxialSpec& spec, bool shear, const std::string& dir,
     test_ptr = std::make_unique<BiaxialTest>(s);
   } else {
     if (!record_path.empty()) throw std::invalid_argument("a resumed test cannot write a run record");
-    LoadedCheckpoint c = load_checkpoint(ctl.resume_from);
+    ResumePoint rp = load_resume_point(ctl.resume_from, threads);
+    LoadedCheckpoint& c = rp.checkpoint;
     const ProtocolImage p = decode_protocol(c.protocol_blob);
-    tk = load_tracker(tracker_path(ctl.resume_from));
-    if (tk.step != c.world.step)
-      throw std::runtime_error(tracker_path(ctl.resume_from) + " is of step " + std::to_string(tk.step) + ", " +
-                               ctl.resume_from + " of step " + std::to_string(c.world.step) +
-                               ": not a pair written together");
-    if (threads > 0) c.world.config.threads = threads;
+    tk = std::move(rp.tracker);
     test_ptr = std::make_unique<BiaxialTest>(p.spec, std::move(c.world), p.state);
     truncate_curves(dir + "/curves.csv", tk.step);
   }

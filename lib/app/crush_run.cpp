@@ -135,14 +135,10 @@ std::unique_ptr<CrushTest> start(const CrushSpec& s, const std::string& dir, int
     tk.warning = t->warning();
     return t;
   }
-  LoadedCheckpoint c = load_checkpoint(ctl.resume_from);
+  ResumePoint rp = load_resume_point(ctl.resume_from, threads);
+  LoadedCheckpoint& c = rp.checkpoint;
   const CrushImage img = decode_crush(c.protocol_blob);
-  tk = load_tracker(tracker_path(ctl.resume_from));
-  if (tk.step != c.world.step)
-    throw std::runtime_error(tracker_path(ctl.resume_from) + " is of step " + std::to_string(tk.step) + ", " +
-                             ctl.resume_from + " of step " + std::to_string(c.world.step) +
-                             ": not a pair written together");
-  if (threads > 0) c.world.config.threads = threads;
+  tk = std::move(rp.tracker);
   auto t = std::make_unique<CrushTest>(img.spec, std::move(c.world), img.state);
   truncate_curves(dir + "/curve.csv", tk.step, crush_curve_header());
   return t;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -116,6 +117,16 @@ TestTracker load_tracker(const std::string& path) {
     throw e.with_prefix(path + ": ");
   }
   return t;
+}
+
+ResumePoint load_resume_point(const std::string& checkpoint_path, int threads) {
+  ResumePoint r{load_checkpoint(checkpoint_path), load_tracker(tracker_path(checkpoint_path))};
+  if (r.tracker.step != r.checkpoint.world.step)
+    throw std::runtime_error(tracker_path(checkpoint_path) + " is of step " + std::to_string(r.tracker.step) + ", " +
+                             checkpoint_path + " of step " + std::to_string(r.checkpoint.world.step) +
+                             ": not a pair written together");
+  if (threads > 0) r.checkpoint.world.config.threads = threads;
+  return r;
 }
 
 }  // namespace breccia

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "format/checkpoint.hpp"
 #include "measure/grading.hpp"
 #include "measure/sample.hpp"
 
@@ -55,5 +56,14 @@ std::string tracker_path(const std::string& checkpoint_path);
 void save_tracker(const std::string& path, const TestTracker& t);
 /// Throws FileError (format/file_io.hpp) naming the file when it is missing or malformed.
 TestTracker load_tracker(const std::string& path);
+
+/// What a test of any kind resumes from: a checkpoint and the tracker written
+/// beside it, checked to be of the same step (else std::runtime_error naming
+/// both); `threads` > 0 replaces the saved thread count (a run option).
+struct ResumePoint {
+  LoadedCheckpoint checkpoint;
+  TestTracker tracker;
+};
+ResumePoint load_resume_point(const std::string& checkpoint_path, int threads);
 
 }  // namespace breccia
