@@ -14,6 +14,7 @@
 #include "measure/sample.hpp"
 #include "protocol/crush.hpp"
 #include "step/weibull_strength.hpp"
+#include "simd_levels.hpp"
 #include "test_dir.hpp"
 
 using namespace breccia;
@@ -176,7 +177,7 @@ TEST_CASE("with uniform strengths a grain twice the size is the same grain: sigm
   }
 }
 
-TEST_CASE("a crush gives the same bits on 1 and 2 threads, at the scalar level, and after a restart in its middle") {
+TEST_CASE("a crush gives the same bits on 1 and 2 threads, at every SIMD level, and after a restart in its middle") {
   const CrushSpec spec = generated_spec(1);
   CrushTest ref(spec);
   const std::uint64_t want = crush_to_end(ref);
@@ -187,11 +188,14 @@ TEST_CASE("a crush gives the same bits on 1 and 2 threads, at the scalar level, 
     two.base.step.threads = 2;
     CrushTest t(two);
     CHECK(crush_to_end(t) == want);
-    // The scalar kernels too (the reference ran at the machine's best level).
+    // Every kernel level the machine has (the reference ran at its best).
     two.base.step.threads = 1;
-    two.base.step.simd = SimdLevel::scalar;
-    CrushTest u(two);
-    CHECK(crush_to_end(u) == want);
+    for (const SimdLevel l : test::simd_levels()) {
+      INFO("SIMD level " << static_cast<int>(l));
+      two.base.step.simd = l;
+      CrushTest u(two);
+      CHECK(crush_to_end(u) == want);
+    }
   }
   const std::string path = fresh_test_dir("crush", "restart") + "/ckpt.brc";
   // Before the first break, at it (mid-split) and between it and the end.

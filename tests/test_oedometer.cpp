@@ -15,6 +15,7 @@
 #include "format/state_hash.hpp"
 #include "geom/polygon.hpp"
 #include "protocol/oedometer.hpp"
+#include "simd_levels.hpp"
 #include "test_dir.hpp"
 
 using namespace breccia;
@@ -118,7 +119,7 @@ TEST_CASE("an oedometer test: each stage balanced at its stress, e from the box 
   CHECK(rec[4].void_ratio < rec[0].void_ratio);
 }
 
-TEST_CASE("an oedometer test: the same bits on 1 and 2 threads, at the scalar level, after a restart mid-stage") {
+TEST_CASE("an oedometer test: the same bits on 1 and 2 threads, at every SIMD level, after a restart mid-stage") {
   OedometerSpec spec = small_spec();
   spec.settings.stresses = {0.5e6, 1e6};
   OedometerTest ref(spec);
@@ -130,9 +131,12 @@ TEST_CASE("an oedometer test: the same bits on 1 and 2 threads, at the scalar le
     OedometerTest t(two);
     CHECK(run_to_end(t) == want);
     two.base.step.threads = 1;
-    two.base.step.simd = SimdLevel::scalar;
-    OedometerTest u(two);
-    CHECK(run_to_end(u) == want);
+    for (const SimdLevel l : test::simd_levels()) {
+      INFO("SIMD level " << static_cast<int>(l));
+      two.base.step.simd = l;
+      OedometerTest u(two);
+      CHECK(run_to_end(u) == want);
+    }
   }
   const std::string path = fresh_test_dir("oedometer", "restart") + "/ckpt.brc";
   // In the middle of the compaction and of the first loading stage.
