@@ -115,6 +115,10 @@ void install_world(brc_world* h, World&& w, const std::string& blob) {
     if (fb.body[k] < 0 || fb.body[k] >= nb || fb.vertex[k] < 0 || fb.vertex[k] >= nv)
       throw FileError("protocol blob: perimeter entry " + std::to_string(k) + " names a body or vertex the world "
                       "does not have");
+  for (std::size_t k = 0; k < fb.prev_body.size(); ++k)
+    if (fb.prev_body[k] < 0 || fb.prev_body[k] >= nb)
+      throw FileError("protocol blob: fading perimeter entry " + std::to_string(k) + " names a body the world does "
+                      "not have");
   try {
     validate_spec(p.spec);
   } catch (const std::invalid_argument& e) {
