@@ -5,6 +5,8 @@
 // restart in the middle of a stage; bad settings refused naming the key.
 #include <doctest/doctest.h>
 
+#include <cstring>
+
 #include <chrono>
 #include <cmath>
 
@@ -234,4 +236,18 @@ TEST_CASE("an oedometer blob round-trips, and a damaged one is refused without a
   bad[4] = 9;  // the version
   CHECK_THROWS_WITH_AS(decode_oedometer(bad), doctest::Contains("version"), FileError);
   CHECK_THROWS_AS(decode_oedometer("BIAX" + blob.substr(4)), FileError);
+  // A vast stress count (the vector's length, then its first item, found by
+  // their bytes) is refused before anything is allocated for it.
+  const std::vector<double>& st = t.spec().settings.stresses;
+  REQUIRE_FALSE(st.empty());
+  const std::uint64_t n = st.size();
+  std::string key(16, '\0');
+  std::memcpy(key.data(), &n, 8);
+  std::memcpy(key.data() + 8, &st[0], 8);
+  const std::size_t at = blob.find(key);
+  REQUIRE(at != std::string::npos);
+  std::string vast = blob;
+  const std::uint64_t huge = std::uint64_t{1} << 40;
+  std::memcpy(vast.data() + at, &huge, 8);
+  CHECK_THROWS_WITH_AS(decode_oedometer(vast), doctest::Contains("stress count"), FileError);
 }

@@ -16,25 +16,45 @@ constexpr std::string_view kTag = "OEDO";
 // A damaged blob must not ask for a vast allocation: the lengths are bounded.
 constexpr std::uint64_t kMaxItems = 1u << 16;
 
+void check_size(std::uint64_t n, const char* what) {
+  if (n > kMaxItems) throw FileError(std::string("oedometer blob: ") + what + " count out of range");
+}
+
+// A vector in cereal's layout (its length, then its items). cereal's own
+// loader allocates the length it reads before reading an item, so a loaded
+// length is checked first.
+template <class A>
+void vec(A& ar, std::vector<double>& v, const char* what) {
+  if constexpr (A::is_loading::value) {
+    cereal::size_type n = 0;
+    ar(cereal::make_size_tag(n));
+    check_size(n, what);
+    v.resize(static_cast<std::size_t>(n));
+    for (double& x : v) ar(x);
+  } else {
+    ar(v);
+  }
+}
+
 template <class A>
 void settings_fields(A& ar, OedometerSettings& o) {
-  ar(o.stresses, o.unload_to, o.tolerance, o.balance, o.min_stage_steps, o.max_stage_steps, o.sieves);
+  vec(ar, o.stresses, "stress");
+  ar(o.unload_to, o.tolerance, o.balance, o.min_stage_steps, o.max_stage_steps, o.sieves);
 }
 
 template <class A>
 void record_fields(A& ar, OedometerRecord& r) {
   ar(r.stage, r.unloading, r.target, r.sigma_v, r.sigma_v_bottom, r.sigma_h, r.k0, r.width, r.height);
   ar(r.void_ratio, r.porosity, r.bonds_broken, r.fragments, r.hardin_br, r.einav_br, r.fractal_dimension);
-  ar(r.unbalanced, r.steps, r.step, r.balanced, r.passing);
+  ar(r.unbalanced, r.steps, r.step, r.balanced);
+  vec(ar, r.passing, "grading");
 }
 
 template <class A>
 void state_fields(A& ar, OedometerState& s) {
-  ar(s.stage, s.stage_steps, s.solid_area, s.d_cut, s.sieves, s.initial_passing);
-}
-
-void check_size(std::uint64_t n, const char* what) {
-  if (n > kMaxItems) throw FileError(std::string("oedometer blob: ") + what + " count out of range");
+  ar(s.stage, s.stage_steps, s.solid_area, s.d_cut);
+  vec(ar, s.sieves, "sieve");
+  vec(ar, s.initial_passing, "grading");
 }
 
 }  // namespace
