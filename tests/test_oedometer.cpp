@@ -250,4 +250,11 @@ TEST_CASE("an oedometer blob round-trips, and a damaged one is refused without a
   const std::uint64_t huge = std::uint64_t{1} << 40;
   std::memcpy(vast.data() + at, &huge, 8);
   CHECK_THROWS_WITH_AS(decode_oedometer(vast), doctest::Contains("stress count"), FileError);
+  // So is a vast length of the series' own blob (the 8 bytes before its tag).
+  const std::size_t series_at = blob.find("BIAX");
+  REQUIRE(series_at != std::string::npos);
+  REQUIRE(series_at >= 12);
+  vast = blob;
+  std::memcpy(vast.data() + series_at - 8, &huge, 8);
+  CHECK_THROWS_WITH_AS(decode_oedometer(vast), doctest::Contains("exceeds the blob"), FileError);
 }

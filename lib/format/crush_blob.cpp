@@ -5,6 +5,7 @@
 #include <cereal/archives/portable_binary.hpp>
 #include <cereal/types/string.hpp>
 
+#include "format/blob_string.hpp"
 #include "format/file_io.hpp"
 #include "format/protocol_blob.hpp"
 
@@ -76,7 +77,7 @@ CrushImage decode_crush(std::string_view blob) {
     if (v == 0 || v > kCrushBlobVersion)
       throw FileError("crush blob: version " + std::to_string(v) + " not supported (this library reads 1.." +
                       std::to_string(kCrushBlobVersion) + ")");
-    ar(series);
+    load_blob_string(ar, series, blob.size(), "crush blob: series");
     c.spec.base = decode_protocol(series).spec;
     crush_fields(ar, c.spec, c.state);
   } catch (const cereal::Exception& e) {

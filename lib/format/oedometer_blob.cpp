@@ -6,6 +6,7 @@
 #include <cereal/types/string.hpp>
 #include <cereal/types/vector.hpp>
 
+#include "format/blob_string.hpp"
 #include "format/file_io.hpp"
 #include "format/protocol_blob.hpp"
 
@@ -103,7 +104,7 @@ OedometerImage decode_oedometer(std::string_view blob) {
     if (v == 0 || v > kOedometerBlobVersion)
       throw FileError("oedometer blob: version " + std::to_string(v) + " not supported (this library reads 1.." +
                       std::to_string(kOedometerBlobVersion) + ")");
-    ar(series);
+    load_blob_string(ar, series, blob.size(), "oedometer blob: series");
     c.spec.base = decode_protocol(series).spec;
     settings_fields(ar, c.spec.settings);
     ar(c.spec.seed_index);
